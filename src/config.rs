@@ -1,0 +1,643 @@
+//! The case file: TOML read with serde, `--set` overrides, and validation.
+//! Every error names the file (or the `--set` argument), the line and the key.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub simulation: SimulationCfg,
+    pub kernel: KernelCfg,
+    pub domain: DomainCfg,
+    #[serde(rename = "phase")]
+    pub phases: Vec<PhaseCfg>,
+    #[serde(rename = "block", default, skip_serializing_if = "Vec::is_empty")]
+    pub blocks: Vec<BlockCfg>,
+    #[serde(default)]
+    pub boundary: BoundaryCfg,
+    #[serde(default)]
+    pub output: OutputCfg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scheme {
+    /// The thesis as written: Mueller kernels, p = k (rho - rho0), its integrator.
+    Seed,
+    /// Weakly compressible SPH with Wendland C2, Tait, leapfrog, adaptive dt.
+    Wcsph,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TimeStep {
+    Fixed(f64),
+    Auto(AutoTag),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AutoTag {
+    Auto,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationCfg {
+    #[serde(default = "default_scheme")]
+    pub scheme: Scheme,
+    pub end_time: f64,
+    #[serde(default = "default_dt")]
+    pub dt: TimeStep,
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    pub output_interval: f64,
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 3],
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Monaghan artificial viscosity alpha (wcsph only).
+    #[serde(default = "default_alpha")]
+    pub artificial_viscosity: f64,
+    /// delta of the delta-SPH density diffusion (wcsph only).
+    #[serde(default = "default_delta")]
+    pub density_diffusion: f64,
+    /// Negative pressures are set to zero (free-surface flows with density summation).
+    #[serde(default = "default_true")]
+    pub clamp_negative_pressure: bool,
+    /// A particle faster than this (m/s) stops the run as unstable. Default:
+    /// 10 x the largest of the sound speeds and sqrt(2 |g| domain height).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KernelCfg {
+    /// Support radius (m): every kernel vanishes beyond it; also the cell size.
+    pub h: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainCfg {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    #[serde(default)]
+    pub periodic: Vec<Axis>,
+}
+
+impl DomainCfg {
+    pub fn is_periodic(&self, axis: usize) -> bool {
+        self.periodic.iter().any(|a| a.index() == axis)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhaseKind {
+    Liquid,
+    Gas,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EosKind {
+    /// p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.
+    Tait,
+    /// The thesis' eq. 2.12: p = k (rho - rho0).
+    IdealGas,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseCfg {
+    pub name: String,
+    #[serde(default = "default_kind")]
+    pub kind: PhaseKind,
+    pub rest_density: f64,
+    pub spacing: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    #[serde(default = "default_eos")]
+    pub eos: EosKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sound_speed: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    #[serde(default)]
+    pub viscosity: f64,
+    #[serde(default)]
+    pub surface_tension: f64,
+    /// Colour-field normal magnitude (1/m) above which a particle is on the
+    /// surface and feels surface tension. Default 0.5 / h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_threshold: Option<f64>,
+}
+
+impl PhaseCfg {
+    pub fn mass(&self) -> f64 {
+        self.mass.unwrap_or(self.rest_density * self.spacing.powi(3))
+    }
+    /// Speed of sound of the equation of state (sqrt(k) for p = k (rho - rho0)).
+    pub fn sound_speed(&self) -> f64 {
+        match self.eos {
+            EosKind::Tait => self.sound_speed.unwrap_or(0.0),
+            EosKind::IdealGas => self.stiffness.unwrap_or(0.0).sqrt(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlockCfg {
+    pub phase: String,
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    #[serde(default)]
+    pub velocity: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    None,
+    Box,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Slip {
+    NoSlip,
+    FreeSlip,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryCfg {
+    #[serde(default = "default_shape")]
+    pub shape: Shape,
+    #[serde(default)]
+    pub min: [f64; 3],
+    #[serde(default)]
+    pub max: [f64; 3],
+    #[serde(default)]
+    pub open_top: bool,
+    /// Number of wall particle layers behind each face.
+    #[serde(default = "default_layers")]
+    pub layers: u32,
+    /// Wall particle spacing; default: the smallest phase spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
+    #[serde(default = "default_slip")]
+    pub slip: Slip,
+}
+
+impl Default for BoundaryCfg {
+    fn default() -> Self {
+        Self {
+            shape: Shape::None,
+            min: [0.0; 3],
+            max: [0.0; 3],
+            open_top: false,
+            layers: 2,
+            spacing: None,
+            slip: Slip::NoSlip,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputCfg {
+    #[serde(default = "default_true")]
+    pub csv: bool,
+    #[serde(default = "default_true")]
+    pub vtk: bool,
+}
+
+impl Default for OutputCfg {
+    fn default() -> Self {
+        Self { csv: true, vtk: true }
+    }
+}
+
+fn default_scheme() -> Scheme {
+    Scheme::Wcsph
+}
+fn default_dt() -> TimeStep {
+    TimeStep::Auto(AutoTag::Auto)
+}
+fn default_cfl() -> f64 {
+    0.2
+}
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_alpha() -> f64 {
+    0.02
+}
+fn default_delta() -> f64 {
+    0.1
+}
+fn default_true() -> bool {
+    true
+}
+fn default_kind() -> PhaseKind {
+    PhaseKind::Liquid
+}
+fn default_eos() -> EosKind {
+    EosKind::Tait
+}
+fn default_gamma() -> f64 {
+    7.0
+}
+fn default_shape() -> Shape {
+    Shape::None
+}
+fn default_layers() -> u32 {
+    2
+}
+fn default_slip() -> Slip {
+    Slip::NoSlip
+}
+
+/// A bad-input error: where, which key, what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    /// The file, or `--set KEY=VALUE` when an override is at fault.
+    pub source: String,
+    pub line: Option<usize>,
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: ", self.source, l)?,
+            None => write!(f, "{}: ", self.source)?,
+        }
+        if self.key.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "key `{}`: {}", self.key, self.message)
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// One `--set KEY=VALUE` override.
+#[derive(Debug, Clone)]
+pub struct Override {
+    pub key: String,
+    pub raw: String,
+}
+
+impl Override {
+    pub fn parse(arg: &str) -> Result<Self, ConfigError> {
+        match arg.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => {
+                Ok(Self { key: k.trim().to_string(), raw: v.trim().to_string() })
+            }
+            _ => Err(ConfigError {
+                source: format!("--set {arg}"),
+                line: None,
+                key: String::new(),
+                message: "expected KEY=VALUE, e.g. --set simulation.end_time=0.2".into(),
+            }),
+        }
+    }
+    fn origin(&self) -> String {
+        format!("--set {}={}", self.key, self.raw)
+    }
+    /// The value as TOML (number, bool, array, quoted string); a bare word is a string.
+    fn value(&self) -> toml::Value {
+        let doc = format!("v = {}", self.raw);
+        match toml::from_str::<toml::Table>(&doc) {
+            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(self.raw.clone())),
+            Err(_) => toml::Value::String(self.raw.clone()),
+        }
+    }
+}
+
+/// A path into the case: `phase.0.viscosity` is ["phase", "0", "viscosity"].
+pub fn split_key(key: &str) -> Vec<String> {
+    key.split('.').map(str::to_string).collect()
+}
+
+/// Read and validate a case file with overrides applied.
+pub fn load(path: &Path, overrides: &[Override]) -> Result<Case, ConfigError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
+        source: name.clone(),
+        line: None,
+        key: String::new(),
+        message: format!("cannot read the case file: {e}"),
+    })?;
+    parse(&name, &text, overrides)
+}
+
+pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, ConfigError> {
+    // First pass on the text itself, so type and unknown-key errors carry lines.
+    let case: Case = toml::from_str(text).map_err(|e| toml_error(name, text, &e))?;
+    let case = if overrides.is_empty() {
+        case
+    } else {
+        let table: toml::Table = toml::from_str(text).map_err(|e| toml_error(name, text, &e))?;
+        let mut root = toml::Value::Table(table);
+        for o in overrides {
+            apply_override(&mut root, o)?;
+            // Deserialize after each override so an error names the one at fault.
+            root.clone().try_into::<Case>().map_err(|e| ConfigError {
+                source: o.origin(),
+                line: None,
+                key: o.key.clone(),
+                message: e.message().trim().to_string(),
+            })?;
+        }
+        root.try_into::<Case>().map_err(|e| ConfigError {
+            source: name.to_string(),
+            line: None,
+            key: String::new(),
+            message: e.message().trim().to_string(),
+        })?
+    };
+    if let Err((path, message)) = validate(&case) {
+        let key = path.join(".");
+        let origin = overrides.iter().rev().find(|o| key.starts_with(&o.key) || o.key.starts_with(&key));
+        return Err(match origin {
+            Some(o) => ConfigError { source: o.origin(), line: None, key, message },
+            None => ConfigError { source: name.to_string(), line: locate(text, &path), key, message },
+        });
+    }
+    Ok(case)
+}
+
+fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigError> {
+    let err = |message: String| ConfigError { source: o.origin(), line: None, key: o.key.clone(), message };
+    let path = split_key(&o.key);
+    let (last, parents) = path.split_last().expect("split yields at least one segment");
+    let mut cur = root;
+    for seg in parents {
+        cur = match cur {
+            toml::Value::Table(t) => t
+                .entry(seg.clone())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+            toml::Value::Array(a) => {
+                let idx: usize = seg.parse().map_err(|_| err(format!("`{seg}` is not an index into the array")))?;
+                let len = a.len();
+                a.get_mut(idx).ok_or_else(|| err(format!("index {idx} is out of range (the array has {len} entries)")))?
+            }
+            _ => return Err(err(format!("`{seg}` is not a table"))),
+        };
+    }
+    match cur {
+        toml::Value::Table(t) => {
+            if matches!(t.get(last), Some(toml::Value::Table(_)) | Some(toml::Value::Array(_)))
+                && !matches!(o.value(), toml::Value::Array(_))
+            {
+                return Err(err("only scalar keys (and plain arrays) can be set".into()));
+            }
+            t.insert(last.clone(), o.value());
+        }
+        toml::Value::Array(a) => {
+            let idx: usize = last.parse().map_err(|_| err(format!("`{last}` is not an index into the array")))?;
+            let len = a.len();
+            *a.get_mut(idx).ok_or_else(|| err(format!("index {idx} is out of range (the array has {len} entries)")))? =
+                o.value();
+        }
+        _ => return Err(err("the parent of this key is not a table".into())),
+    }
+    Ok(())
+}
+
+fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> ConfigError {
+    let line = e.span().map(|s| line_of(text, s.start));
+    let key = e.span().map(|s| key_at(text, s.start)).unwrap_or_default();
+    ConfigError { source: name.to_string(), line, key, message: e.message().trim().to_string() }
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// The dotted key written on the line at `offset`, prefixed by its table header.
+fn key_at(text: &str, offset: usize) -> String {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next().unwrap_or("").trim();
+    let header = text[..start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let local = match line.split_once('=') {
+        Some((k, _)) => k.trim().to_string(),
+        None if line.starts_with('[') => return line.trim_matches(|c| c == '[' || c == ']').trim().to_string(),
+        None => line.to_string(),
+    };
+    match header {
+        Some(h) if !h.is_empty() => format!("{h}.{local}"),
+        _ => local,
+    }
+}
+
+/// The line holding the key at `path` (array entries by index), or its nearest parent.
+fn locate(text: &str, path: &[String]) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut best = None;
+    let mut table = doc.get_ref();
+    let mut value: Option<&toml::Spanned<DeValue>> = None;
+    for seg in path {
+        let next = match value.map(|v| v.get_ref()) {
+            None => table.iter().find(|(k, _)| k.get_ref().as_ref() == seg.as_str()).map(|(k, v)| (k.span(), v)),
+            Some(DeValue::Table(t)) => {
+                table = t;
+                t.iter().find(|(k, _)| k.get_ref().as_ref() == seg.as_str()).map(|(k, v)| (k.span(), v))
+            }
+            Some(DeValue::Array(a)) => {
+                let idx: usize = seg.parse().ok()?;
+                a.get(idx).map(|v| (v.span(), v))
+            }
+            _ => None,
+        };
+        match next {
+            Some((span, v)) => {
+                best = Some(line_of(text, span.start));
+                value = Some(v);
+            }
+            None => break,
+        }
+    }
+    best
+}
+
+pub type Invalid = (Vec<String>, String);
+
+fn key(parts: &[&str]) -> Vec<String> {
+    parts.iter().map(|s| s.to_string()).collect()
+}
+
+/// Physical and logical checks the types cannot express.
+pub fn validate(c: &Case) -> Result<(), Invalid> {
+    let bad = |parts: &[&str], msg: String| Err((key(parts), msg));
+    let s = &c.simulation;
+    if !(s.end_time > 0.0 && s.end_time.is_finite()) {
+        return bad(&["simulation", "end_time"], format!("must be a positive number of seconds, got {}", s.end_time));
+    }
+    if !(s.output_interval > 0.0 && s.output_interval.is_finite()) {
+        return bad(&["simulation", "output_interval"], format!("must be positive, got {}", s.output_interval));
+    }
+    if !(s.cfl > 0.0 && s.cfl <= 1.0) {
+        return bad(&["simulation", "cfl"], format!("must lie in (0, 1], got {}", s.cfl));
+    }
+    if let TimeStep::Fixed(dt) = s.dt {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return bad(&["simulation", "dt"], format!("must be \"auto\" or a positive number of seconds, got {dt}"));
+        }
+    }
+    if s.gravity.iter().any(|g| !g.is_finite()) {
+        return bad(&["simulation", "gravity"], "must be finite".into());
+    }
+    if !(s.density_diffusion >= 0.0 && s.density_diffusion <= 1.0) {
+        return bad(&["simulation", "density_diffusion"], "must lie in [0, 1]".into());
+    }
+    if !(s.artificial_viscosity >= 0.0) {
+        return bad(&["simulation", "artificial_viscosity"], "must be >= 0".into());
+    }
+    if let Some(v) = s.max_speed {
+        if !(v > 0.0) {
+            return bad(&["simulation", "max_speed"], "must be positive".into());
+        }
+    }
+    let h = c.kernel.h;
+    if !(h > 0.0 && h.is_finite()) {
+        return bad(&["kernel", "h"], format!("must be a positive length, got {h}"));
+    }
+    let d = &c.domain;
+    for a in 0..3 {
+        if !(d.max[a] > d.min[a]) || !d.min[a].is_finite() || !d.max[a].is_finite() {
+            return bad(&["domain", "max"], format!("must exceed domain.min on every axis (axis {a}: {} <= {})", d.max[a], d.min[a]));
+        }
+        if d.is_periodic(a) && d.max[a] - d.min[a] < 3.0 * h {
+            return bad(
+                &["domain", "periodic"],
+                format!("a periodic axis must span at least 3 h = {} m, axis {a} spans {}", 3.0 * h, d.max[a] - d.min[a]),
+            );
+        }
+    }
+    if c.phases.is_empty() {
+        return Err((key(&["phase"]), "at least one [[phase]] is needed".into()));
+    }
+    for (i, p) in c.phases.iter().enumerate() {
+        let idx = i.to_string();
+        let k = |f: &str| key(&["phase", &idx, f]);
+        if p.name.is_empty() || p.name == "boundary" || !p.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
+            return Err((k("name"), format!("`{}` is not a usable phase name (letters, digits, - and _; not \"boundary\")", p.name)));
+        }
+        if c.phases[..i].iter().any(|q| q.name == p.name) {
+            return Err((k("name"), format!("phase `{}` is defined twice", p.name)));
+        }
+        if !(p.rest_density > 0.0 && p.rest_density.is_finite()) {
+            return Err((k("rest_density"), format!("must be a positive density, got {}", p.rest_density)));
+        }
+        if !(p.spacing > 0.0 && p.spacing.is_finite()) {
+            return Err((k("spacing"), format!("must be a positive length, got {}", p.spacing)));
+        }
+        if h <= p.spacing {
+            return Err((key(&["kernel", "h"]), format!("h = {h} must exceed the spacing {} of phase `{}` (about 2.5x is usual)", p.spacing, p.name)));
+        }
+        if let Some(m) = p.mass {
+            if !(m > 0.0 && m.is_finite()) {
+                return Err((k("mass"), format!("must be positive, got {m}")));
+            }
+        }
+        match p.eos {
+            EosKind::Tait => {
+                if !p.sound_speed.is_some_and(|c0| c0 > 0.0) {
+                    return Err((k("sound_speed"), "eos = \"tait\" needs a positive sound_speed (m/s)".into()));
+                }
+                if !(p.gamma >= 1.0) {
+                    return Err((k("gamma"), format!("must be >= 1, got {}", p.gamma)));
+                }
+            }
+            EosKind::IdealGas => {
+                if !p.stiffness.is_some_and(|k| k > 0.0) {
+                    return Err((k("stiffness"), "eos = \"ideal-gas\" needs a positive stiffness k (p = k (rho - rho0))".into()));
+                }
+            }
+        }
+        if !(p.viscosity >= 0.0) {
+            return Err((k("viscosity"), format!("must be >= 0, got {}", p.viscosity)));
+        }
+        if !(p.surface_tension >= 0.0) {
+            return Err((k("surface_tension"), format!("must be >= 0, got {}", p.surface_tension)));
+        }
+        if let Some(t) = p.surface_threshold {
+            if !(t >= 0.0) {
+                return Err((k("surface_threshold"), "must be >= 0".into()));
+            }
+        }
+    }
+    for (i, b) in c.blocks.iter().enumerate() {
+        let idx = i.to_string();
+        if !c.phases.iter().any(|p| p.name == b.phase) {
+            let names: Vec<_> = c.phases.iter().map(|p| p.name.as_str()).collect();
+            return Err((key(&["block", &idx, "phase"]), format!("unknown phase `{}` (phases: {})", b.phase, names.join(", "))));
+        }
+        let tol = 1e-9 * (d.max[0] - d.min[0]).max(d.max[2] - d.min[2]);
+        for a in 0..3 {
+            if !(b.max[a] > b.min[a]) {
+                return Err((key(&["block", &idx, "max"]), format!("must exceed block.min on every axis (axis {a})")));
+            }
+            if b.min[a] < d.min[a] - tol {
+                return Err((key(&["block", &idx, "min"]), format!("lies outside the domain (axis {a}: {} < {})", b.min[a], d.min[a])));
+            }
+            if b.max[a] > d.max[a] + tol {
+                return Err((key(&["block", &idx, "max"]), format!("lies outside the domain (axis {a}: {} > {})", b.max[a], d.max[a])));
+            }
+        }
+    }
+    let bd = &c.boundary;
+    if bd.shape == Shape::Box {
+        for a in 0..3 {
+            if !(bd.max[a] > bd.min[a]) {
+                return Err((key(&["boundary", "max"]), format!("must exceed boundary.min on every axis (axis {a})")));
+            }
+        }
+        if bd.layers == 0 {
+            return Err((key(&["boundary", "layers"]), "must be at least 1".into()));
+        }
+        if let Some(sp) = bd.spacing {
+            if !(sp > 0.0) || sp >= h {
+                return Err((key(&["boundary", "spacing"]), format!("must be positive and below h = {h}, got {sp}")));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,127 @@
+//! Output files: CSV snapshots, legacy VTK, diagnostics. Every file is
+//! written to a temporary name and renamed, so a reader never sees half a file.
+
+use crate::Real;
+use crate::particles::{BoundaryParticles, PhaseParticles};
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Writes `path` through `path.tmp` + rename.
+pub fn write_atomic(path: &Path, f: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>) -> io::Result<()> {
+    let tmp = tmp_name(path);
+    let result = (|| {
+        let mut w = BufWriter::with_capacity(1 << 20, File::create(&tmp)?);
+        f(&mut w)?;
+        w.flush()?;
+        w.into_inner().map_err(|e| e.into_error())?.sync_data()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| io::Error::new(e.kind(), format!("{}: {e}", path.display())))
+}
+
+fn tmp_name(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    path.with_file_name(name)
+}
+
+pub const CSV_HEADER: &str = "x,y,z,vx,vy,vz,density,pressure";
+
+/// One phase as CSV; numbers in Rust's shortest round-trip form.
+pub fn write_phase_csv(path: &Path, p: &PhaseParticles) -> io::Result<()> {
+    write_atomic(path, |w| {
+        writeln!(w, "{CSV_HEADER}")?;
+        for i in 0..p.len() {
+            let (x, v) = (p.pos.get(i), p.vel.get(i));
+            writeln!(w, "{},{},{},{},{},{},{},{}", x[0], x[1], x[2], v[0], v[1], v[2], p.density[i], p.pressure[i])?;
+        }
+        Ok(())
+    })
+}
+
+pub fn write_boundary_csv(path: &Path, b: &BoundaryParticles) -> io::Result<()> {
+    write_atomic(path, |w| {
+        writeln!(w, "x,y,z")?;
+        for i in 0..b.len() {
+            let x = b.pos.get(i);
+            writeln!(w, "{},{},{}", x[0], x[1], x[2])?;
+        }
+        Ok(())
+    })
+}
+
+/// Legacy VTK (3.0) binary polydata: one vertex per particle, big-endian
+/// float32 fields velocity, acceleration, density, pressure, surface.
+pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Result<()> {
+    let n = p.len();
+    write_atomic(path, |w| {
+        write!(w, "# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET POLYDATA\nPOINTS {n} float\n")?;
+        let f32s = |w: &mut BufWriter<File>, vals: &mut dyn Iterator<Item = Real>| -> io::Result<()> {
+            for v in vals {
+                w.write_all(&(v as f32).to_be_bytes())?;
+            }
+            w.write_all(b"\n")
+        };
+        f32s(w, &mut (0..n).flat_map(|i| p.pos.get(i)))?;
+        write!(w, "VERTICES {n} {}\n", 2 * n)?;
+        for i in 0..n {
+            w.write_all(&1i32.to_be_bytes())?;
+            w.write_all(&(i as i32).to_be_bytes())?;
+        }
+        write!(w, "\nPOINT_DATA {n}\nVECTORS velocity float\n")?;
+        f32s(w, &mut (0..n).flat_map(|i| p.vel.get(i)))?;
+        writeln!(w, "VECTORS acceleration float")?;
+        f32s(w, &mut (0..n).flat_map(|i| p.acc[i]))?;
+        writeln!(w, "SCALARS density float 1\nLOOKUP_TABLE default")?;
+        f32s(w, &mut p.density.iter().copied())?;
+        writeln!(w, "SCALARS pressure float 1\nLOOKUP_TABLE default")?;
+        f32s(w, &mut p.pressure.iter().copied())?;
+        writeln!(w, "SCALARS surface float 1\nLOOKUP_TABLE default")?;
+        f32s(w, &mut p.surface.iter().map(|&s| s as Real))
+    })
+}
+
+/// Reads a particle CSV written by sphdem: positions, and velocities when the
+/// columns are present. Errors name the file and line.
+pub fn read_particle_csv(path: &Path) -> Result<Vec<([Real; 3], [Real; 3])>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines().enumerate();
+    let (_, header) = lines.next().ok_or_else(|| format!("{}:1: empty file, expected a header x,y,z,...", path.display()))?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let col = |name: &str| cols.iter().position(|c| *c == name);
+    let (Some(ix), Some(iy), Some(iz)) = (col("x"), col("y"), col("z")) else {
+        return Err(format!("{}:1: the header must name the columns x, y and z", path.display()));
+    };
+    let vel = match (col("vx"), col("vy"), col("vz")) {
+        (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+        _ => None,
+    };
+    let mut out = Vec::new();
+    for (ln, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != cols.len() {
+            return Err(format!("{}:{}: {} fields, the header has {}", path.display(), ln + 1, fields.len(), cols.len()));
+        }
+        let num = |k: usize| -> Result<Real, String> {
+            fields[k]
+                .parse::<Real>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{}:{}: column `{}`: `{}` is not a finite number", path.display(), ln + 1, cols[k], fields[k]))
+        };
+        let p = [num(ix)?, num(iy)?, num(iz)?];
+        let v = match vel {
+            Some([a, b, c]) => [num(a)?, num(b)?, num(c)?],
+            None => [0.0; 3],
+        };
+        out.push((p, v));
+    }
+    Ok(out)
+}

@@ -1,0 +1,17 @@
+//! sphdem: SPH coupled with DEM for multiphase flows with extreme density
+//! ratios (the basic oxygen converter), after Young (2016).
+
+pub mod bench;
+pub mod config;
+pub mod examples;
+pub mod geometry;
+pub mod io;
+pub mod kernels;
+pub mod neighbors;
+pub mod particles;
+pub mod run;
+pub mod simulation;
+pub mod sph;
+
+/// Floating-point type of the particle state.
+pub type Real = f64;

@@ -1,0 +1,234 @@
+//! The `sphdem` command line.
+
+use clap::{Parser, Subcommand};
+use sphdem::config::{self, ConfigError, Override, TimeStep};
+use sphdem::run::{self, RunError, RunOptions};
+use sphdem::simulation::Simulation;
+use sphdem::{bench, examples};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "sphdem", version, about = "SPH-DEM simulator for multiphase flows with extreme density ratios")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case.
+    Run {
+        case: PathBuf,
+        /// Output folder (default runs/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a key, e.g. simulation.end_time=0.2 or phase.0.viscosity=0.01.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar or summary.
+        #[arg(long)]
+        quiet: bool,
+        /// Overwrite a non-empty output folder.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Validate a case and print particle counts, neighbours and time-step limits.
+    Check {
+        case: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Write a built-in example case.
+    Init {
+        /// Example name (see --list).
+        example: Option<String>,
+        /// Folder to write it into (default: current folder).
+        dir: Option<PathBuf>,
+        #[arg(long)]
+        list: bool,
+    },
+    /// Measure throughput on a named example or a case file.
+    Bench {
+        /// Example name or case file (default dam-break).
+        case: Option<String>,
+        #[arg(long, default_value_t = 50)]
+        steps: u64,
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Rescale the resolution to about this many fluid particles.
+        #[arg(long)]
+        particles: Option<usize>,
+        /// Append the result row to this CSV file.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+}
+
+enum Failure {
+    BadInput(String),
+    Unstable(String),
+    Other(String),
+}
+
+impl From<ConfigError> for Failure {
+    fn from(e: ConfigError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::BadInput(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Unstable(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(3)
+        }
+        Err(Failure::Other(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(Failure::BadInput("--threads must be at least 1".into()));
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| Failure::Other(e.to_string()))?;
+    }
+    Ok(())
+}
+
+fn load(path: &Path, set: &[String]) -> Result<config::Case, Failure> {
+    let overrides = set.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    Ok(config::load(path, &overrides)?)
+}
+
+fn dispatch(cmd: Command) -> Result<(), Failure> {
+    match cmd {
+        Command::Run { case, out, set, threads, quiet, force } => {
+            set_threads(threads)?;
+            let c = load(&case, &set)?;
+            let stem = case.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
+            let progress = !quiet && std::io::stderr().is_terminal();
+            let summary = run::run(c, &RunOptions { out: out.clone(), force, progress }).map_err(|e| match e {
+                RunError::Output(m) => Failure::BadInput(m),
+                RunError::Io(e) => Failure::Other(e.to_string()),
+                RunError::Unstable(i) => Failure::Unstable(format!("{i}\n  diagnosis written to {}", out.join("diagnosis.txt").display())),
+            })?;
+            if !quiet {
+                eprintln!(
+                    "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
+                    summary.steps,
+                    summary.snapshots,
+                    out.display(),
+                    summary.wall_seconds,
+                    summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
+                );
+            }
+            Ok(())
+        }
+        Command::Check { case, set } => check(&case, &set),
+        Command::Init { example, dir, list } => {
+            if list || example.is_none() {
+                for (name, about, _) in examples::EXAMPLES {
+                    println!("{name:12} {about}");
+                }
+                return Ok(());
+            }
+            let name = example.expect("checked above");
+            let text = examples::find(&name).ok_or_else(|| {
+                let names: Vec<_> = examples::EXAMPLES.iter().map(|e| e.0).collect();
+                Failure::BadInput(format!("unknown example `{name}` (examples: {})", names.join(", ")))
+            })?;
+            let dir = dir.unwrap_or_else(|| PathBuf::from("."));
+            std::fs::create_dir_all(&dir).map_err(|e| Failure::Other(format!("{}: {e}", dir.display())))?;
+            let path = dir.join(format!("{name}.toml"));
+            sphdem::io::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes()))
+                .map_err(|e| Failure::Other(e.to_string()))?;
+            println!("{}", path.display());
+            Ok(())
+        }
+        Command::Bench { case, steps, threads, particles, csv } => {
+            set_threads(threads)?;
+            let name = case.unwrap_or_else(|| "dam-break".into());
+            let mut c = match examples::find(&name) {
+                Some(text) => config::parse(&name, text, &[])?,
+                None => load(Path::new(&name), &[])?,
+            };
+            if let Some(n) = particles {
+                bench::scale_to(&mut c, n);
+            }
+            let r = bench::run(&name, c, steps);
+            println!("case {}  threads {}  fluid particles {}  boundary particles {}  neighbours/particle {:.1}", r.case, r.threads, r.particles, r.boundary, r.neighbours);
+            println!(
+                "{} steps in {:.2} s: {:.2} steps/s, {:.3} M fluid-particle-steps/s, {:.1} M pair interactions/s",
+                r.steps, r.seconds, r.steps_per_s, r.fluid_particle_steps_per_s * 1e-6, r.pair_interactions_per_s * 1e-6
+            );
+            let s = r.stage_seconds;
+            println!("stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  integration {:.3}", s[0], s[1], s[2], s[3]);
+            if let Some(path) = csv {
+                let exists = path.exists();
+                let mut text = if exists { std::fs::read_to_string(&path).map_err(|e| Failure::Other(e.to_string()))? } else { format!("{}\n", bench::CSV_HEADER) };
+                text.push_str(&r.csv_row());
+                text.push('\n');
+                sphdem::io::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes())).map_err(|e| Failure::Other(e.to_string()))?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
+    let c = load(path, set)?;
+    let fixed = match c.simulation.dt {
+        TimeStep::Fixed(dt) => Some(dt),
+        TimeStep::Auto(_) => None,
+    };
+    let g = c.simulation.gravity;
+    let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let sim = Simulation::new(c);
+    println!("{}: valid ({:?} scheme)", path.display(), sim.case.simulation.scheme);
+    for (p, f) in sim.props.iter().zip(&sim.fluid) {
+        println!("  phase {:12} {:>9} particles  mass {:.4e} kg", p.name, f.len(), p.mass);
+    }
+    println!("  boundary           {:>9} particles", sim.boundary.len());
+    println!("  neighbours per fluid particle: {:.1}", sim.mean_neighbours());
+    let l = sim.limits();
+    let (stable, binding) = l.stable_dt();
+    println!("  time-step limits at t = 0 (s):");
+    println!("    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max))", l.cfl_factor * l.cfl, l.cfl_factor);
+    println!("    force    {:.3e}", l.cfl_factor * l.force);
+    println!("    viscous  {:.3e}", l.viscous);
+    println!("    surface  {:.3e}", l.surface_tension);
+    println!("    binding: {binding}, {stable:.3e}");
+    // Flow speeds the weakly compressible model must stay well below.
+    let height: f64 = sim.case.blocks.iter().map(|b| b.max[2] - sim.case.domain.min[2]).fold(0.0, f64::max);
+    let u_est = (2.0 * gmag * height).sqrt();
+    for p in &sim.props {
+        let c0 = p.eos.sound_speed();
+        if u_est > 0.0 && c0 < 10.0 * u_est {
+            println!("  warning: phase {} sound speed {c0:.3} m/s is below 10 x the free-fall speed {u_est:.3} m/s: density errors above 1 %", p.name);
+        }
+    }
+    match fixed {
+        Some(dt) if dt > stable => {
+            println!("  warning: the fixed dt = {dt:.3e} s exceeds the {binding} limit {stable:.3e} s: expect the run to blow up");
+        }
+        Some(dt) => println!("  fixed dt = {dt:.3e} s respects every limit"),
+        None => println!("  dt = \"auto\": each step takes the binding limit"),
+    }
+    Ok(())
+}

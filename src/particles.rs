@@ -1,0 +1,131 @@
+//! Particle storage: structure of arrays, one store per phase, one for walls.
+
+use crate::Real;
+
+/// Three coordinate arrays: the layout the neighbour loops vectorise over.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Vec3s {
+    pub x: Vec<Real>,
+    pub y: Vec<Real>,
+    pub z: Vec<Real>,
+}
+
+impl Vec3s {
+    pub fn zeros(n: usize) -> Self {
+        Self { x: vec![0.0; n], y: vec![0.0; n], z: vec![0.0; n] }
+    }
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> [Real; 3] {
+        [self.x[i], self.y[i], self.z[i]]
+    }
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, v: [Real; 3]) {
+        self.x[i] = v[0];
+        self.y[i] = v[1];
+        self.z[i] = v[2];
+    }
+    pub fn push(&mut self, v: [Real; 3]) {
+        self.x.push(v[0]);
+        self.y.push(v[1]);
+        self.z.push(v[2]);
+    }
+    pub fn resize(&mut self, n: usize) {
+        self.x.resize(n, 0.0);
+        self.y.resize(n, 0.0);
+        self.z.resize(n, 0.0);
+    }
+    /// Reorders so that new slot k holds old element order[k].
+    pub fn permute(&mut self, order: &[u32], scratch: &mut Vec<Real>) {
+        for v in [&mut self.x, &mut self.y, &mut self.z] {
+            permute(v, order, scratch);
+        }
+    }
+    /// Keeps the elements whose flag is true, in order.
+    pub fn retain(&mut self, keep: &[bool]) {
+        for v in [&mut self.x, &mut self.y, &mut self.z] {
+            retain(v, keep);
+        }
+    }
+}
+
+pub fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(order.iter().map(|&o| v[o as usize]));
+    std::mem::swap(v, scratch);
+}
+
+pub fn retain<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut k = 0;
+    v.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
+}
+
+/// The moving state of one fluid phase: positions, velocities and (wcsph)
+/// density are integrated; the rest is recomputed every step.
+#[derive(Debug, Clone, Default)]
+pub struct PhaseParticles {
+    pub pos: Vec3s,
+    pub vel: Vec3s,
+    pub acc: Vec<[Real; 3]>,
+    pub density: Vec<Real>,
+    /// d rho / dt from the continuity equation (wcsph).
+    pub drho: Vec<Real>,
+    pub pressure: Vec<Real>,
+    /// 1 where the colour-field normal exceeds the surface threshold.
+    pub surface: Vec<u8>,
+}
+
+impl PhaseParticles {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+    pub fn push(&mut self, p: [Real; 3], v: [Real; 3]) {
+        self.pos.push(p);
+        self.vel.push(v);
+    }
+    /// Sizes the derived arrays to the particle count.
+    pub fn fit_derived(&mut self) {
+        let n = self.len();
+        self.acc.resize(n, [0.0; 3]);
+        self.density.resize(n, 0.0);
+        self.drho.resize(n, 0.0);
+        self.pressure.resize(n, 0.0);
+        self.surface.resize(n, 0);
+    }
+    pub fn retain(&mut self, keep: &[bool]) {
+        self.pos.retain(keep);
+        self.vel.retain(keep);
+        retain(&mut self.acc, keep);
+        retain(&mut self.density, keep);
+        retain(&mut self.drho, keep);
+        retain(&mut self.pressure, keep);
+        retain(&mut self.surface, keep);
+    }
+}
+
+/// Wall particles: fixed unless moved, they enter density sums and pressure.
+#[derive(Debug, Clone, Default)]
+pub struct BoundaryParticles {
+    pub pos: Vec3s,
+    pub vel: Vec3s,
+}
+
+impl BoundaryParticles {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+}

@@ -1,0 +1,433 @@
+//! SPH physics: density summation, equations of state, pair forces, surface
+//! tension. Each scheme is a `Model`; the passes are generic over it so the
+//! hot loops are monomorphised, and gather (never scatter) so results do not
+//! depend on the thread count.
+
+use crate::Real;
+use crate::config::{EosKind, PhaseCfg};
+use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
+use crate::neighbors::{CellList, Grid};
+use crate::particles::{BoundaryParticles, PhaseParticles};
+use rayon::prelude::*;
+
+/// What a pair term needs to know about one side of the pair.
+#[derive(Clone, Copy, Debug)]
+pub struct Side {
+    pub mass: Real,
+    pub density: Real,
+    pub pressure: Real,
+    pub viscosity: Real,
+    pub vel: [Real; 3],
+}
+
+pub trait Model: Sync {
+    /// Kernel of the density summation, of r^2.
+    fn density_w(&self, r2: Real) -> Real;
+    /// Acceleration of i due to j; `d` = x_i - x_j, `r2` = |d|^2 > 0.
+    fn pair(&self, i: &Side, j: &Side, sound_speed: Real, d: [Real; 3], r2: Real) -> [Real; 3];
+}
+
+/// The thesis as written: poly6 density, spiky pressure gradient with the
+/// (p_i + p_j) / 2 rho_j average (eq. 2.13), viscosity Laplacian (eq. 2.14),
+/// each force per unit volume divided by rho_i.
+pub struct SeedModel {
+    pub poly6: Poly6,
+    pub spiky: Spiky,
+    pub visc: ViscosityKernel,
+}
+
+impl Model for SeedModel {
+    #[inline(always)]
+    fn density_w(&self, r2: Real) -> Real {
+        self.poly6.w(r2)
+    }
+    #[inline(always)]
+    fn pair(&self, i: &Side, j: &Side, _c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
+        let r = r2.sqrt();
+        // The thesis prints eq. 2.13 without the minus of -grad p; pressure must push apart.
+        let fp = -j.mass * (i.pressure + j.pressure) / (2.0 * j.density) * self.spiky.grad_factor(r);
+        let fv = j.mass * 0.5 * (i.viscosity + j.viscosity) / j.density * self.visc.laplacian(r);
+        let inv = 1.0 / i.density;
+        [
+            (fp * d[0] + fv * (j.vel[0] - i.vel[0])) * inv,
+            (fp * d[1] + fv * (j.vel[1] - i.vel[1])) * inv,
+            (fp * d[2] + fv * (j.vel[2] - i.vel[2])) * inv,
+        ]
+    }
+}
+
+/// Weakly compressible SPH: Wendland C2, symmetric pressure gradient
+/// (momentum-conserving), Morris laminar viscosity, Monaghan artificial viscosity.
+pub struct WcsphModel {
+    pub wendland: WendlandC2,
+    /// Smoothing length h/2 (the scale in the viscous terms and dt limits).
+    pub hs: Real,
+    pub eta2: Real,
+    pub alpha: Real,
+    /// delta of delta-SPH (0.1 is usual).
+    pub delta: Real,
+}
+
+impl Model for WcsphModel {
+    #[inline(always)]
+    fn density_w(&self, r2: Real) -> Real {
+        self.wendland.w_r(r2.sqrt())
+    }
+    #[inline(always)]
+    fn pair(&self, i: &Side, j: &Side, c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
+        let gf = self.wendland.grad_factor_r(r2.sqrt());
+        let vij = [i.vel[0] - j.vel[0], i.vel[1] - j.vel[1], i.vel[2] - j.vel[2]];
+        let vr = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
+        let denom = 1.0 / (r2 + self.eta2);
+        let mut fp = -j.mass
+            * (i.pressure / (i.density * i.density) + j.pressure / (j.density * j.density));
+        if vr < 0.0 {
+            let rho_mean = 0.5 * (i.density + j.density);
+            let mu = self.hs * vr * denom;
+            // Pi_ij = -alpha c mu / rho_mean; the term is -m_j Pi_ij grad W.
+            fp += j.mass * self.alpha * c * mu / rho_mean;
+        }
+        let fv = j.mass * (i.viscosity + j.viscosity) / (i.density * j.density) * r2 * gf * denom;
+        [fp * gf * d[0] + fv * vij[0], fp * gf * d[1] + fv * vij[1], fp * gf * d[2] + fv * vij[2]]
+    }
+}
+
+/// Per-phase constants of the passes.
+#[derive(Clone, Debug)]
+pub struct PhaseProps {
+    pub name: String,
+    pub mass: Real,
+    pub rest_density: Real,
+    pub eos: Eos,
+    pub viscosity: Real,
+    pub surface_tension: Real,
+    pub surface_threshold: Real,
+    /// Mass a wall particle stands in for, in this phase's sums.
+    pub wall_mass: Real,
+    /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
+    pub density_norm: Real,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub enum Eos {
+    Tait { b: Real, rho0: Real, gamma: Real, c0: Real },
+    Linear { k: Real, rho0: Real },
+}
+
+impl Eos {
+    pub fn from_cfg(p: &PhaseCfg) -> Self {
+        match p.eos {
+            EosKind::Tait => {
+                let c0 = p.sound_speed.unwrap_or(0.0);
+                Eos::Tait { b: c0 * c0 * p.rest_density / p.gamma, rho0: p.rest_density, gamma: p.gamma, c0 }
+            }
+            EosKind::IdealGas => Eos::Linear { k: p.stiffness.unwrap_or(0.0), rho0: p.rest_density },
+        }
+    }
+    #[inline]
+    pub fn pressure(&self, rho: Real) -> Real {
+        match *self {
+            Eos::Tait { b, rho0, gamma, .. } => {
+                let x = rho / rho0;
+                // gamma = 7 is the common case: three multiplies instead of powf.
+                let xg = if gamma == 7.0 {
+                    let x2 = x * x;
+                    x2 * x2 * x2 * x
+                } else {
+                    x.powf(gamma)
+                };
+                b * (xg - 1.0)
+            }
+            Eos::Linear { k, rho0 } => k * (rho - rho0),
+        }
+    }
+    pub fn fill_pressure(&self, density: &[Real], pressure: &mut [Real], clamp: bool) {
+        for (p, &rho) in pressure.iter_mut().zip(density) {
+            let v = self.pressure(rho);
+            *p = if clamp { v.max(0.0) } else { v };
+        }
+    }
+    /// The density at which the EOS gives pressure `p`.
+    pub fn density(&self, p: Real) -> Real {
+        match *self {
+            Eos::Tait { b, rho0, gamma, .. } => rho0 * (1.0 + p / b).powf(1.0 / gamma),
+            Eos::Linear { k, rho0 } => rho0 + p / k,
+        }
+    }
+    pub fn sound_speed(&self) -> Real {
+        match *self {
+            Eos::Tait { c0, .. } => c0,
+            Eos::Linear { k, .. } => k.sqrt(),
+        }
+    }
+}
+
+/// Read-only view of everything the passes gather from.
+pub struct Sources<'a> {
+    pub grid: &'a Grid,
+    pub h2: Real,
+    pub phases: &'a [PhaseProps],
+    pub fluid: &'a [PhaseParticles],
+    pub cells: &'a [CellList],
+    pub boundary: &'a BoundaryParticles,
+    pub boundary_cells: &'a CellList,
+    /// sph[a]: the phases whose particles phase a sums by SPH (itself included).
+    pub sph: &'a [Vec<usize>],
+}
+
+/// Visits every particle of a set within the support of `q`.
+#[inline(always)]
+fn gather(
+    src: &Sources,
+    cell: [usize; 3],
+    q: [Real; 3],
+    pos: &crate::particles::Vec3s,
+    cells: &CellList,
+    mut f: impl FnMut(usize, [Real; 3], Real),
+) {
+    let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
+    let h2 = src.h2;
+    src.grid.for_each_range(cell, &cells.cell_start, |s, e, shift| {
+        let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
+        for j in s..e {
+            let d = [qx - px[j], qy - py[j], qz - pz[j]];
+            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if r2 < h2 {
+                f(j, d, r2);
+            }
+        }
+    });
+}
+
+/// Density summation of phase `a` over its SPH sources and the walls, then the
+/// EOS. Returns the number of pairs within the support.
+pub fn density_pass<M: Model>(
+    model: &M,
+    src: &Sources,
+    a: usize,
+    clamp: bool,
+    density: &mut [Real],
+    pressure: &mut [Real],
+) -> u64 {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    density
+        .par_iter_mut()
+        .zip(pressure.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .map(|(i, (rho, p))| {
+            let q = me.pos.get(i);
+            let cell = src.cells[a].coords(src.grid, i);
+            let mut pairs = 0u64;
+            let mut sum = 0.0;
+            for &b in &src.sph[a] {
+                let mut s = 0.0;
+                gather(src, cell, q, &src.fluid[b].pos, &src.cells[b], |_, _, r2| {
+                    s += model.density_w(r2);
+                    pairs += 1;
+                });
+                sum += src.phases[b].mass * s;
+            }
+            let mut s = 0.0;
+            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |_, _, r2| {
+                s += model.density_w(r2);
+                pairs += 1;
+            });
+            sum += props.wall_mass * s;
+            *rho = sum * props.density_norm;
+            let pr = props.eos.pressure(*rho);
+            *p = if clamp { pr.max(0.0) } else { pr };
+            pairs
+        })
+        .sum()
+}
+
+pub struct ForceParams {
+    pub gravity: [Real; 3],
+    pub colour: Poly6,
+    /// Compute the colour field (surface flag) even without surface tension.
+    pub need_colour: bool,
+    pub free_slip: bool,
+}
+
+/// Accelerations of phase `a`: SPH pair terms with its sources and the walls,
+/// gravity, and CSF surface tension from its own colour field.
+pub fn force_pass<M: Model>(
+    model: &M,
+    src: &Sources,
+    a: usize,
+    fp: &ForceParams,
+    acc: &mut [[Real; 3]],
+    surface: &mut [u8],
+) -> u64 {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    let sigma = props.surface_tension;
+    let colour = fp.need_colour || sigma > 0.0;
+    let c_a = props.eos.sound_speed();
+    let g = fp.gravity;
+    acc.par_iter_mut()
+        .zip(surface.par_iter_mut())
+        .enumerate()
+        .with_min_len(128)
+        .map(|(i, (out, surf))| {
+            let q = me.pos.get(i);
+            let cell = src.cells[a].coords(src.grid, i);
+            let si = Side {
+                mass: props.mass,
+                density: me.density[i],
+                pressure: me.pressure[i],
+                viscosity: props.viscosity,
+                vel: me.vel.get(i),
+            };
+            let mut acc_i = g;
+            let mut pairs = 0u64;
+            let mut normal = [0.0; 3];
+            let mut lap = 0.0;
+            for &b in &src.sph[a] {
+                let other = &src.fluid[b];
+                let pb = &src.phases[b];
+                let c = 0.5 * (c_a + pb.eos.sound_speed());
+                let own = b == a;
+                gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
+                    pairs += 1;
+                    if own && colour {
+                        // The particle itself belongs in the Laplacian sum:
+                        // without it the bulk value is not zero.
+                        let vol = pb.mass / other.density[j];
+                        let gfc = vol * fp.colour.grad_factor(r2);
+                        normal[0] += gfc * d[0];
+                        normal[1] += gfc * d[1];
+                        normal[2] += gfc * d[2];
+                        lap += vol * fp.colour.laplacian(r2);
+                    }
+                    if r2 == 0.0 {
+                        return;
+                    }
+                    let sj = Side {
+                        mass: pb.mass,
+                        density: other.density[j],
+                        pressure: other.pressure[j],
+                        viscosity: pb.viscosity,
+                        vel: other.vel.get(j),
+                    };
+                    let f = model.pair(&si, &sj, c, d, r2);
+                    acc_i[0] += f[0];
+                    acc_i[1] += f[1];
+                    acc_i[2] += f[2];
+                });
+            }
+            // Walls mirror the particle's density and pressure, the pressure
+            // raised by the hydrostatic head between them, and never pull.
+            let rho_i = si.density;
+            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |j, d, r2| {
+                pairs += 1;
+                if r2 == 0.0 {
+                    return;
+                }
+                let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
+                let wall_vel = src.boundary.vel.get(j);
+                let sj = Side {
+                    mass: props.wall_mass,
+                    density: rho_i,
+                    pressure: (si.pressure + head).max(0.0),
+                    viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
+                    vel: if fp.free_slip { si.vel } else { wall_vel },
+                };
+                let f = model.pair(&Side { pressure: si.pressure.max(0.0), ..si }, &sj, c_a, d, r2);
+                acc_i[0] += f[0];
+                acc_i[1] += f[1];
+                acc_i[2] += f[2];
+            });
+            *surf = 0;
+            if colour {
+                let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
+                let thr = props.surface_threshold;
+                if n2 > thr * thr {
+                    *surf = 1;
+                    if sigma > 0.0 {
+                        // Thesis eq. 2.20, a force per unit volume: -sigma lap(c) n / |n|.
+                        let k = -sigma * lap / (n2.sqrt() * rho_i);
+                        acc_i[0] += k * normal[0];
+                        acc_i[1] += k * normal[1];
+                        acc_i[2] += k * normal[2];
+                    }
+                }
+            }
+            *out = acc_i;
+            pairs
+        })
+        .sum()
+}
+
+/// Continuity equation of phase `a` (wcsph): d rho_i/dt = rho_i sum_j V_j
+/// v_ij . grad W_ij over its SPH sources (the multiphase-safe form), walls
+/// compressing with their own velocity, plus Molteni-Colagrossi density
+/// diffusion (delta-SPH) within the phase, less its hydrostatic part so a
+/// resting column keeps its density gradient.
+///
+/// Pairs are taken at the mid-step positions x - dt/2 v (the drift is
+/// exact), with the half-step velocities: a rate evaluated on the drifted
+/// positions over-compresses on approach and under-expands on separation,
+/// which pumps energy into acoustic modes.
+pub fn rate_pass(model: &WcsphModel, src: &Sources, a: usize, gravity: [Real; 3], dt: Real, drho: &mut [Real]) -> u64 {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    let c = props.eos.sound_speed();
+    let diffusion = 2.0 * model.delta * model.hs * c;
+    let hydro = props.rest_density / (c * c);
+    let g = gravity;
+    let eta2 = model.eta2;
+    let h2 = src.h2;
+    let back = 0.5 * dt;
+    drho.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .map(|(i, out)| {
+            let q = me.pos.get(i);
+            let vi = me.vel.get(i);
+            let rho_i = me.density[i];
+            let cell = src.cells[a].coords(src.grid, i);
+            let mut pairs = 0u64;
+            let mut rate = 0.0;
+            for &b in &src.sph[a] {
+                let other = &src.fluid[b];
+                let mass = src.phases[b].mass;
+                let own = b == a;
+                gather(src, cell, q, &other.pos, &src.cells[b], |j, d, _| {
+                    pairs += 1;
+                    let vj = other.vel.get(j);
+                    let u = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
+                    let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
+                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if r2 >= h2 {
+                        return;
+                    }
+                    let gf = model.wendland.grad_factor_r(r2.sqrt());
+                    let vr = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
+                    let vol = mass / other.density[j];
+                    let mut term = rho_i * vr;
+                    if own {
+                        let hydrostatic = -hydro * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
+                        term -= diffusion * (other.density[j] - rho_i - hydrostatic) * r2 / (r2 + eta2);
+                    }
+                    rate += vol * gf * term;
+                });
+            }
+            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |j, d, _| {
+                pairs += 1;
+                let vw = src.boundary.vel.get(j);
+                let u = [vi[0] - vw[0], vi[1] - vw[1], vi[2] - vw[2]];
+                let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 < h2 {
+                    let gf = model.wendland.grad_factor_r(r2.sqrt());
+                    rate += props.wall_mass * gf * (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]);
+                }
+            });
+            *out = rate;
+            pairs
+        })
+        .sum()
+}
