@@ -77,8 +77,20 @@ impl BenchResult {
         let s = self.stage_seconds;
         format!(
             "{},{},{},{},{:.1},{},{:.4},{:.3},{:.0},{:.0},{:.4},{:.4},{:.4},{:.4}",
-            self.case, self.threads, self.particles, self.boundary, self.neighbours, self.steps, self.seconds,
-            self.steps_per_s, self.fluid_particle_steps_per_s, self.pair_interactions_per_s, s[0], s[1], s[2], s[3]
+            self.case,
+            self.threads,
+            self.particles,
+            self.boundary,
+            self.neighbours,
+            self.steps,
+            self.seconds,
+            self.steps_per_s,
+            self.fluid_particle_steps_per_s,
+            self.pair_interactions_per_s,
+            s[0],
+            s[1],
+            s[2],
+            s[3]
         )
     }
 }

@@ -148,14 +148,15 @@ pub struct PhaseCfg {
     #[serde(default)]
     pub surface_tension: f64,
     /// Colour-field normal magnitude (1/m) above which a particle is on the
-    /// surface and feels surface tension. Default 0.5 / h.
+    /// surface and feels surface tension. Default 0.25 / h (wcsph), 0.5 / h (seed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub surface_threshold: Option<f64>,
 }
 
 impl PhaseCfg {
     pub fn mass(&self) -> f64 {
-        self.mass.unwrap_or(self.rest_density * self.spacing.powi(3))
+        self.mass
+            .unwrap_or(self.rest_density * self.spacing.powi(3))
     }
     /// Speed of sound of the equation of state (sqrt(k) for p = k (rho - rho0)).
     pub fn sound_speed(&self) -> f64 {
@@ -236,7 +237,10 @@ pub struct OutputCfg {
 
 impl Default for OutputCfg {
     fn default() -> Self {
-        Self { csv: true, vtk: true }
+        Self {
+            csv: true,
+            vtk: true,
+        }
     }
 }
 
@@ -319,9 +323,10 @@ pub struct Override {
 impl Override {
     pub fn parse(arg: &str) -> Result<Self, ConfigError> {
         match arg.split_once('=') {
-            Some((k, v)) if !k.trim().is_empty() => {
-                Ok(Self { key: k.trim().to_string(), raw: v.trim().to_string() })
-            }
+            Some((k, v)) if !k.trim().is_empty() => Ok(Self {
+                key: k.trim().to_string(),
+                raw: v.trim().to_string(),
+            }),
             _ => Err(ConfigError {
                 source: format!("--set {arg}"),
                 line: None,
@@ -337,7 +342,9 @@ impl Override {
     fn value(&self) -> toml::Value {
         let doc = format!("v = {}", self.raw);
         match toml::from_str::<toml::Table>(&doc) {
-            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(self.raw.clone())),
+            Ok(mut t) => t
+                .remove("v")
+                .unwrap_or(toml::Value::String(self.raw.clone())),
             Err(_) => toml::Value::String(self.raw.clone()),
         }
     }
@@ -387,19 +394,39 @@ pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, Con
     };
     if let Err((path, message)) = validate(&case) {
         let key = path.join(".");
-        let origin = overrides.iter().rev().find(|o| key.starts_with(&o.key) || o.key.starts_with(&key));
+        let origin = overrides
+            .iter()
+            .rev()
+            .find(|o| key.starts_with(&o.key) || o.key.starts_with(&key));
         return Err(match origin {
-            Some(o) => ConfigError { source: o.origin(), line: None, key, message },
-            None => ConfigError { source: name.to_string(), line: locate(text, &path), key, message },
+            Some(o) => ConfigError {
+                source: o.origin(),
+                line: None,
+                key,
+                message,
+            },
+            None => ConfigError {
+                source: name.to_string(),
+                line: locate(text, &path),
+                key,
+                message,
+            },
         });
     }
     Ok(case)
 }
 
 fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigError> {
-    let err = |message: String| ConfigError { source: o.origin(), line: None, key: o.key.clone(), message };
+    let err = |message: String| ConfigError {
+        source: o.origin(),
+        line: None,
+        key: o.key.clone(),
+        message,
+    };
     let path = split_key(&o.key);
-    let (last, parents) = path.split_last().expect("split yields at least one segment");
+    let (last, parents) = path
+        .split_last()
+        .expect("split yields at least one segment");
     let mut cur = root;
     for seg in parents {
         cur = match cur {
@@ -407,27 +434,40 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
                 .entry(seg.clone())
                 .or_insert_with(|| toml::Value::Table(toml::Table::new())),
             toml::Value::Array(a) => {
-                let idx: usize = seg.parse().map_err(|_| err(format!("`{seg}` is not an index into the array")))?;
+                let idx: usize = seg
+                    .parse()
+                    .map_err(|_| err(format!("`{seg}` is not an index into the array")))?;
                 let len = a.len();
-                a.get_mut(idx).ok_or_else(|| err(format!("index {idx} is out of range (the array has {len} entries)")))?
+                a.get_mut(idx).ok_or_else(|| {
+                    err(format!(
+                        "index {idx} is out of range (the array has {len} entries)"
+                    ))
+                })?
             }
             _ => return Err(err(format!("`{seg}` is not a table"))),
         };
     }
     match cur {
         toml::Value::Table(t) => {
-            if matches!(t.get(last), Some(toml::Value::Table(_)) | Some(toml::Value::Array(_)))
-                && !matches!(o.value(), toml::Value::Array(_))
+            if matches!(
+                t.get(last),
+                Some(toml::Value::Table(_)) | Some(toml::Value::Array(_))
+            ) && !matches!(o.value(), toml::Value::Array(_))
             {
                 return Err(err("only scalar keys (and plain arrays) can be set".into()));
             }
             t.insert(last.clone(), o.value());
         }
         toml::Value::Array(a) => {
-            let idx: usize = last.parse().map_err(|_| err(format!("`{last}` is not an index into the array")))?;
+            let idx: usize = last
+                .parse()
+                .map_err(|_| err(format!("`{last}` is not an index into the array")))?;
             let len = a.len();
-            *a.get_mut(idx).ok_or_else(|| err(format!("index {idx} is out of range (the array has {len} entries)")))? =
-                o.value();
+            *a.get_mut(idx).ok_or_else(|| {
+                err(format!(
+                    "index {idx} is out of range (the array has {len} entries)"
+                ))
+            })? = o.value();
         }
         _ => return Err(err("the parent of this key is not a table".into())),
     }
@@ -437,7 +477,12 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
 fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> ConfigError {
     let line = e.span().map(|s| line_of(text, s.start));
     let key = e.span().map(|s| key_at(text, s.start)).unwrap_or_default();
-    ConfigError { source: name.to_string(), line, key, message: e.message().trim().to_string() }
+    ConfigError {
+        source: name.to_string(),
+        line,
+        key,
+        message: e.message().trim().to_string(),
+    }
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
@@ -457,7 +502,12 @@ fn key_at(text: &str, offset: usize) -> String {
         .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
     let local = match line.split_once('=') {
         Some((k, _)) => k.trim().to_string(),
-        None if line.starts_with('[') => return line.trim_matches(|c| c == '[' || c == ']').trim().to_string(),
+        None if line.starts_with('[') => {
+            return line
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string();
+        }
         None => line.to_string(),
     };
     match header {
@@ -475,10 +525,15 @@ fn locate(text: &str, path: &[String]) -> Option<usize> {
     let mut value: Option<&toml::Spanned<DeValue>> = None;
     for seg in path {
         let next = match value.map(|v| v.get_ref()) {
-            None => table.iter().find(|(k, _)| k.get_ref().as_ref() == seg.as_str()).map(|(k, v)| (k.span(), v)),
+            None => table
+                .iter()
+                .find(|(k, _)| k.get_ref().as_ref() == seg.as_str())
+                .map(|(k, v)| (k.span(), v)),
             Some(DeValue::Table(t)) => {
                 table = t;
-                t.iter().find(|(k, _)| k.get_ref().as_ref() == seg.as_str()).map(|(k, v)| (k.span(), v))
+                t.iter()
+                    .find(|(k, _)| k.get_ref().as_ref() == seg.as_str())
+                    .map(|(k, v)| (k.span(), v))
             }
             Some(DeValue::Array(a)) => {
                 let idx: usize = seg.parse().ok()?;
@@ -508,27 +563,45 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
     let bad = |parts: &[&str], msg: String| Err((key(parts), msg));
     let s = &c.simulation;
     if !(s.end_time > 0.0 && s.end_time.is_finite()) {
-        return bad(&["simulation", "end_time"], format!("must be a positive number of seconds, got {}", s.end_time));
+        return bad(
+            &["simulation", "end_time"],
+            format!("must be a positive number of seconds, got {}", s.end_time),
+        );
     }
     if !(s.output_interval > 0.0 && s.output_interval.is_finite()) {
-        return bad(&["simulation", "output_interval"], format!("must be positive, got {}", s.output_interval));
+        return bad(
+            &["simulation", "output_interval"],
+            format!("must be positive, got {}", s.output_interval),
+        );
     }
     if !(s.cfl > 0.0 && s.cfl <= 1.0) {
-        return bad(&["simulation", "cfl"], format!("must lie in (0, 1], got {}", s.cfl));
+        return bad(
+            &["simulation", "cfl"],
+            format!("must lie in (0, 1], got {}", s.cfl),
+        );
     }
     if let TimeStep::Fixed(dt) = s.dt {
         if !(dt > 0.0 && dt.is_finite()) {
-            return bad(&["simulation", "dt"], format!("must be \"auto\" or a positive number of seconds, got {dt}"));
+            return bad(
+                &["simulation", "dt"],
+                format!("must be \"auto\" or a positive number of seconds, got {dt}"),
+            );
         }
     }
     if s.gravity.iter().any(|g| !g.is_finite()) {
         return bad(&["simulation", "gravity"], "must be finite".into());
     }
     if !(s.density_diffusion >= 0.0 && s.density_diffusion <= 1.0) {
-        return bad(&["simulation", "density_diffusion"], "must lie in [0, 1]".into());
+        return bad(
+            &["simulation", "density_diffusion"],
+            "must lie in [0, 1]".into(),
+        );
     }
     if !(s.artificial_viscosity >= 0.0) {
-        return bad(&["simulation", "artificial_viscosity"], "must be >= 0".into());
+        return bad(
+            &["simulation", "artificial_viscosity"],
+            "must be >= 0".into(),
+        );
     }
     if let Some(v) = s.max_speed {
         if !(v > 0.0) {
@@ -537,17 +610,30 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
     }
     let h = c.kernel.h;
     if !(h > 0.0 && h.is_finite()) {
-        return bad(&["kernel", "h"], format!("must be a positive length, got {h}"));
+        return bad(
+            &["kernel", "h"],
+            format!("must be a positive length, got {h}"),
+        );
     }
     let d = &c.domain;
     for a in 0..3 {
         if !(d.max[a] > d.min[a]) || !d.min[a].is_finite() || !d.max[a].is_finite() {
-            return bad(&["domain", "max"], format!("must exceed domain.min on every axis (axis {a}: {} <= {})", d.max[a], d.min[a]));
+            return bad(
+                &["domain", "max"],
+                format!(
+                    "must exceed domain.min on every axis (axis {a}: {} <= {})",
+                    d.max[a], d.min[a]
+                ),
+            );
         }
         if d.is_periodic(a) && d.max[a] - d.min[a] < 3.0 * h {
             return bad(
                 &["domain", "periodic"],
-                format!("a periodic axis must span at least 3 h = {} m, axis {a} spans {}", 3.0 * h, d.max[a] - d.min[a]),
+                format!(
+                    "a periodic axis must span at least 3 h = {} m, axis {a} spans {}",
+                    3.0 * h,
+                    d.max[a] - d.min[a]
+                ),
             );
         }
     }
@@ -557,20 +643,44 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
     for (i, p) in c.phases.iter().enumerate() {
         let idx = i.to_string();
         let k = |f: &str| key(&["phase", &idx, f]);
-        if p.name.is_empty() || p.name == "boundary" || !p.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-') {
-            return Err((k("name"), format!("`{}` is not a usable phase name (letters, digits, - and _; not \"boundary\")", p.name)));
+        if p.name.is_empty()
+            || p.name == "boundary"
+            || !p
+                .name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-')
+        {
+            return Err((
+                k("name"),
+                format!(
+                    "`{}` is not a usable phase name (letters, digits, - and _; not \"boundary\")",
+                    p.name
+                ),
+            ));
         }
         if c.phases[..i].iter().any(|q| q.name == p.name) {
             return Err((k("name"), format!("phase `{}` is defined twice", p.name)));
         }
         if !(p.rest_density > 0.0 && p.rest_density.is_finite()) {
-            return Err((k("rest_density"), format!("must be a positive density, got {}", p.rest_density)));
+            return Err((
+                k("rest_density"),
+                format!("must be a positive density, got {}", p.rest_density),
+            ));
         }
         if !(p.spacing > 0.0 && p.spacing.is_finite()) {
-            return Err((k("spacing"), format!("must be a positive length, got {}", p.spacing)));
+            return Err((
+                k("spacing"),
+                format!("must be a positive length, got {}", p.spacing),
+            ));
         }
         if h <= p.spacing {
-            return Err((key(&["kernel", "h"]), format!("h = {h} must exceed the spacing {} of phase `{}` (about 2.5x is usual)", p.spacing, p.name)));
+            return Err((
+                key(&["kernel", "h"]),
+                format!(
+                    "h = {h} must exceed the spacing {} of phase `{}` (about 2.5x is usual)",
+                    p.spacing, p.name
+                ),
+            ));
         }
         if let Some(m) = p.mass {
             if !(m > 0.0 && m.is_finite()) {
@@ -580,7 +690,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         match p.eos {
             EosKind::Tait => {
                 if !p.sound_speed.is_some_and(|c0| c0 > 0.0) {
-                    return Err((k("sound_speed"), "eos = \"tait\" needs a positive sound_speed (m/s)".into()));
+                    return Err((
+                        k("sound_speed"),
+                        "eos = \"tait\" needs a positive sound_speed (m/s)".into(),
+                    ));
                 }
                 if !(p.gamma >= 1.0) {
                     return Err((k("gamma"), format!("must be >= 1, got {}", p.gamma)));
@@ -588,7 +701,11 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
             }
             EosKind::IdealGas => {
                 if !p.stiffness.is_some_and(|k| k > 0.0) {
-                    return Err((k("stiffness"), "eos = \"ideal-gas\" needs a positive stiffness k (p = k (rho - rho0))".into()));
+                    return Err((
+                        k("stiffness"),
+                        "eos = \"ideal-gas\" needs a positive stiffness k (p = k (rho - rho0))"
+                            .into(),
+                    ));
                 }
             }
         }
@@ -596,7 +713,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
             return Err((k("viscosity"), format!("must be >= 0, got {}", p.viscosity)));
         }
         if !(p.surface_tension >= 0.0) {
-            return Err((k("surface_tension"), format!("must be >= 0, got {}", p.surface_tension)));
+            return Err((
+                k("surface_tension"),
+                format!("must be >= 0, got {}", p.surface_tension),
+            ));
         }
         if let Some(t) = p.surface_threshold {
             if !(t >= 0.0) {
@@ -608,18 +728,36 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         let idx = i.to_string();
         if !c.phases.iter().any(|p| p.name == b.phase) {
             let names: Vec<_> = c.phases.iter().map(|p| p.name.as_str()).collect();
-            return Err((key(&["block", &idx, "phase"]), format!("unknown phase `{}` (phases: {})", b.phase, names.join(", "))));
+            return Err((
+                key(&["block", &idx, "phase"]),
+                format!("unknown phase `{}` (phases: {})", b.phase, names.join(", ")),
+            ));
         }
         let tol = 1e-9 * (d.max[0] - d.min[0]).max(d.max[2] - d.min[2]);
         for a in 0..3 {
             if !(b.max[a] > b.min[a]) {
-                return Err((key(&["block", &idx, "max"]), format!("must exceed block.min on every axis (axis {a})")));
+                return Err((
+                    key(&["block", &idx, "max"]),
+                    format!("must exceed block.min on every axis (axis {a})"),
+                ));
             }
             if b.min[a] < d.min[a] - tol {
-                return Err((key(&["block", &idx, "min"]), format!("lies outside the domain (axis {a}: {} < {})", b.min[a], d.min[a])));
+                return Err((
+                    key(&["block", &idx, "min"]),
+                    format!(
+                        "lies outside the domain (axis {a}: {} < {})",
+                        b.min[a], d.min[a]
+                    ),
+                ));
             }
             if b.max[a] > d.max[a] + tol {
-                return Err((key(&["block", &idx, "max"]), format!("lies outside the domain (axis {a}: {} > {})", b.max[a], d.max[a])));
+                return Err((
+                    key(&["block", &idx, "max"]),
+                    format!(
+                        "lies outside the domain (axis {a}: {} > {})",
+                        b.max[a], d.max[a]
+                    ),
+                ));
             }
         }
     }
@@ -627,7 +765,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
     if bd.shape == Shape::Box {
         for a in 0..3 {
             if !(bd.max[a] > bd.min[a]) {
-                return Err((key(&["boundary", "max"]), format!("must exceed boundary.min on every axis (axis {a})")));
+                return Err((
+                    key(&["boundary", "max"]),
+                    format!("must exceed boundary.min on every axis (axis {a})"),
+                ));
             }
         }
         if bd.layers == 0 {
@@ -635,7 +776,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         }
         if let Some(sp) = bd.spacing {
             if !(sp > 0.0) || sp >= h {
-                return Err((key(&["boundary", "spacing"]), format!("must be positive and below h = {h}, got {sp}")));
+                return Err((
+                    key(&["boundary", "spacing"]),
+                    format!("must be positive and below h = {h}, got {sp}"),
+                ));
             }
         }
     }

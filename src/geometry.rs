@@ -20,7 +20,9 @@ pub fn lattice_block(min: [Real; 3], max: [Real; 3], spacing: Real) -> Vec<[Real
 
 /// How many particles `lattice_block` would place.
 pub fn lattice_count(min: [Real; 3], max: [Real; 3], spacing: Real) -> usize {
-    (0..3).map(|a| interior_coords_len(min[a], max[a], spacing)).product()
+    (0..3)
+        .map(|a| interior_coords_len(min[a], max[a], spacing))
+        .product()
 }
 
 fn interior_coords_len(lo: Real, hi: Real, spacing: Real) -> usize {
@@ -47,7 +49,10 @@ pub fn box_walls(
 ) -> Vec<[Real; 3]> {
     // Per axis: coordinates, each tagged as wall or interior.
     let axis = |a: usize| {
-        let mut c: Vec<(Real, bool)> = interior_coords(min[a], max[a], spacing).into_iter().map(|x| (x, false)).collect();
+        let mut c: Vec<(Real, bool)> = interior_coords(min[a], max[a], spacing)
+            .into_iter()
+            .map(|x| (x, false))
+            .collect();
         if !periodic[a] {
             for k in 0..layers {
                 let off = (k as Real + 0.5) * spacing;
@@ -103,7 +108,10 @@ pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) 
     let mut total = 0.0;
     for oy in 0..offsets {
         for ox in 0..offsets {
-            let (fx, fy) = (ox as Real / offsets as Real * spacing, oy as Real / offsets as Real * spacing);
+            let (fx, fy) = (
+                ox as Real / offsets as Real * spacing,
+                oy as Real / offsets as Real * spacing,
+            );
             for k in 0..layers {
                 let z = 0.5 * dx + (k as Real + 0.5) * spacing;
                 for j in -n..=n {
@@ -140,7 +148,11 @@ mod tests {
         assert_eq!(w.len(), 14 * 14 * 14 - 1000);
         // Nothing inside the inner box; the nearest layer half a spacing away.
         assert!(w.iter().all(|p| p.iter().any(|&c| c < 0.0 || c > 0.1)));
-        let nearest_floor = w.iter().filter(|p| p[2] < 0.0).map(|p| p[2]).fold(-1.0, Real::max);
+        let nearest_floor = w
+            .iter()
+            .filter(|p| p[2] < 0.0)
+            .map(|p| p[2])
+            .fold(-1.0, Real::max);
         assert!((nearest_floor + 0.005).abs() < 1e-12);
         let open = box_walls([0.0; 3], [0.1, 0.1, 0.1], s, 2, true, [false, true, false]);
         assert!(open.iter().all(|p| p[2] < 0.1 && p[1] > 0.0 && p[1] < 0.1));

@@ -8,7 +8,10 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// Writes `path` through `path.tmp` + rename.
-pub fn write_atomic(path: &Path, f: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>) -> io::Result<()> {
+pub fn write_atomic(
+    path: &Path,
+    f: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
+) -> io::Result<()> {
     let tmp = tmp_name(path);
     let result = (|| {
         let mut w = BufWriter::with_capacity(1 << 20, File::create(&tmp)?);
@@ -37,7 +40,11 @@ pub fn write_phase_csv(path: &Path, p: &PhaseParticles) -> io::Result<()> {
         writeln!(w, "{CSV_HEADER}")?;
         for i in 0..p.len() {
             let (x, v) = (p.pos.get(i), p.vel.get(i));
-            writeln!(w, "{},{},{},{},{},{},{},{}", x[0], x[1], x[2], v[0], v[1], v[2], p.density[i], p.pressure[i])?;
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{}",
+                x[0], x[1], x[2], v[0], v[1], v[2], p.density[i], p.pressure[i]
+            )?;
         }
         Ok(())
     })
@@ -59,13 +66,17 @@ pub fn write_boundary_csv(path: &Path, b: &BoundaryParticles) -> io::Result<()> 
 pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Result<()> {
     let n = p.len();
     write_atomic(path, |w| {
-        write!(w, "# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET POLYDATA\nPOINTS {n} float\n")?;
-        let f32s = |w: &mut BufWriter<File>, vals: &mut dyn Iterator<Item = Real>| -> io::Result<()> {
-            for v in vals {
-                w.write_all(&(v as f32).to_be_bytes())?;
-            }
-            w.write_all(b"\n")
-        };
+        write!(
+            w,
+            "# vtk DataFile Version 3.0\n{title}\nBINARY\nDATASET POLYDATA\nPOINTS {n} float\n"
+        )?;
+        let f32s =
+            |w: &mut BufWriter<File>, vals: &mut dyn Iterator<Item = Real>| -> io::Result<()> {
+                for v in vals {
+                    w.write_all(&(v as f32).to_be_bytes())?;
+                }
+                w.write_all(b"\n")
+            };
         f32s(w, &mut (0..n).flat_map(|i| p.pos.get(i)))?;
         write!(w, "VERTICES {n} {}\n", 2 * n)?;
         for i in 0..n {
@@ -90,11 +101,19 @@ pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Resu
 pub fn read_particle_csv(path: &Path) -> Result<Vec<([Real; 3], [Real; 3])>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate();
-    let (_, header) = lines.next().ok_or_else(|| format!("{}:1: empty file, expected a header x,y,z,...", path.display()))?;
+    let (_, header) = lines.next().ok_or_else(|| {
+        format!(
+            "{}:1: empty file, expected a header x,y,z,...",
+            path.display()
+        )
+    })?;
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |name: &str| cols.iter().position(|c| *c == name);
     let (Some(ix), Some(iy), Some(iz)) = (col("x"), col("y"), col("z")) else {
-        return Err(format!("{}:1: the header must name the columns x, y and z", path.display()));
+        return Err(format!(
+            "{}:1: the header must name the columns x, y and z",
+            path.display()
+        ));
     };
     let vel = match (col("vx"), col("vy"), col("vz")) {
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
@@ -107,14 +126,28 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<([Real; 3], [Real; 3])>, Str
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         if fields.len() != cols.len() {
-            return Err(format!("{}:{}: {} fields, the header has {}", path.display(), ln + 1, fields.len(), cols.len()));
+            return Err(format!(
+                "{}:{}: {} fields, the header has {}",
+                path.display(),
+                ln + 1,
+                fields.len(),
+                cols.len()
+            ));
         }
         let num = |k: usize| -> Result<Real, String> {
             fields[k]
                 .parse::<Real>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("{}:{}: column `{}`: `{}` is not a finite number", path.display(), ln + 1, cols[k], fields[k]))
+                .ok_or_else(|| {
+                    format!(
+                        "{}:{}: column `{}`: `{}` is not a finite number",
+                        path.display(),
+                        ln + 1,
+                        cols[k],
+                        fields[k]
+                    )
+                })
         };
         let p = [num(ix)?, num(iy)?, num(iz)?];
         let v = match vel {

@@ -25,7 +25,11 @@ impl Poly6 {
     #[inline(always)]
     pub fn w(&self, r2: Real) -> Real {
         let d = self.h2 - r2;
-        if d > 0.0 { self.w_coef * d * d * d } else { 0.0 }
+        if d > 0.0 {
+            self.w_coef * d * d * d
+        } else {
+            0.0
+        }
     }
     /// grad W = factor * r_vec.
     #[inline(always)]
@@ -36,7 +40,11 @@ impl Poly6 {
     #[inline(always)]
     pub fn laplacian(&self, r2: Real) -> Real {
         let d = self.h2 - r2;
-        if d > 0.0 { self.grad_coef * d * (3.0 * self.h2 - 7.0 * r2) } else { 0.0 }
+        if d > 0.0 {
+            self.grad_coef * d * (3.0 * self.h2 - 7.0 * r2)
+        } else {
+            0.0
+        }
     }
 }
 
@@ -50,10 +58,18 @@ pub struct Spiky {
 
 impl Spiky {
     pub fn new(h: Real) -> Self {
-        Self { h, w_coef: 15.0 / (PI * h.powi(6)), grad_coef: -45.0 / (PI * h.powi(6)) }
+        Self {
+            h,
+            w_coef: 15.0 / (PI * h.powi(6)),
+            grad_coef: -45.0 / (PI * h.powi(6)),
+        }
     }
     pub fn w(&self, r: Real) -> Real {
-        if r < self.h { self.w_coef * (self.h - r).powi(3) } else { 0.0 }
+        if r < self.h {
+            self.w_coef * (self.h - r).powi(3)
+        } else {
+            0.0
+        }
     }
     /// grad W = factor * r_vec (the 1/r of r_hat folded in; zero at r = 0).
     #[inline(always)]
@@ -77,7 +93,11 @@ pub struct ViscosityKernel {
 
 impl ViscosityKernel {
     pub fn new(h: Real) -> Self {
-        Self { h, w_coef: 15.0 / (2.0 * PI * h.powi(3)), lap_coef: 45.0 / (PI * h.powi(6)) }
+        Self {
+            h,
+            w_coef: 15.0 / (2.0 * PI * h.powi(3)),
+            lap_coef: 45.0 / (PI * h.powi(6)),
+        }
     }
     pub fn w(&self, r: Real) -> Real {
         if r < self.h && r > 0.0 {
@@ -89,7 +109,11 @@ impl ViscosityKernel {
     }
     #[inline(always)]
     pub fn laplacian(&self, r: Real) -> Real {
-        if r < self.h { self.lap_coef * (self.h - r) } else { 0.0 }
+        if r < self.h {
+            self.lap_coef * (self.h - r)
+        } else {
+            0.0
+        }
     }
 }
 
@@ -145,7 +169,13 @@ mod tests {
         let mut s = 0.0;
         for k in 0..=n {
             let r = k as Real * dr;
-            let wgt = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let wgt = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             s += wgt * f(r) * r * r;
         }
         4.0 * PI * s * dr / 3.0
@@ -178,17 +208,32 @@ mod tests {
             let fd = |f: &dyn Fn(Real) -> Real| (f(r + eps) - f(r - eps)) / (2.0 * eps);
             let rel = |a: Real, b: Real| (a - b).abs() / b.abs().max(1e-30);
             // grad W . r_hat = factor * r = dW/dr.
-            assert!(rel(p.grad_factor(r * r) * r, fd(&|x| p.w(x * x))) < 1e-5, "poly6 r={r}");
-            assert!(rel(s.grad_factor(r) * r, fd(&|x| s.w(x))) < 1e-5, "spiky r={r}");
-            assert!(rel(wc.grad_factor_r(r) * r, fd(&|x| wc.w_r(x))) < 1e-5, "wendland r={r}");
+            assert!(
+                rel(p.grad_factor(r * r) * r, fd(&|x| p.w(x * x))) < 1e-5,
+                "poly6 r={r}"
+            );
+            assert!(
+                rel(s.grad_factor(r) * r, fd(&|x| s.w(x))) < 1e-5,
+                "spiky r={r}"
+            );
+            assert!(
+                rel(wc.grad_factor_r(r) * r, fd(&|x| wc.w_r(x))) < 1e-5,
+                "wendland r={r}"
+            );
             // Laplacian in 3D: W'' + 2 W'/r.
             let lap = |f: &dyn Fn(Real) -> Real| {
                 let e = 1e-5;
                 (f(r + e) - 2.0 * f(r) + f(r - e)) / (e * e) + (f(r + e) - f(r - e)) / (e * r)
             };
-            assert!(rel(p.laplacian(r * r), lap(&|x| p.w(x * x))) < 1e-3, "poly6 lap r={r}");
+            assert!(
+                rel(p.laplacian(r * r), lap(&|x| p.w(x * x))) < 1e-3,
+                "poly6 lap r={r}"
+            );
             let v = ViscosityKernel::new(h);
-            assert!(rel(v.laplacian(r), lap(&|x| v.w(x))) < 1e-3, "visc lap r={r}");
+            assert!(
+                rel(v.laplacian(r), lap(&|x| v.w(x))) < 1e-3,
+                "visc lap r={r}"
+            );
         }
     }
 

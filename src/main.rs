@@ -10,7 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "sphdem", version, about = "SPH-DEM simulator for multiphase flows with extreme density ratios")]
+#[command(
+    name = "sphdem",
+    version,
+    about = "SPH-DEM simulator for multiphase flows with extreme density ratios"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -105,28 +109,55 @@ fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
         if n == 0 {
             return Err(Failure::BadInput("--threads must be at least 1".into()));
         }
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| Failure::Other(e.to_string()))?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| Failure::Other(e.to_string()))?;
     }
     Ok(())
 }
 
 fn load(path: &Path, set: &[String]) -> Result<config::Case, Failure> {
-    let overrides = set.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    let overrides = set
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(config::load(path, &overrides)?)
 }
 
 fn dispatch(cmd: Command) -> Result<(), Failure> {
     match cmd {
-        Command::Run { case, out, set, threads, quiet, force } => {
+        Command::Run {
+            case,
+            out,
+            set,
+            threads,
+            quiet,
+            force,
+        } => {
             set_threads(threads)?;
             let c = load(&case, &set)?;
-            let stem = case.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into());
+            let stem = case
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "case".into());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
             let progress = !quiet && std::io::stderr().is_terminal();
-            let summary = run::run(c, &RunOptions { out: out.clone(), force, progress }).map_err(|e| match e {
+            let summary = run::run(
+                c,
+                &RunOptions {
+                    out: out.clone(),
+                    force,
+                    progress,
+                },
+            )
+            .map_err(|e| match e {
                 RunError::Output(m) => Failure::BadInput(m),
                 RunError::Io(e) => Failure::Other(e.to_string()),
-                RunError::Unstable(i) => Failure::Unstable(format!("{i}\n  diagnosis written to {}", out.join("diagnosis.txt").display())),
+                RunError::Unstable(i) => Failure::Unstable(format!(
+                    "{i}\n  diagnosis written to {}",
+                    out.join("diagnosis.txt").display()
+                )),
             })?;
             if !quiet {
                 eprintln!(
@@ -151,17 +182,27 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             let name = example.expect("checked above");
             let text = examples::find(&name).ok_or_else(|| {
                 let names: Vec<_> = examples::EXAMPLES.iter().map(|e| e.0).collect();
-                Failure::BadInput(format!("unknown example `{name}` (examples: {})", names.join(", ")))
+                Failure::BadInput(format!(
+                    "unknown example `{name}` (examples: {})",
+                    names.join(", ")
+                ))
             })?;
             let dir = dir.unwrap_or_else(|| PathBuf::from("."));
-            std::fs::create_dir_all(&dir).map_err(|e| Failure::Other(format!("{}: {e}", dir.display())))?;
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| Failure::Other(format!("{}: {e}", dir.display())))?;
             let path = dir.join(format!("{name}.toml"));
             sphdem::io::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes()))
                 .map_err(|e| Failure::Other(e.to_string()))?;
             println!("{}", path.display());
             Ok(())
         }
-        Command::Bench { case, steps, threads, particles, csv } => {
+        Command::Bench {
+            case,
+            steps,
+            threads,
+            particles,
+            csv,
+        } => {
             set_threads(threads)?;
             let name = case.unwrap_or_else(|| "dam-break".into());
             let mut c = match examples::find(&name) {
@@ -172,19 +213,34 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                 bench::scale_to(&mut c, n);
             }
             let r = bench::run(&name, c, steps);
-            println!("case {}  threads {}  fluid particles {}  boundary particles {}  neighbours/particle {:.1}", r.case, r.threads, r.particles, r.boundary, r.neighbours);
+            println!(
+                "case {}  threads {}  fluid particles {}  boundary particles {}  neighbours/particle {:.1}",
+                r.case, r.threads, r.particles, r.boundary, r.neighbours
+            );
             println!(
                 "{} steps in {:.2} s: {:.2} steps/s, {:.3} M fluid-particle-steps/s, {:.1} M pair interactions/s",
-                r.steps, r.seconds, r.steps_per_s, r.fluid_particle_steps_per_s * 1e-6, r.pair_interactions_per_s * 1e-6
+                r.steps,
+                r.seconds,
+                r.steps_per_s,
+                r.fluid_particle_steps_per_s * 1e-6,
+                r.pair_interactions_per_s * 1e-6
             );
             let s = r.stage_seconds;
-            println!("stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  integration {:.3}", s[0], s[1], s[2], s[3]);
+            println!(
+                "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  integration {:.3}",
+                s[0], s[1], s[2], s[3]
+            );
             if let Some(path) = csv {
                 let exists = path.exists();
-                let mut text = if exists { std::fs::read_to_string(&path).map_err(|e| Failure::Other(e.to_string()))? } else { format!("{}\n", bench::CSV_HEADER) };
+                let mut text = if exists {
+                    std::fs::read_to_string(&path).map_err(|e| Failure::Other(e.to_string()))?
+                } else {
+                    format!("{}\n", bench::CSV_HEADER)
+                };
                 text.push_str(&r.csv_row());
                 text.push('\n');
-                sphdem::io::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes())).map_err(|e| Failure::Other(e.to_string()))?;
+                sphdem::io::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes()))
+                    .map_err(|e| Failure::Other(e.to_string()))?;
             }
             Ok(())
         }
@@ -200,32 +256,58 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     let g = c.simulation.gravity;
     let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
     let sim = Simulation::new(c);
-    println!("{}: valid ({:?} scheme)", path.display(), sim.case.simulation.scheme);
+    println!(
+        "{}: valid ({:?} scheme)",
+        path.display(),
+        sim.case.simulation.scheme
+    );
     for (p, f) in sim.props.iter().zip(&sim.fluid) {
-        println!("  phase {:12} {:>9} particles  mass {:.4e} kg", p.name, f.len(), p.mass);
+        println!(
+            "  phase {:12} {:>9} particles  mass {:.4e} kg",
+            p.name,
+            f.len(),
+            p.mass
+        );
     }
     println!("  boundary           {:>9} particles", sim.boundary.len());
-    println!("  neighbours per fluid particle: {:.1}", sim.mean_neighbours());
+    println!(
+        "  neighbours per fluid particle: {:.1}",
+        sim.mean_neighbours()
+    );
     let l = sim.limits();
     let (stable, binding) = l.stable_dt();
     println!("  time-step limits at t = 0 (s):");
-    println!("    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max))", l.cfl_factor * l.cfl, l.cfl_factor);
+    println!(
+        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max))",
+        l.cfl_factor * l.cfl,
+        l.cfl_factor
+    );
     println!("    force    {:.3e}", l.cfl_factor * l.force);
     println!("    viscous  {:.3e}", l.viscous);
     println!("    surface  {:.3e}", l.surface_tension);
     println!("    binding: {binding}, {stable:.3e}");
     // Flow speeds the weakly compressible model must stay well below.
-    let height: f64 = sim.case.blocks.iter().map(|b| b.max[2] - sim.case.domain.min[2]).fold(0.0, f64::max);
+    let height: f64 = sim
+        .case
+        .blocks
+        .iter()
+        .map(|b| b.max[2] - sim.case.domain.min[2])
+        .fold(0.0, f64::max);
     let u_est = (2.0 * gmag * height).sqrt();
     for p in &sim.props {
         let c0 = p.eos.sound_speed();
         if u_est > 0.0 && c0 < 10.0 * u_est {
-            println!("  warning: phase {} sound speed {c0:.3} m/s is below 10 x the free-fall speed {u_est:.3} m/s: density errors above 1 %", p.name);
+            println!(
+                "  warning: phase {} sound speed {c0:.3} m/s is below 10 x the free-fall speed {u_est:.3} m/s: density errors above 1 %",
+                p.name
+            );
         }
     }
     match fixed {
         Some(dt) if dt > stable => {
-            println!("  warning: the fixed dt = {dt:.3e} s exceeds the {binding} limit {stable:.3e} s: expect the run to blow up");
+            println!(
+                "  warning: the fixed dt = {dt:.3e} s exceeds the {binding} limit {stable:.3e} s: expect the run to blow up"
+            );
         }
         Some(dt) => println!("  fixed dt = {dt:.3e} s respects every limit"),
         None => println!("  dt = \"auto\": each step takes the binding limit"),

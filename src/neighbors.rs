@@ -36,7 +36,13 @@ impl Grid {
                 dims[a] = ((len / h).ceil() as usize).max(1) + 2;
             }
         }
-        Self { origin, inv_cell, dims, periodic, period }
+        Self {
+            origin,
+            inv_cell,
+            dims,
+            periodic,
+            period,
+        }
     }
 
     pub fn n_cells(&self) -> usize {
@@ -54,7 +60,11 @@ impl Grid {
         let mut c = [0usize; 3];
         for a in 0..3 {
             let f = ((p[a] - self.origin[a]) * self.inv_cell[a]).floor();
-            c[a] = if f <= 0.0 { 0 } else { (f as usize).min(self.dims[a] - 1) };
+            c[a] = if f <= 0.0 {
+                0
+            } else {
+                (f as usize).min(self.dims[a] - 1)
+            };
         }
         c
     }
@@ -75,12 +85,21 @@ impl Grid {
     /// 27 cells around `c`; `shift` is the periodic image offset to subtract
     /// from the query point.
     #[inline(always)]
-    pub fn for_each_range(&self, c: [usize; 3], cell_start: &[u32], mut f: impl FnMut(usize, usize, [Real; 3])) {
+    pub fn for_each_range(
+        &self,
+        c: [usize; 3],
+        cell_start: &[u32],
+        mut f: impl FnMut(usize, usize, [Real; 3]),
+    ) {
         let [nx, ny, nz] = self.dims;
         for dz in -1i64..=1 {
-            let Some((cz, sz)) = self.wrap(2, c[2] as i64 + dz, nz) else { continue };
+            let Some((cz, sz)) = self.wrap(2, c[2] as i64 + dz, nz) else {
+                continue;
+            };
             for dy in -1i64..=1 {
-                let Some((cy, sy)) = self.wrap(1, c[1] as i64 + dy, ny) else { continue };
+                let Some((cy, sy)) = self.wrap(1, c[1] as i64 + dy, ny) else {
+                    continue;
+                };
                 let row = nx * (cy + ny * cz);
                 let x = c[0] as i64;
                 if self.periodic[0] {
@@ -112,7 +131,11 @@ impl Grid {
         } else if self.periodic[axis] {
             // A cell wrapped from below holds images one period down, so the
             // query is moved up by a period (the shift is subtracted).
-            if c < 0 { Some(((c + n as i64) as usize, -self.period[axis])) } else { Some(((c - n as i64) as usize, self.period[axis])) }
+            if c < 0 {
+                Some(((c + n as i64) as usize, -self.period[axis]))
+            } else {
+                Some(((c - n as i64) as usize, self.period[axis]))
+            }
         } else {
             None
         }
@@ -137,7 +160,8 @@ impl CellList {
         let n = pos.len();
         let nc = grid.n_cells();
         self.unsorted.clear();
-        self.unsorted.extend((0..n).map(|i| grid.index(grid.coords(pos.get(i))) as u32));
+        self.unsorted
+            .extend((0..n).map(|i| grid.index(grid.coords(pos.get(i))) as u32));
         self.cell_start.clear();
         self.cell_start.resize(nc + 1, 0);
         for &c in &self.unsorted {
@@ -156,7 +180,8 @@ impl CellList {
             *slot += 1;
         }
         self.cell_of.clear();
-        self.cell_of.extend(order.iter().map(|&o| self.unsorted[o as usize]));
+        self.cell_of
+            .extend(order.iter().map(|&o| self.unsorted[o as usize]));
     }
 
     pub fn coords(&self, grid: &Grid, i: usize) -> [usize; 3] {

@@ -12,7 +12,11 @@ pub struct Vec3s {
 
 impl Vec3s {
     pub fn zeros(n: usize) -> Self {
-        Self { x: vec![0.0; n], y: vec![0.0; n], z: vec![0.0; n] }
+        Self {
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            z: vec![0.0; n],
+        }
     }
     pub fn len(&self) -> usize {
         self.x.len()
@@ -79,6 +83,11 @@ pub struct PhaseParticles {
     /// d rho / dt from the continuity equation (wcsph).
     pub drho: Vec<Real>,
     pub pressure: Vec<Real>,
+    /// 1 / density and pressure / density^2, for the pair loops.
+    pub inv_density: Vec<Real>,
+    pub pressure_term: Vec<Real>,
+    /// Colour-field normal (wcsph), pointing into the fluid.
+    pub normal: Vec<[Real; 3]>,
     /// 1 where the colour-field normal exceeds the surface threshold.
     pub surface: Vec<u8>,
 }
@@ -101,8 +110,22 @@ impl PhaseParticles {
         self.density.resize(n, 0.0);
         self.drho.resize(n, 0.0);
         self.pressure.resize(n, 0.0);
+        self.inv_density.resize(n, 0.0);
+        self.pressure_term.resize(n, 0.0);
         self.surface.resize(n, 0);
+        self.normal.resize(n, [0.0; 3]);
     }
+    /// Pressure from density by `eos`, and the derived per-particle terms.
+    pub fn update_pressure(&mut self, eos: &crate::sph::Eos, clamp: bool) {
+        for i in 0..self.len() {
+            let rho = self.density[i];
+            let p = eos.clamped(rho, clamp);
+            self.pressure[i] = p;
+            self.inv_density[i] = 1.0 / rho;
+            self.pressure_term[i] = p / (rho * rho);
+        }
+    }
+
     pub fn retain(&mut self, keep: &[bool]) {
         self.pos.retain(keep);
         self.vel.retain(keep);
@@ -110,7 +133,10 @@ impl PhaseParticles {
         retain(&mut self.density, keep);
         retain(&mut self.drho, keep);
         retain(&mut self.pressure, keep);
+        retain(&mut self.inv_density, keep);
+        retain(&mut self.pressure_term, keep);
         retain(&mut self.surface, keep);
+        retain(&mut self.normal, keep);
     }
 }
 

@@ -50,17 +50,31 @@ pub struct Summary {
 /// Refuses a non-empty existing folder unless `force`; creates the layout.
 pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
     if out.exists() {
-        let non_empty = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(true);
+        let non_empty = std::fs::read_dir(out)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true);
         if non_empty && !force {
             return Err(RunError::Output(format!(
                 "{}: the output folder exists and is not empty; pass --force to overwrite it or --out to choose another",
                 out.display()
             )));
         }
+        // Old snapshots would mix with the new run's: remove what sphdem
+        // writes, nothing else.
+        for dir in ["csv", "vtk"] {
+            let _ = std::fs::remove_dir_all(out.join(dir));
+        }
+        for file in ["settings.toml", "diagnostics.csv", "diagnosis.txt"] {
+            let _ = std::fs::remove_file(out.join(file));
+        }
     }
     for sub in ["", "csv", "vtk"] {
-        std::fs::create_dir_all(out.join(sub))
-            .map_err(|e| RunError::Output(format!("{}: cannot create the output folder: {e}", out.join(sub).display())))?;
+        std::fs::create_dir_all(out.join(sub)).map_err(|e| {
+            RunError::Output(format!(
+                "{}: cannot create the output folder: {e}",
+                out.join(sub).display()
+            ))
+        })?;
     }
     Ok(())
 }
@@ -102,15 +116,26 @@ fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Re
     let case = &sim.case;
     for (p, f) in case.phases.iter().zip(&sim.fluid) {
         if case.output.csv {
-            io::write_phase_csv(&out.join("csv").join(format!("{}_{:06}.csv", p.name, sim.step)), f)?;
+            io::write_phase_csv(
+                &out.join("csv")
+                    .join(format!("{}_{:06}.csv", p.name, sim.step)),
+                f,
+            )?;
         }
         if case.output.vtk {
             let title = format!("sphdem {} step {} time {}", p.name, sim.step, sim.time);
-            io::write_phase_vtk(&out.join("vtk").join(format!("{}_{:06}.vtk", p.name, sim.step)), &title, f)?;
+            io::write_phase_vtk(
+                &out.join("vtk")
+                    .join(format!("{}_{:06}.vtk", p.name, sim.step)),
+                &title,
+                f,
+            )?;
         }
     }
     diag.record(sim);
-    io::write_atomic(&out.join("diagnostics.csv"), |w| w.write_all(diag.text.as_bytes()))
+    io::write_atomic(&out.join("diagnostics.csv"), |w| {
+        w.write_all(diag.text.as_bytes())
+    })
 }
 
 /// The resolved case, every default filled in: the thesis' settings file.
@@ -125,7 +150,9 @@ pub fn resolved_settings(case: &Case) -> String {
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     prepare_output(&opts.out, opts.force)?;
     let out = &opts.out;
-    io::write_atomic(&out.join("settings.toml"), |w| w.write_all(resolved_settings(&case).as_bytes()))?;
+    io::write_atomic(&out.join("settings.toml"), |w| {
+        w.write_all(resolved_settings(&case).as_bytes())
+    })?;
     let end = case.simulation.end_time;
     let interval = case.simulation.output_interval;
     let mut sim = Simulation::new(case);
@@ -165,8 +192,13 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         let next_time = sim.time + sim.next_dt();
         sim.set_need_colour(next_time >= next_output - 1e-9 * interval || next_time >= end);
         if let Err(e) = sim.step() {
-            let report = format!("{e}\n  last snapshot: see {}/diagnostics.csv\n", out.display());
-            io::write_atomic(&out.join("diagnosis.txt"), |w| w.write_all(report.as_bytes()))?;
+            let report = format!(
+                "{e}\n  last snapshot: see {}/diagnostics.csv\n",
+                out.display()
+            );
+            io::write_atomic(&out.join("diagnosis.txt"), |w| {
+                w.write_all(report.as_bytes())
+            })?;
             if let Some(b) = &bar {
                 b.abandon();
             }
@@ -194,5 +226,10 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     if let Some(b) = &bar {
         b.finish();
     }
-    Ok(Summary { steps: sim.step, snapshots, wall_seconds: start.elapsed().as_secs_f64(), fluid_particle_steps: fluid_steps })
+    Ok(Summary {
+        steps: sim.step,
+        snapshots,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        fluid_particle_steps: fluid_steps,
+    })
 }

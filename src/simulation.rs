@@ -50,7 +50,9 @@ impl StepLimits {
             (self.surface_tension, "surface tension"),
         ]
         .into_iter()
-        .fold((Real::INFINITY, "none"), |best, l| if l.0 < best.0 { l } else { best })
+        .fold((Real::INFINITY, "none"), |best, l| {
+            if l.0 < best.0 { l } else { best }
+        })
     }
 }
 
@@ -69,11 +71,27 @@ pub struct Instability {
 
 impl fmt::Display for Instability {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "the simulation became unstable at step {} (t = {:.6} s)", self.step, self.time)?;
-        writeln!(f, "  phase `{}`, particle at ({:.4}, {:.4}, {:.4}): {}", self.phase, self.position[0], self.position[1], self.position[2], self.reason)?;
-        write!(f, "  dt = {:.3e} s; the {} limit at the last good state allows {:.3e} s", self.dt, self.binding, self.stable_dt)?;
+        writeln!(
+            f,
+            "the simulation became unstable at step {} (t = {:.6} s)",
+            self.step, self.time
+        )?;
+        writeln!(
+            f,
+            "  phase `{}`, particle at ({:.4}, {:.4}, {:.4}): {}",
+            self.phase, self.position[0], self.position[1], self.position[2], self.reason
+        )?;
+        write!(
+            f,
+            "  dt = {:.3e} s; the {} limit at the last good state allows {:.3e} s",
+            self.dt, self.binding, self.stable_dt
+        )?;
         if self.dt > self.stable_dt {
-            write!(f, "\n  suggestion: set simulation.dt to {:.2e} or \"auto\"", 0.5 * self.stable_dt)?;
+            write!(
+                f,
+                "\n  suggestion: set simulation.dt to {:.2e} or \"auto\"",
+                0.5 * self.stable_dt
+            )?;
         }
         Ok(())
     }
@@ -110,12 +128,22 @@ impl Simulation {
         let hs = 0.5 * h;
         let periodic = [0, 1, 2].map(|a| case.domain.is_periodic(a));
         let grid = Grid::new(case.domain.min, case.domain.max, h, periodic);
-        let min_spacing = case.phases.iter().map(|p| p.spacing).fold(Real::INFINITY, Real::min);
+        let min_spacing = case
+            .phases
+            .iter()
+            .map(|p| p.spacing)
+            .fold(Real::INFINITY, Real::min);
         let wall_spacing = case.boundary.spacing.unwrap_or(min_spacing);
         let seed = case.simulation.scheme == Scheme::Seed;
         let poly6 = Poly6::new(h);
         let wendland = WendlandC2::new(h);
-        let density_w = |r2: Real| if seed { poly6.w(r2) } else { wendland.w_r(r2.sqrt()) };
+        let density_w = |r2: Real| {
+            if seed {
+                poly6.w(r2)
+            } else {
+                wendland.w_r(r2.sqrt())
+            }
+        };
 
         let props: Vec<PhaseProps> = case
             .phases
@@ -124,11 +152,16 @@ impl Simulation {
                 let mass = p.mass();
                 let dx = p.spacing;
                 let (full, half) = geometry::lattice_sums(dx, h, density_w);
-                let walls = geometry::wall_sum(dx, h, wall_spacing, case.boundary.layers, density_w);
+                let walls =
+                    geometry::wall_sum(dx, h, wall_spacing, case.boundary.layers, density_w);
                 // A wall particle stands in for the fluid missing beyond the
                 // face, so a particle at the nominal distance dx/2 from a flat
                 // wall sums the same density as one in the bulk.
-                let wall_mass = if walls > 0.0 { mass * (full - half) / walls } else { 0.0 };
+                let wall_mass = if walls > 0.0 {
+                    mass * (full - half) / walls
+                } else {
+                    0.0
+                };
                 PhaseProps {
                     name: p.name.clone(),
                     mass,
@@ -136,7 +169,13 @@ impl Simulation {
                     eos: Eos::from_cfg(p),
                     viscosity: p.viscosity,
                     surface_tension: p.surface_tension,
-                    surface_threshold: p.surface_threshold.unwrap_or(0.5 / h),
+                    // The curvature CSF needs the normals of the whole surface
+                    // band; the thesis flagged only the outer layer (10 at h = 0.05).
+                    surface_threshold: p.surface_threshold.unwrap_or(if seed {
+                        0.5 / h
+                    } else {
+                        0.25 / h
+                    }),
                     wall_mass,
                     // The thesis sums the raw kernel; wcsph corrects the
                     // lattice sum's bias so a uniform lattice is at rest.
@@ -145,9 +184,17 @@ impl Simulation {
             })
             .collect();
 
-        let mut fluid: Vec<PhaseParticles> = case.phases.iter().map(|_| PhaseParticles::default()).collect();
+        let mut fluid: Vec<PhaseParticles> = case
+            .phases
+            .iter()
+            .map(|_| PhaseParticles::default())
+            .collect();
         for b in &case.blocks {
-            let a = case.phases.iter().position(|p| p.name == b.phase).expect("validated phase name");
+            let a = case
+                .phases
+                .iter()
+                .position(|p| p.name == b.phase)
+                .expect("validated phase name");
             for p in geometry::lattice_block(b.min, b.max, case.phases[a].spacing) {
                 fluid[a].push(p, b.velocity);
             }
@@ -157,14 +204,19 @@ impl Simulation {
         }
         // Start at rest in hydrostatic balance below each block's top.
         for b in &case.blocks {
-            let a = case.phases.iter().position(|p| p.name == b.phase).expect("validated phase name");
+            let a = case
+                .phases
+                .iter()
+                .position(|p| p.name == b.phase)
+                .expect("validated phase name");
             let eos = props[a].eos;
             let rho0 = props[a].rest_density;
             let g = -case.simulation.gravity[2];
             let f = &mut fluid[a];
             for i in 0..f.len() {
                 let z = f.pos.z[i];
-                let inside = (0..3).all(|k| f.pos.get(i)[k] >= b.min[k] && f.pos.get(i)[k] <= b.max[k]);
+                let inside =
+                    (0..3).all(|k| f.pos.get(i)[k] >= b.min[k] && f.pos.get(i)[k] <= b.max[k]);
                 if inside {
                     f.density[i] = eos.density(rho0 * g * (b.max[2] - z).max(0.0));
                 }
@@ -173,7 +225,14 @@ impl Simulation {
 
         let mut boundary = BoundaryParticles::default();
         if case.boundary.shape == Shape::Box {
-            for p in geometry::box_walls(case.boundary.min, case.boundary.max, wall_spacing, case.boundary.layers, case.boundary.open_top, periodic) {
+            for p in geometry::box_walls(
+                case.boundary.min,
+                case.boundary.max,
+                wall_spacing,
+                case.boundary.layers,
+                case.boundary.open_top,
+                periodic,
+            ) {
                 boundary.pos.push(p);
             }
         }
@@ -185,7 +244,11 @@ impl Simulation {
         boundary.pos.permute(&order, &mut scratch);
 
         let model = if seed {
-            AnyModel::Seed(SeedModel { poly6, spiky: Spiky::new(h), visc: ViscosityKernel::new(h) })
+            AnyModel::Seed(SeedModel {
+                poly6,
+                spiky: Spiky::new(h),
+                visc: ViscosityKernel::new(h),
+            })
         } else {
             AnyModel::Wcsph(WcsphModel {
                 wendland,
@@ -198,15 +261,30 @@ impl Simulation {
         let n = case.phases.len();
         // Single-fluid cases sum every phase by SPH; the DEM interface
         // coupling will take cross-phase pairs out of this table.
-        let sph_sources = (0..n).map(|a| std::iter::once(a).chain((0..n).filter(|&b| b != a)).collect()).collect();
-        let c_max = props.iter().map(|p| p.eos.sound_speed()).fold(0.0, Real::max);
+        let sph_sources = (0..n)
+            .map(|a| {
+                std::iter::once(a)
+                    .chain((0..n).filter(|&b| b != a))
+                    .collect()
+            })
+            .collect();
+        let c_max = props
+            .iter()
+            .map(|p| p.eos.sound_speed())
+            .fold(0.0, Real::max);
         let g = case.simulation.gravity;
         let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
         let height = case.domain.max[2] - case.domain.min[2];
-        let max_speed = case.simulation.max_speed.unwrap_or(10.0 * c_max.max((2.0 * gmag * height).sqrt()));
+        let max_speed = case
+            .simulation
+            .max_speed
+            .unwrap_or(10.0 * c_max.max((2.0 * gmag * height).sqrt()));
         let force = ForceParams {
             gravity: g,
-            colour: poly6, need_colour: true, free_slip: case.boundary.slip == Slip::FreeSlip,
+            colour: poly6,
+            need_colour: true,
+            curvature_csf: !seed,
+            free_slip: case.boundary.slip == Slip::FreeSlip,
         };
 
         let mut sim = Self {
@@ -241,7 +319,11 @@ impl Simulation {
         case.blocks
             .iter()
             .map(|b| {
-                let p = case.phases.iter().find(|p| p.name == b.phase).expect("validated phase name");
+                let p = case
+                    .phases
+                    .iter()
+                    .find(|p| p.name == b.phase)
+                    .expect("validated phase name");
                 geometry::lattice_count(b.min, b.max, p.spacing)
             })
             .sum()
@@ -276,28 +358,38 @@ impl Simulation {
             AnyModel::Seed(m) => {
                 for a in 0..self.fluid.len() {
                     let mut density = std::mem::take(&mut self.fluid[a].density);
-                    let mut pressure = std::mem::take(&mut self.fluid[a].pressure);
-                    pairs += sph::density_pass(m, &self.sources(), a, clamp, &mut density, &mut pressure);
+                    pairs += sph::density_pass(m, &self.sources(), a, &mut density);
                     self.fluid[a].density = density;
-                    self.fluid[a].pressure = pressure;
+                }
+                for (f, props) in self.fluid.iter_mut().zip(&self.props) {
+                    f.update_pressure(&props.eos, clamp);
                 }
             }
             AnyModel::Wcsph(m) => {
-                if dt > 0.0 {
-                    // Every rate from the same densities, then every update.
-                    for a in 0..self.fluid.len() {
-                        let mut drho = std::mem::take(&mut self.fluid[a].drho);
-                        pairs += sph::rate_pass(m, &self.sources(), a, self.case.simulation.gravity, dt, &mut drho);
-                        self.fluid[a].drho = drho;
-                    }
-                    for f in &mut self.fluid {
-                        for (rho, dr) in f.density.iter_mut().zip(&f.drho) {
-                            *rho += dt * dr;
-                        }
+                // Every rate from the same densities, then every update (at
+                // dt = 0, the start, the pass only gathers the normals).
+                for a in 0..self.fluid.len() {
+                    let mut drho = std::mem::take(&mut self.fluid[a].drho);
+                    let mut normal = std::mem::take(&mut self.fluid[a].normal);
+                    pairs += sph::rate_pass(
+                        m,
+                        &self.sources(),
+                        a,
+                        self.case.simulation.gravity,
+                        dt,
+                        &mut drho,
+                        &mut normal,
+                    );
+                    self.fluid[a].drho = drho;
+                    self.fluid[a].normal = normal;
+                }
+                for f in &mut self.fluid {
+                    for (rho, dr) in f.density.iter_mut().zip(&f.drho) {
+                        *rho += dt * dr;
                     }
                 }
                 for (f, props) in self.fluid.iter_mut().zip(&self.props) {
-                    props.eos.fill_pressure(&f.density, &mut f.pressure, clamp);
+                    f.update_pressure(&props.eos, clamp);
                 }
             }
         }
@@ -307,8 +399,12 @@ impl Simulation {
             let mut surface = std::mem::take(&mut self.fluid[a].surface);
             let src = self.sources();
             pairs += match &self.model {
-                AnyModel::Seed(m) => sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface),
-                AnyModel::Wcsph(m) => sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface),
+                AnyModel::Seed(m) => {
+                    sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface)
+                }
+                AnyModel::Wcsph(m) => {
+                    sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface)
+                }
             };
             self.fluid[a].acc = acc;
             self.fluid[a].surface = surface;
@@ -344,18 +440,37 @@ impl Simulation {
             }
         }
         let hs = self.hs;
-        let c_max = self.props.iter().map(|p| p.eos.sound_speed()).fold(0.0, Real::max);
-        let nu_max = self.props.iter().map(|p| p.viscosity / p.rest_density).fold(0.0, Real::max);
+        let c_max = self
+            .props
+            .iter()
+            .map(|p| p.eos.sound_speed())
+            .fold(0.0, Real::max);
+        let nu_max = self
+            .props
+            .iter()
+            .map(|p| p.viscosity / p.rest_density)
+            .fold(0.0, Real::max);
         let st = self
             .props
             .iter()
             .filter(|p| p.surface_tension > 0.0)
-            .map(|p| (p.rest_density * hs.powi(3) / (2.0 * std::f64::consts::PI * p.surface_tension)).sqrt())
+            .map(|p| {
+                (p.rest_density * hs.powi(3) / (2.0 * std::f64::consts::PI * p.surface_tension))
+                    .sqrt()
+            })
             .fold(Real::INFINITY, Real::min);
         StepLimits {
             cfl: hs / (c_max + vmax2.sqrt()),
-            force: if amax2 > 0.0 { (hs / amax2.sqrt()).sqrt() } else { Real::INFINITY },
-            viscous: if nu_max > 0.0 { 0.125 * hs * hs / nu_max } else { Real::INFINITY },
+            force: if amax2 > 0.0 {
+                (hs / amax2.sqrt()).sqrt()
+            } else {
+                Real::INFINITY
+            },
+            viscous: if nu_max > 0.0 {
+                0.125 * hs * hs / nu_max
+            } else {
+                Real::INFINITY
+            },
             surface_tension: st,
             cfl_factor: self.case.simulation.cfl,
         }
@@ -428,11 +543,16 @@ impl Simulation {
                 let v = f.vel.get(i);
                 let acc = f.acc[i];
                 let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-                let finite = p.iter().chain(&v).chain(&acc).all(|x| x.is_finite()) && f.density[i].is_finite();
+                let finite = p.iter().chain(&v).chain(&acc).all(|x| x.is_finite())
+                    && f.density[i].is_finite();
                 let reason = if !finite {
                     Some("non-finite position, velocity, acceleration or density".to_string())
                 } else if v2 > max2 {
-                    Some(format!("speed {:.3e} m/s exceeds simulation.max_speed = {:.3e} m/s", v2.sqrt(), self.max_speed))
+                    Some(format!(
+                        "speed {:.3e} m/s exceeds simulation.max_speed = {:.3e} m/s",
+                        v2.sqrt(),
+                        self.max_speed
+                    ))
                 } else {
                     None
                 };
@@ -536,14 +656,19 @@ impl Simulation {
                 let cell = self.cells[a].coords(&self.grid, i);
                 let q = f.pos.get(i);
                 let mut count = |pos: &Vec3s, cells: &CellList| {
-                    self.grid.for_each_range(cell, &cells.cell_start, |s, e, sh| {
-                        for j in s..e {
-                            let d = [q[0] - sh[0] - pos.x[j], q[1] - sh[1] - pos.y[j], q[2] - sh[2] - pos.z[j]];
-                            if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
-                                total += 1;
+                    self.grid
+                        .for_each_range(cell, &cells.cell_start, |s, e, sh| {
+                            for j in s..e {
+                                let d = [
+                                    q[0] - sh[0] - pos.x[j],
+                                    q[1] - sh[1] - pos.y[j],
+                                    q[2] - sh[2] - pos.z[j],
+                                ];
+                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
+                                    total += 1;
+                                }
                             }
-                        }
-                    })
+                        })
                 };
                 for &b in &self.sph_sources[a] {
                     count(&self.fluid[b].pos, &self.cells[b]);

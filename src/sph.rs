@@ -15,6 +15,10 @@ use rayon::prelude::*;
 pub struct Side {
     pub mass: Real,
     pub density: Real,
+    /// 1 / density and pressure / density^2, precomputed per particle so
+    /// the pair loops do not divide.
+    pub inv_density: Real,
+    pub pressure_term: Real,
     pub pressure: Real,
     pub viscosity: Real,
     pub vel: [Real; 3],
@@ -23,6 +27,8 @@ pub struct Side {
 pub trait Model: Sync {
     /// Kernel of the density summation, of r^2.
     fn density_w(&self, r2: Real) -> Real;
+    /// Its gradient as a factor of r_vec.
+    fn density_grad_factor(&self, r2: Real) -> Real;
     /// Acceleration of i due to j; `d` = x_i - x_j, `r2` = |d|^2 > 0.
     fn pair(&self, i: &Side, j: &Side, sound_speed: Real, d: [Real; 3], r2: Real) -> [Real; 3];
 }
@@ -42,12 +48,18 @@ impl Model for SeedModel {
         self.poly6.w(r2)
     }
     #[inline(always)]
+    fn density_grad_factor(&self, r2: Real) -> Real {
+        self.poly6.grad_factor(r2)
+    }
+    #[inline(always)]
     fn pair(&self, i: &Side, j: &Side, _c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
         let r = r2.sqrt();
         // The thesis prints eq. 2.13 without the minus of -grad p; pressure must push apart.
-        let fp = -j.mass * (i.pressure + j.pressure) / (2.0 * j.density) * self.spiky.grad_factor(r);
-        let fv = j.mass * 0.5 * (i.viscosity + j.viscosity) / j.density * self.visc.laplacian(r);
-        let inv = 1.0 / i.density;
+        let fp =
+            -j.mass * (i.pressure + j.pressure) * 0.5 * j.inv_density * self.spiky.grad_factor(r);
+        let fv =
+            j.mass * 0.5 * (i.viscosity + j.viscosity) * j.inv_density * self.visc.laplacian(r);
+        let inv = i.inv_density;
         [
             (fp * d[0] + fv * (j.vel[0] - i.vel[0])) * inv,
             (fp * d[1] + fv * (j.vel[1] - i.vel[1])) * inv,
@@ -74,21 +86,33 @@ impl Model for WcsphModel {
         self.wendland.w_r(r2.sqrt())
     }
     #[inline(always)]
+    fn density_grad_factor(&self, r2: Real) -> Real {
+        self.wendland.grad_factor_r(r2.sqrt())
+    }
+    #[inline(always)]
     fn pair(&self, i: &Side, j: &Side, c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
         let gf = self.wendland.grad_factor_r(r2.sqrt());
-        let vij = [i.vel[0] - j.vel[0], i.vel[1] - j.vel[1], i.vel[2] - j.vel[2]];
+        let vij = [
+            i.vel[0] - j.vel[0],
+            i.vel[1] - j.vel[1],
+            i.vel[2] - j.vel[2],
+        ];
         let vr = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
         let denom = 1.0 / (r2 + self.eta2);
-        let mut fp = -j.mass
-            * (i.pressure / (i.density * i.density) + j.pressure / (j.density * j.density));
+        let mut fp = -j.mass * (i.pressure_term + j.pressure_term);
         if vr < 0.0 {
-            let rho_mean = 0.5 * (i.density + j.density);
             let mu = self.hs * vr * denom;
-            // Pi_ij = -alpha c mu / rho_mean; the term is -m_j Pi_ij grad W.
-            fp += j.mass * self.alpha * c * mu / rho_mean;
+            // Pi_ij = -alpha c mu / rho_mean, the term -m_j Pi_ij grad W; the
+            // mean of 1/rho stands in for 1/mean(rho) (equal to 1e-4 here).
+            fp += j.mass * self.alpha * c * mu * 0.5 * (i.inv_density + j.inv_density);
         }
-        let fv = j.mass * (i.viscosity + j.viscosity) / (i.density * j.density) * r2 * gf * denom;
-        [fp * gf * d[0] + fv * vij[0], fp * gf * d[1] + fv * vij[1], fp * gf * d[2] + fv * vij[2]]
+        let fv =
+            j.mass * (i.viscosity + j.viscosity) * i.inv_density * j.inv_density * r2 * gf * denom;
+        [
+            fp * gf * d[0] + fv * vij[0],
+            fp * gf * d[1] + fv * vij[1],
+            fp * gf * d[2] + fv * vij[2],
+        ]
     }
 }
 
@@ -110,8 +134,16 @@ pub struct PhaseProps {
 
 #[derive(Clone, Copy, Debug)]
 pub enum Eos {
-    Tait { b: Real, rho0: Real, gamma: Real, c0: Real },
-    Linear { k: Real, rho0: Real },
+    Tait {
+        b: Real,
+        rho0: Real,
+        gamma: Real,
+        c0: Real,
+    },
+    Linear {
+        k: Real,
+        rho0: Real,
+    },
 }
 
 impl Eos {
@@ -119,9 +151,17 @@ impl Eos {
         match p.eos {
             EosKind::Tait => {
                 let c0 = p.sound_speed.unwrap_or(0.0);
-                Eos::Tait { b: c0 * c0 * p.rest_density / p.gamma, rho0: p.rest_density, gamma: p.gamma, c0 }
+                Eos::Tait {
+                    b: c0 * c0 * p.rest_density / p.gamma,
+                    rho0: p.rest_density,
+                    gamma: p.gamma,
+                    c0,
+                }
             }
-            EosKind::IdealGas => Eos::Linear { k: p.stiffness.unwrap_or(0.0), rho0: p.rest_density },
+            EosKind::IdealGas => Eos::Linear {
+                k: p.stiffness.unwrap_or(0.0),
+                rho0: p.rest_density,
+            },
         }
     }
     #[inline]
@@ -141,11 +181,10 @@ impl Eos {
             Eos::Linear { k, rho0 } => k * (rho - rho0),
         }
     }
-    pub fn fill_pressure(&self, density: &[Real], pressure: &mut [Real], clamp: bool) {
-        for (p, &rho) in pressure.iter_mut().zip(density) {
-            let v = self.pressure(rho);
-            *p = if clamp { v.max(0.0) } else { v };
-        }
+    #[inline]
+    pub fn clamped(&self, rho: Real, clamp: bool) -> Real {
+        let v = self.pressure(rho);
+        if clamp { v.max(0.0) } else { v }
     }
     /// The density at which the EOS gives pressure `p`.
     pub fn density(&self, p: Real) -> Real {
@@ -187,57 +226,81 @@ fn gather(
 ) {
     let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
     let h2 = src.h2;
-    src.grid.for_each_range(cell, &cells.cell_start, |s, e, shift| {
-        let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
-        for j in s..e {
-            let d = [qx - px[j], qy - py[j], qz - pz[j]];
-            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            if r2 < h2 {
-                f(j, d, r2);
+    src.grid
+        .for_each_range(cell, &cells.cell_start, |s, e, shift| {
+            let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
+            // Only about one candidate in five lies within the support, too few
+            // for the branch predictor: candidates are first compacted without a
+            // branch, in blocks, then the hits are visited.
+            const BLOCK: usize = 64;
+            let mut hits = [0u32; BLOCK];
+            let mut start = s;
+            while start < e {
+                let end = (start + BLOCK).min(e);
+                let mut n = 0;
+                for (k, ((x, y), z)) in px[start..end]
+                    .iter()
+                    .zip(&py[start..end])
+                    .zip(&pz[start..end])
+                    .enumerate()
+                {
+                    let (dx, dy, dz) = (qx - x, qy - y, qz - z);
+                    hits[n] = k as u32;
+                    n += (dx * dx + dy * dy + dz * dz < h2) as usize;
+                }
+                for &k in &hits[..n] {
+                    let j = start + k as usize;
+                    let d = [qx - px[j], qy - py[j], qz - pz[j]];
+                    f(j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                }
+                start = end;
             }
-        }
-    });
+        });
 }
 
-/// Density summation of phase `a` over its SPH sources and the walls, then the
-/// EOS. Returns the number of pairs within the support.
-pub fn density_pass<M: Model>(
-    model: &M,
-    src: &Sources,
-    a: usize,
-    clamp: bool,
-    density: &mut [Real],
-    pressure: &mut [Real],
-) -> u64 {
+/// Density summation of phase `a` over its SPH sources and the walls.
+/// Returns the number of pairs within the support.
+pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut [Real]) -> u64 {
     let me = &src.fluid[a];
     let props = &src.phases[a];
     density
         .par_iter_mut()
-        .zip(pressure.par_iter_mut())
         .enumerate()
         .with_min_len(256)
-        .map(|(i, (rho, p))| {
+        .map(|(i, rho)| {
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let mut pairs = 0u64;
             let mut sum = 0.0;
             for &b in &src.sph[a] {
                 let mut s = 0.0;
-                gather(src, cell, q, &src.fluid[b].pos, &src.cells[b], |_, _, r2| {
-                    s += model.density_w(r2);
-                    pairs += 1;
-                });
+                gather(
+                    src,
+                    cell,
+                    q,
+                    &src.fluid[b].pos,
+                    &src.cells[b],
+                    |_, _, r2| {
+                        s += model.density_w(r2);
+                        pairs += 1;
+                    },
+                );
                 sum += src.phases[b].mass * s;
             }
             let mut s = 0.0;
-            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |_, _, r2| {
-                s += model.density_w(r2);
-                pairs += 1;
-            });
+            gather(
+                src,
+                cell,
+                q,
+                &src.boundary.pos,
+                src.boundary_cells,
+                |_, _, r2| {
+                    s += model.density_w(r2);
+                    pairs += 1;
+                },
+            );
             sum += props.wall_mass * s;
             *rho = sum * props.density_norm;
-            let pr = props.eos.pressure(*rho);
-            *p = if clamp { pr.max(0.0) } else { pr };
             pairs
         })
         .sum()
@@ -248,6 +311,9 @@ pub struct ForceParams {
     pub colour: Poly6,
     /// Compute the colour field (surface flag) even without surface tension.
     pub need_colour: bool,
+    /// CSF with the curvature -div(n/|n|) from the normals of the rate pass
+    /// (wcsph), instead of the thesis' -lap(c)/|n| (seed).
+    pub curvature_csf: bool,
     pub free_slip: bool,
 }
 
@@ -277,6 +343,8 @@ pub fn force_pass<M: Model>(
             let si = Side {
                 mass: props.mass,
                 density: me.density[i],
+                inv_density: me.inv_density[i],
+                pressure_term: me.pressure_term[i],
                 pressure: me.pressure[i],
                 viscosity: props.viscosity,
                 vel: me.vel.get(i),
@@ -285,6 +353,23 @@ pub fn force_pass<M: Model>(
             let mut pairs = 0u64;
             let mut normal = [0.0; 3];
             let mut lap = 0.0;
+            let thr = props.surface_threshold;
+            // Curvature CSF: normals from the rate pass, unit where reliable.
+            let unit = |n: [Real; 3]| {
+                let m2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                if m2 > thr * thr {
+                    let inv = 1.0 / m2.sqrt();
+                    Some([n[0] * inv, n[1] * inv, n[2] * inv])
+                } else {
+                    None
+                }
+            };
+            let unit_i = if fp.curvature_csf {
+                unit(me.normal[i])
+            } else {
+                None
+            };
+            let (mut div, mut moment) = (0.0, 0.0);
             for &b in &src.sph[a] {
                 let other = &src.fluid[b];
                 let pb = &src.phases[b];
@@ -292,7 +377,18 @@ pub fn force_pass<M: Model>(
                 let own = b == a;
                 gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
                     pairs += 1;
-                    if own && colour {
+                    if own && fp.curvature_csf && sigma > 0.0 {
+                        if let (Some(ni), Some(nj)) = (unit_i, unit(other.normal[j])) {
+                            let gw = pb.mass / other.density[j] * model.density_grad_factor(r2);
+                            // div n = sum V_j (n_j - n_i) . grad W, normalised by
+                            // the first moment so a truncated kernel is not under-counted.
+                            div += gw
+                                * ((nj[0] - ni[0]) * d[0]
+                                    + (nj[1] - ni[1]) * d[1]
+                                    + (nj[2] - ni[2]) * d[2]);
+                            moment -= gw * r2 / 3.0;
+                        }
+                    } else if own && colour {
                         // The particle itself belongs in the Laplacian sum:
                         // without it the bulk value is not zero.
                         let vol = pb.mass / other.density[j];
@@ -308,6 +404,8 @@ pub fn force_pass<M: Model>(
                     let sj = Side {
                         mass: pb.mass,
                         density: other.density[j],
+                        inv_density: other.inv_density[j],
+                        pressure_term: other.pressure_term[j],
                         pressure: other.pressure[j],
                         viscosity: pb.viscosity,
                         vel: other.vel.get(j),
@@ -321,29 +419,57 @@ pub fn force_pass<M: Model>(
             // Walls mirror the particle's density and pressure, the pressure
             // raised by the hydrostatic head between them, and never pull.
             let rho_i = si.density;
-            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |j, d, r2| {
-                pairs += 1;
-                if r2 == 0.0 {
-                    return;
-                }
-                let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                let wall_vel = src.boundary.vel.get(j);
-                let sj = Side {
-                    mass: props.wall_mass,
-                    density: rho_i,
-                    pressure: (si.pressure + head).max(0.0),
-                    viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
-                    vel: if fp.free_slip { si.vel } else { wall_vel },
-                };
-                let f = model.pair(&Side { pressure: si.pressure.max(0.0), ..si }, &sj, c_a, d, r2);
-                acc_i[0] += f[0];
-                acc_i[1] += f[1];
-                acc_i[2] += f[2];
-            });
+            gather(
+                src,
+                cell,
+                q,
+                &src.boundary.pos,
+                src.boundary_cells,
+                |j, d, r2| {
+                    pairs += 1;
+                    if r2 == 0.0 {
+                        return;
+                    }
+                    let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
+                    let wall_vel = src.boundary.vel.get(j);
+                    let wall_pressure = (si.pressure + head).max(0.0);
+                    let sj = Side {
+                        mass: props.wall_mass,
+                        density: rho_i,
+                        inv_density: si.inv_density,
+                        pressure_term: wall_pressure * si.inv_density * si.inv_density,
+                        pressure: wall_pressure,
+                        viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
+                        vel: if fp.free_slip { si.vel } else { wall_vel },
+                    };
+                    let p_i = si.pressure.max(0.0);
+                    let i_side = Side {
+                        pressure: p_i,
+                        pressure_term: p_i * si.inv_density * si.inv_density,
+                        ..si
+                    };
+                    let f = model.pair(&i_side, &sj, c_a, d, r2);
+                    acc_i[0] += f[0];
+                    acc_i[1] += f[1];
+                    acc_i[2] += f[2];
+                },
+            );
             *surf = 0;
-            if colour {
+            if fp.curvature_csf {
+                if unit_i.is_some() {
+                    *surf = 1;
+                    if sigma > 0.0 && moment > 0.0 {
+                        // Brackbill CSF per unit volume: sigma kappa n, kappa = -div n_hat.
+                        let kappa = -div / moment;
+                        let n = me.normal[i];
+                        let k = sigma * kappa / rho_i;
+                        acc_i[0] += k * n[0];
+                        acc_i[1] += k * n[1];
+                        acc_i[2] += k * n[2];
+                    }
+                }
+            } else if colour {
                 let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
-                let thr = props.surface_threshold;
                 if n2 > thr * thr {
                     *surf = 1;
                     if sigma > 0.0 {
@@ -371,22 +497,35 @@ pub fn force_pass<M: Model>(
 /// exact), with the half-step velocities: a rate evaluated on the drifted
 /// positions over-compresses on approach and under-expands on separation,
 /// which pumps energy into acoustic modes.
-pub fn rate_pass(model: &WcsphModel, src: &Sources, a: usize, gravity: [Real; 3], dt: Real, drho: &mut [Real]) -> u64 {
+///
+/// It also gathers the colour-field normal n_i = sum_j V_j grad W_ij of the
+/// phase (at the mid-step positions), which the curvature CSF needs from
+/// every neighbour before the force pass.
+pub fn rate_pass(
+    model: &WcsphModel,
+    src: &Sources,
+    a: usize,
+    gravity: [Real; 3],
+    dt: Real,
+    drho: &mut [Real],
+    normal: &mut [[Real; 3]],
+) -> u64 {
     let me = &src.fluid[a];
     let props = &src.phases[a];
     let c = props.eos.sound_speed();
     let diffusion = 2.0 * model.delta * model.hs * c;
     let hydro = props.rest_density / (c * c);
     let g = gravity;
-    let eta2 = model.eta2;
     let h2 = src.h2;
     let back = 0.5 * dt;
     drho.par_iter_mut()
+        .zip(normal.par_iter_mut())
         .enumerate()
         .with_min_len(256)
-        .map(|(i, out)| {
+        .map(|(i, (out, normal_i))| {
             let q = me.pos.get(i);
             let vi = me.vel.get(i);
+            let mut n = [0.0; 3];
             let rho_i = me.density[i];
             let cell = src.cells[a].coords(src.grid, i);
             let mut pairs = 0u64;
@@ -404,29 +543,40 @@ pub fn rate_pass(model: &WcsphModel, src: &Sources, a: usize, gravity: [Real; 3]
                     if r2 >= h2 {
                         return;
                     }
-                    let gf = model.wendland.grad_factor_r(r2.sqrt());
+                    let vgf = mass * other.inv_density[j] * model.wendland.grad_factor_r(r2.sqrt());
                     let vr = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
-                    let vol = mass / other.density[j];
                     let mut term = rho_i * vr;
                     if own {
+                        // The normal at mid-step positions serves the CSF as well.
+                        n = [n[0] + vgf * d[0], n[1] + vgf * d[1], n[2] + vgf * d[2]];
+                        // Molteni's r^2 / (r^2 + eta^2) guard is not needed:
+                        // the Wendland gradient factor is finite at r = 0.
                         let hydrostatic = -hydro * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                        term -= diffusion * (other.density[j] - rho_i - hydrostatic) * r2 / (r2 + eta2);
+                        term -= diffusion * (other.density[j] - rho_i - hydrostatic) * r2;
                     }
-                    rate += vol * gf * term;
+                    rate += vgf * term;
                 });
             }
-            gather(src, cell, q, &src.boundary.pos, src.boundary_cells, |j, d, _| {
-                pairs += 1;
-                let vw = src.boundary.vel.get(j);
-                let u = [vi[0] - vw[0], vi[1] - vw[1], vi[2] - vw[2]];
-                let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
-                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                if r2 < h2 {
-                    let gf = model.wendland.grad_factor_r(r2.sqrt());
-                    rate += props.wall_mass * gf * (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]);
-                }
-            });
+            gather(
+                src,
+                cell,
+                q,
+                &src.boundary.pos,
+                src.boundary_cells,
+                |j, d, _| {
+                    pairs += 1;
+                    let vw = src.boundary.vel.get(j);
+                    let u = [vi[0] - vw[0], vi[1] - vw[1], vi[2] - vw[2]];
+                    let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
+                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    if r2 < h2 {
+                        let gf = model.wendland.grad_factor_r(r2.sqrt());
+                        rate += props.wall_mass * gf * (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]);
+                    }
+                },
+            );
             *out = rate;
+            *normal_i = n;
             pairs
         })
         .sum()

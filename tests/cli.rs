@@ -1,0 +1,281 @@
+//! The command line: bad input, outputs, formats.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sphdem(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sphdem"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphdem-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A small case to corrupt: dam-break with one key replaced.
+fn write_case(dir: &Path, from: &str, to: &str) -> PathBuf {
+    let text = sphdem::examples::find("dam-break").unwrap();
+    assert!(text.contains(from), "the example holds `{from}`");
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path
+}
+
+fn line_of(path: &Path, needle: &str) -> usize {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .position(|l| l.contains(needle))
+        .unwrap()
+        + 1
+}
+
+#[test]
+fn bad_input_is_exit_2_with_file_line_and_key_and_writes_nothing() {
+    let dir = tempdir("bad");
+    let cases = [
+        (
+            "rest_density = 1000.0",
+            "rest_density = -5.0",
+            "phase.0.rest_density",
+            "rest_density = -5.0",
+        ),
+        (
+            "cfl = 0.2",
+            "cfl = 0.2\nbogus_key = 1",
+            "bogus_key",
+            "bogus_key = 1",
+        ),
+        (
+            "end_time = 0.2 ",
+            "end_time = \"soon\" ",
+            "end_time",
+            "end_time = \"soon\"",
+        ),
+        ("h = 0.00714375", "h = 0.001", "kernel.h", "h = 0.001"),
+        (
+            "max = [0.05715, 0.02286, 0.1143]",
+            "max = [0.9, 0.02286, 0.1143]",
+            "block.0.max",
+            "max = [0.9, 0.02286, 0.1143]",
+        ),
+        (
+            "phase = \"water\"",
+            "phase = \"steel\"",
+            "block.0.phase",
+            "phase = \"steel\"",
+        ),
+    ];
+    for (from, to, key, line_text) in cases {
+        let path = write_case(&dir, from, to);
+        let out = dir.join("out");
+        let o = sphdem(
+            &[
+                "run",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ],
+            &dir,
+        );
+        let msg = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{key}: {msg}");
+        let line = line_of(&path, line_text);
+        assert!(
+            msg.contains(&format!("case.toml:{line}:")),
+            "{key}: names file and line {line}: {msg}"
+        );
+        assert!(
+            msg.contains(key.rsplit('.').next().unwrap()),
+            "{key}: names the key: {msg}"
+        );
+        assert!(!out.exists(), "{key}: nothing written");
+        let c = sphdem(&["check", path.to_str().unwrap()], &dir);
+        assert_eq!(c.status.code(), Some(2), "check {key}");
+    }
+    // A bad --set names the override.
+    let path = write_case(&dir, "cfl = 0.2", "cfl = 0.2");
+    for (set, want) in [
+        ("phase.0.viscosity=-1", "phase.0.viscosity"),
+        ("simulation.nope=1", "nope"),
+        ("phase.7.viscosity=1", "out of range"),
+        ("novalue", "KEY=VALUE"),
+    ] {
+        let o = sphdem(&["check", path.to_str().unwrap(), "--set", set], &dir);
+        assert_eq!(o.status.code(), Some(2), "{set}");
+        assert!(
+            stderr(&o).contains("--set") && stderr(&o).contains(want),
+            "{set}: {}",
+            stderr(&o)
+        );
+    }
+    let o = sphdem(&["check", "missing.toml"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing.toml"));
+}
+
+#[test]
+fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
+    let dir = tempdir("run");
+    let o = sphdem(&["init", "dam-break", "."], &dir);
+    assert!(o.status.success());
+    let args = [
+        "run",
+        "dam-break.toml",
+        "--set",
+        "simulation.end_time=0.002",
+        "--set",
+        "simulation.output_interval=0.001",
+        "--quiet",
+    ];
+    let o = sphdem(&args, &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("runs/dam-break");
+    let settings = std::fs::read_to_string(out.join("settings.toml")).unwrap();
+    assert!(
+        settings.contains("end_time = 0.002") && settings.contains("mass = "),
+        "resolved settings: {settings}"
+    );
+    let diag = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
+    let mut lines = diag.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "step,time,dt,n_water,n_deleted,kinetic_energy_water,kinetic_energy,max_speed"
+    );
+    assert_eq!(lines.count(), 3, "snapshots at t = 0, 0.001, 0.002");
+    assert!(out.join("csv/boundary.csv").exists());
+    let csvs: Vec<_> = std::fs::read_dir(out.join("csv"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(csvs.iter().any(|n| n == "water_000000.csv"));
+    // CSV numbers read back exactly; VTK parses with the right counts.
+    let first = sphdem::io::read_particle_csv(&out.join("csv/water_000000.csv")).unwrap();
+    assert_eq!(first.len(), 6400);
+    assert_eq!(
+        first[0].0,
+        [0.0028575 / 2.0, 0.0028575 / 2.0, 0.0028575 / 2.0]
+    );
+    check_vtk(&out.join("vtk/water_000000.vtk"), 6400);
+    assert!(
+        !dir.read_dir().unwrap().any(|e| e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .ends_with(".tmp"))
+    );
+    // A second run into the same folder is refused without --force.
+    let o = sphdem(&args, &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"));
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(sphdem(&forced, &dir).status.success());
+}
+
+/// Parses the legacy binary VTK sphdem writes: header keywords, counts and
+/// the byte length of every block.
+fn check_vtk(path: &Path, n: usize) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut pos = 0;
+    let mut next_line = |pos: &mut usize| {
+        let end = bytes[*pos..].iter().position(|&b| b == b'\n').unwrap() + *pos;
+        let line = String::from_utf8(bytes[*pos..end].to_vec()).unwrap();
+        *pos = end + 1;
+        line
+    };
+    assert_eq!(next_line(&mut pos), "# vtk DataFile Version 3.0");
+    next_line(&mut pos);
+    assert_eq!(next_line(&mut pos), "BINARY");
+    assert_eq!(next_line(&mut pos), "DATASET POLYDATA");
+    assert_eq!(next_line(&mut pos), format!("POINTS {n} float"));
+    let x0 = f32::from_be_bytes(bytes[pos..pos + 4].try_into().unwrap());
+    assert!((x0 - 0.0014287).abs() < 1e-6);
+    pos += 12 * n + 1;
+    assert_eq!(next_line(&mut pos), format!("VERTICES {n} {}", 2 * n));
+    pos += 8 * n + 1;
+    assert_eq!(next_line(&mut pos), "");
+    assert_eq!(next_line(&mut pos), format!("POINT_DATA {n}"));
+    for (header, width) in [
+        ("VECTORS velocity float", 12),
+        ("VECTORS acceleration float", 12),
+        ("SCALARS density float 1", 4),
+        ("SCALARS pressure float 1", 4),
+        ("SCALARS surface float 1", 4),
+    ] {
+        assert_eq!(next_line(&mut pos), header);
+        if header.starts_with("SCALARS") {
+            assert_eq!(next_line(&mut pos), "LOOKUP_TABLE default");
+        }
+        pos += width * n + 1;
+    }
+    assert_eq!(pos, bytes.len());
+}
+
+#[test]
+fn init_lists_examples_and_check_reports_limits() {
+    let dir = tempdir("init");
+    let o = sphdem(&["init", "--list"], &dir);
+    let list = String::from_utf8_lossy(&o.stdout);
+    assert!(list.contains("dam-break") && list.contains("droplet"));
+    assert_eq!(sphdem(&["init", "nonsense"], &dir).status.code(), Some(2));
+    assert!(sphdem(&["init", "droplet", "."], &dir).status.success());
+    let o = sphdem(&["check", "droplet.toml"], &dir);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for want in [
+        "8000 particles",
+        "neighbours per fluid particle",
+        "CFL",
+        "viscous",
+        "surface",
+        "binding",
+    ] {
+        assert!(text.contains(want), "check prints {want}: {text}");
+    }
+    // An oversized fixed dt is flagged before the run.
+    let o = sphdem(
+        &["check", "droplet.toml", "--set", "simulation.dt=0.01"],
+        &dir,
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("warning: the fixed dt"));
+}
+
+#[test]
+fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
+    let dir = tempdir("unstable");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let o = sphdem(
+        &[
+            "run",
+            "dam-break.toml",
+            "--quiet",
+            "--set",
+            "simulation.dt=0.002",
+            "--set",
+            "simulation.end_time=0.2",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let diagnosis = std::fs::read_to_string(dir.join("runs/dam-break/diagnosis.txt")).unwrap();
+    assert!(
+        diagnosis.contains("phase `water`") && diagnosis.contains("suggestion"),
+        "{diagnosis}"
+    );
+    assert!(
+        dir.join("runs/dam-break/csv/water_000000.csv").exists(),
+        "earlier snapshots are kept"
+    );
+}
