@@ -91,6 +91,9 @@ impl Diagnostics {
         }
         text.push_str(",n_deleted");
         for p in &case.phases {
+            write!(text, ",n_deleted_{}", p.name).unwrap();
+        }
+        for p in &case.phases {
             write!(text, ",kinetic_energy_{}", p.name).unwrap();
         }
         text.push_str(",kinetic_energy,max_speed\n");
@@ -104,6 +107,9 @@ impl Diagnostics {
             write!(t, ",{}", f.len()).unwrap();
         }
         write!(t, ",{}", sim.deleted.iter().sum::<u64>()).unwrap();
+        for d in &sim.deleted {
+            write!(t, ",{d}").unwrap();
+        }
         let ke = sim.kinetic_energy();
         for e in &ke {
             write!(t, ",{e}").unwrap();

@@ -162,6 +162,9 @@ impl Simulation {
                 } else {
                     0.0
                 };
+                // The thesis sums the raw kernel; wcsph corrects the
+                // lattice sum's bias so a uniform lattice is at rest.
+                let density_norm = if seed { 1.0 } else { 1.0 / (dx.powi(3) * full) };
                 PhaseProps {
                     name: p.name.clone(),
                     mass,
@@ -177,9 +180,8 @@ impl Simulation {
                         0.25 / h
                     }),
                     wall_mass,
-                    // The thesis sums the raw kernel; wcsph corrects the
-                    // lattice sum's bias so a uniform lattice is at rest.
-                    density_norm: if seed { 1.0 } else { 1.0 / (dx.powi(3) * full) },
+                    wall_density_nominal: mass * (full - half) * density_norm,
+                    density_norm,
                 }
             })
             .collect();

@@ -128,6 +128,9 @@ pub struct PhaseProps {
     pub surface_threshold: Real,
     /// Mass a wall particle stands in for, in this phase's sums.
     pub wall_mass: Real,
+    /// Density the walls contribute to a particle at the nominal half
+    /// spacing from a flat wall.
+    pub wall_density_nominal: Real,
     /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
     pub density_norm: Real,
 }
@@ -418,7 +421,30 @@ pub fn force_pass<M: Model>(
             }
             // Walls mirror the particle's density and pressure, the pressure
             // raised by the hydrostatic head between them, and never pull.
+            // A particle closer to the walls than its nominal half spacing
+            // also feels the contact pressure of the wall density it sums
+            // beyond the nominal: an under-dense splash (whose own pressure
+            // is zero) cannot sink through the floor.
             let rho_i = si.density;
+            let mut wall_sum = 0.0;
+            gather(
+                src,
+                cell,
+                q,
+                &src.boundary.pos,
+                src.boundary_cells,
+                |_, _, r2| {
+                    wall_sum += model.density_w(r2);
+                },
+            );
+            let excess =
+                props.wall_mass * wall_sum * props.density_norm - props.wall_density_nominal;
+            let p_own = if excess > 0.0 {
+                si.pressure
+                    .max(props.eos.pressure(props.rest_density + excess))
+            } else {
+                si.pressure
+            };
             gather(
                 src,
                 cell,
@@ -432,7 +458,7 @@ pub fn force_pass<M: Model>(
                     }
                     let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
                     let wall_vel = src.boundary.vel.get(j);
-                    let wall_pressure = (si.pressure + head).max(0.0);
+                    let wall_pressure = (p_own + head).max(0.0);
                     let sj = Side {
                         mass: props.wall_mass,
                         density: rho_i,
@@ -442,7 +468,7 @@ pub fn force_pass<M: Model>(
                         viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
                         vel: if fp.free_slip { si.vel } else { wall_vel },
                     };
-                    let p_i = si.pressure.max(0.0);
+                    let p_i = p_own.max(0.0);
                     let i_side = Side {
                         pressure: p_i,
                         pressure_term: p_i * si.inv_density * si.inv_density,
@@ -552,7 +578,7 @@ pub fn rate_pass(
                         // Molteni's r^2 / (r^2 + eta^2) guard is not needed:
                         // the Wendland gradient factor is finite at r = 0.
                         let hydrostatic = -hydro * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                        term -= diffusion * (other.density[j] - rho_i - hydrostatic) * r2;
+                        term -= diffusion * (other.density[j] - rho_i - hydrostatic);
                     }
                     rate += vgf * term;
                 });

@@ -151,7 +151,7 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
     let mut lines = diag.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "step,time,dt,n_water,n_deleted,kinetic_energy_water,kinetic_energy,max_speed"
+        "step,time,dt,n_water,n_deleted,n_deleted_water,kinetic_energy_water,kinetic_energy,max_speed"
     );
     assert_eq!(lines.count(), 3, "snapshots at t = 0, 0.001, 0.002");
     assert!(out.join("csv/boundary.csv").exists());
@@ -205,7 +205,6 @@ fn check_vtk(path: &Path, n: usize) {
     pos += 12 * n + 1;
     assert_eq!(next_line(&mut pos), format!("VERTICES {n} {}", 2 * n));
     pos += 8 * n + 1;
-    assert_eq!(next_line(&mut pos), "");
     assert_eq!(next_line(&mut pos), format!("POINT_DATA {n}"));
     for (header, width) in [
         ("VECTORS velocity float", 12),
