@@ -180,7 +180,8 @@ impl Simulation {
                         0.25 / h
                     }),
                     wall_mass,
-                    wall_density_nominal: mass * (full - half) * density_norm,
+                    wall_contact_distance: 0.5 * (dx + wall_spacing),
+                    wall_contact_stiffness: p.rest_density * p.sound_speed().powi(2) / dx,
                     density_norm,
                 }
             })
@@ -192,36 +193,21 @@ impl Simulation {
             .map(|_| PhaseParticles::default())
             .collect();
         for b in &case.blocks {
-            let a = case
-                .phases
-                .iter()
-                .position(|p| p.name == b.phase)
-                .expect("validated phase name");
-            for p in geometry::lattice_block(b.min, b.max, case.phases[a].spacing) {
-                fluid[a].push(p, b.velocity);
-            }
-        }
-        for f in &mut fluid {
-            f.fit_derived();
-        }
-        // Start at rest in hydrostatic balance below each block's top.
-        for b in &case.blocks {
-            let a = case
-                .phases
-                .iter()
-                .position(|p| p.name == b.phase)
-                .expect("validated phase name");
-            let eos = props[a].eos;
-            let rho0 = props[a].rest_density;
-            let g = -case.simulation.gravity[2];
+            let a = case.phase_index(&b.phase).expect("validated phase name");
             let f = &mut fluid[a];
-            for i in 0..f.len() {
-                let z = f.pos.z[i];
-                let inside =
-                    (0..3).all(|k| f.pos.get(i)[k] >= b.min[k] && f.pos.get(i)[k] <= b.max[k]);
-                if inside {
-                    f.density[i] = eos.density(rho0 * g * (b.max[2] - z).max(0.0));
-                }
+            let start = f.len();
+            for p in geometry::lattice_block(b.min, b.max, case.phases[a].spacing) {
+                f.push(p, b.velocity);
+            }
+            f.fit_derived();
+            // Start at rest in hydrostatic balance below the block's top.
+            let (eos, rho0, g) = (
+                props[a].eos,
+                props[a].rest_density,
+                -case.simulation.gravity[2],
+            );
+            for i in start..f.len() {
+                f.density[i] = eos.density(rho0 * g * (b.max[2] - f.pos.z[i]).max(0.0));
             }
         }
 
@@ -321,12 +307,8 @@ impl Simulation {
         case.blocks
             .iter()
             .map(|b| {
-                let p = case
-                    .phases
-                    .iter()
-                    .find(|p| p.name == b.phase)
-                    .expect("validated phase name");
-                geometry::lattice_count(b.min, b.max, p.spacing)
+                let a = case.phase_index(&b.phase).expect("validated phase name");
+                geometry::lattice_count(b.min, b.max, case.phases[a].spacing)
             })
             .sum()
     }

@@ -24,6 +24,21 @@ pub struct Side {
     pub vel: [Real; 3],
 }
 
+impl Side {
+    #[inline(always)]
+    pub fn of(p: &PhaseParticles, props: &PhaseProps, i: usize) -> Self {
+        Side {
+            mass: props.mass,
+            density: p.density[i],
+            inv_density: p.inv_density[i],
+            pressure_term: p.pressure_term[i],
+            pressure: p.pressure[i],
+            viscosity: props.viscosity,
+            vel: p.vel.get(i),
+        }
+    }
+}
+
 pub trait Model: Sync {
     /// Kernel of the density summation, of r^2.
     fn density_w(&self, r2: Real) -> Real;
@@ -128,9 +143,10 @@ pub struct PhaseProps {
     pub surface_threshold: Real,
     /// Mass a wall particle stands in for, in this phase's sums.
     pub wall_mass: Real,
-    /// Density the walls contribute to a particle at the nominal half
-    /// spacing from a flat wall.
-    pub wall_density_nominal: Real,
+    /// Distance to the nearest wall particle at rest against a flat wall,
+    /// and the contact pressure per metre closer (rho0 c^2 / spacing).
+    pub wall_contact_distance: Real,
+    pub wall_contact_stiffness: Real,
     /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
     pub density_norm: Real,
 }
@@ -261,6 +277,17 @@ fn gather(
         });
 }
 
+/// `gather` over the wall particles.
+#[inline(always)]
+fn gather_walls(
+    src: &Sources,
+    cell: [usize; 3],
+    q: [Real; 3],
+    f: impl FnMut(usize, [Real; 3], Real),
+) {
+    gather(src, cell, q, &src.boundary.pos, src.boundary_cells, f);
+}
+
 /// Density summation of phase `a` over its SPH sources and the walls.
 /// Returns the number of pairs within the support.
 pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut [Real]) -> u64 {
@@ -291,17 +318,10 @@ pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut 
                 sum += src.phases[b].mass * s;
             }
             let mut s = 0.0;
-            gather(
-                src,
-                cell,
-                q,
-                &src.boundary.pos,
-                src.boundary_cells,
-                |_, _, r2| {
-                    s += model.density_w(r2);
-                    pairs += 1;
-                },
-            );
+            gather_walls(src, cell, q, |_, _, r2| {
+                s += model.density_w(r2);
+                pairs += 1;
+            });
             sum += props.wall_mass * s;
             *rho = sum * props.density_norm;
             pairs
@@ -343,15 +363,7 @@ pub fn force_pass<M: Model>(
         .map(|(i, (out, surf))| {
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
-            let si = Side {
-                mass: props.mass,
-                density: me.density[i],
-                inv_density: me.inv_density[i],
-                pressure_term: me.pressure_term[i],
-                pressure: me.pressure[i],
-                viscosity: props.viscosity,
-                vel: me.vel.get(i),
-            };
+            let si = Side::of(me, props, i);
             let mut acc_i = g;
             let mut pairs = 0u64;
             let mut normal = [0.0; 3];
@@ -404,15 +416,7 @@ pub fn force_pass<M: Model>(
                     if r2 == 0.0 {
                         return;
                     }
-                    let sj = Side {
-                        mass: pb.mass,
-                        density: other.density[j],
-                        inv_density: other.inv_density[j],
-                        pressure_term: other.pressure_term[j],
-                        pressure: other.pressure[j],
-                        viscosity: pb.viscosity,
-                        vel: other.vel.get(j),
-                    };
+                    let sj = Side::of(other, pb, j);
                     let f = model.pair(&si, &sj, c, d, r2);
                     acc_i[0] += f[0];
                     acc_i[1] += f[1];
@@ -421,65 +425,49 @@ pub fn force_pass<M: Model>(
             }
             // Walls mirror the particle's density and pressure, the pressure
             // raised by the hydrostatic head between them, and never pull.
-            // A particle closer to the walls than its nominal half spacing
-            // also feels the contact pressure of the wall density it sums
-            // beyond the nominal: an under-dense splash (whose own pressure
-            // is zero) cannot sink through the floor.
+            // A particle closer to a wall particle than the nominal distance
+            // (half its spacing plus half the wall's) also feels a contact
+            // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
+            // own pressure is zero, cannot sink through the floor.
             let rho_i = si.density;
-            let mut wall_sum = 0.0;
-            gather(
-                src,
-                cell,
-                q,
-                &src.boundary.pos,
-                src.boundary_cells,
-                |_, _, r2| {
-                    wall_sum += model.density_w(r2);
-                },
-            );
-            let excess =
-                props.wall_mass * wall_sum * props.density_norm - props.wall_density_nominal;
-            let p_own = if excess > 0.0 {
-                si.pressure
-                    .max(props.eos.pressure(props.rest_density + excess))
+            let mut nearest2 = Real::INFINITY;
+            gather_walls(src, cell, q, |_, _, r2| {
+                nearest2 = nearest2.min(r2);
+            });
+            let depth = props.wall_contact_distance - nearest2.sqrt();
+            let p_own = if depth > 0.0 {
+                si.pressure.max(props.wall_contact_stiffness * depth)
             } else {
                 si.pressure
             };
-            gather(
-                src,
-                cell,
-                q,
-                &src.boundary.pos,
-                src.boundary_cells,
-                |j, d, r2| {
-                    pairs += 1;
-                    if r2 == 0.0 {
-                        return;
-                    }
-                    let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                    let wall_vel = src.boundary.vel.get(j);
-                    let wall_pressure = (p_own + head).max(0.0);
-                    let sj = Side {
-                        mass: props.wall_mass,
-                        density: rho_i,
-                        inv_density: si.inv_density,
-                        pressure_term: wall_pressure * si.inv_density * si.inv_density,
-                        pressure: wall_pressure,
-                        viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
-                        vel: if fp.free_slip { si.vel } else { wall_vel },
-                    };
-                    let p_i = p_own.max(0.0);
-                    let i_side = Side {
-                        pressure: p_i,
-                        pressure_term: p_i * si.inv_density * si.inv_density,
-                        ..si
-                    };
-                    let f = model.pair(&i_side, &sj, c_a, d, r2);
-                    acc_i[0] += f[0];
-                    acc_i[1] += f[1];
-                    acc_i[2] += f[2];
-                },
-            );
+            gather_walls(src, cell, q, |j, d, r2| {
+                pairs += 1;
+                if r2 == 0.0 {
+                    return;
+                }
+                let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
+                let wall_vel = src.boundary.vel.get(j);
+                let wall_pressure = (p_own + head).max(0.0);
+                let sj = Side {
+                    mass: props.wall_mass,
+                    density: rho_i,
+                    inv_density: si.inv_density,
+                    pressure_term: wall_pressure * si.inv_density * si.inv_density,
+                    pressure: wall_pressure,
+                    viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
+                    vel: if fp.free_slip { si.vel } else { wall_vel },
+                };
+                let p_i = p_own.max(0.0);
+                let i_side = Side {
+                    pressure: p_i,
+                    pressure_term: p_i * si.inv_density * si.inv_density,
+                    ..si
+                };
+                let f = model.pair(&i_side, &sj, c_a, d, r2);
+                acc_i[0] += f[0];
+                acc_i[1] += f[1];
+                acc_i[2] += f[2];
+            });
             *surf = 0;
             if fp.curvature_csf {
                 if unit_i.is_some() {
@@ -583,24 +571,17 @@ pub fn rate_pass(
                     rate += vgf * term;
                 });
             }
-            gather(
-                src,
-                cell,
-                q,
-                &src.boundary.pos,
-                src.boundary_cells,
-                |j, d, _| {
-                    pairs += 1;
-                    let vw = src.boundary.vel.get(j);
-                    let u = [vi[0] - vw[0], vi[1] - vw[1], vi[2] - vw[2]];
-                    let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
-                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if r2 < h2 {
-                        let gf = model.wendland.grad_factor_r(r2.sqrt());
-                        rate += props.wall_mass * gf * (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]);
-                    }
-                },
-            );
+            gather_walls(src, cell, q, |j, d, _| {
+                pairs += 1;
+                let vw = src.boundary.vel.get(j);
+                let u = [vi[0] - vw[0], vi[1] - vw[1], vi[2] - vw[2]];
+                let d = [d[0] - back * u[0], d[1] - back * u[1], d[2] - back * u[2]];
+                let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                if r2 < h2 {
+                    let gf = model.wendland.grad_factor_r(r2.sqrt());
+                    rate += props.wall_mass * gf * (u[0] * d[0] + u[1] * d[1] + u[2] * d[2]);
+                }
+            });
             *out = rate;
             *normal_i = n;
             pairs

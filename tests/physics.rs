@@ -4,54 +4,66 @@ mod common;
 use sphdem::simulation::Simulation;
 
 /// Hydrostatic tank, wcsph: after settling, pressure against rho g (H - z).
+/// The L2 error is averaged over snapshots every 0.05 s from 0.7 to 1.0 s,
+/// so a residual acoustic wave is not sampled at a lucky instant.
 #[test]
 fn hydrostatic_tank_matches_rho_g_depth() {
     let case = common::case(
         r#"
 [simulation]
-end_time = 0.6
-output_interval = 0.6
+end_time = 1.0
+output_interval = 1.0
 artificial_viscosity = 0.1   # damps the start-up acoustics: this case is about the end state
 [kernel]
-h = 0.0125
+h = 0.025
 [domain]
 min = [0.0, 0.0, 0.0]
-max = [0.1, 0.05, 0.25]
+max = [0.1, 0.08, 0.25]
 periodic = ["y"]
 [[phase]]
 name = "water"
 rest_density = 1000.0
-spacing = 0.005
+spacing = 0.01
 sound_speed = 20.0
 viscosity = 1.0e-3
 [[block]]
 phase = "water"
 min = [0.0, 0.0, 0.0]
-max = [0.1, 0.05, 0.2]
+max = [0.1, 0.08, 0.2]
 [boundary]
 shape = "box"
 min = [0.0, 0.0, 0.0]
-max = [0.1, 0.05, 0.25]
+max = [0.1, 0.08, 0.25]
 open_top = true
 "#,
     );
     let mut sim = Simulation::new(case);
-    while sim.time < 0.6 {
-        sim.step().unwrap();
-    }
-    let f = &sim.fluid[0];
-    assert_eq!(f.len(), 8000, "no particle may leave the tank");
     let rho0 = 1000.0;
-    let top = f.pos.z.iter().cloned().fold(f64::MIN, f64::max) + 0.0025;
-    let (mut num, mut den, mut dev) = (0.0, 0.0, 0.0f64);
-    for i in 0..f.len() {
-        let exact = rho0 * 9.81 * (top - f.pos.z[i]);
-        num += (f.pressure[i] - exact).powi(2);
-        den += exact * exact;
-        dev = dev.max((f.density[i] / rho0 - 1.0).abs());
+    let (mut l2s, mut dev) = (vec![], 0.0f64);
+    let mut next = 0.7;
+    while sim.time < 1.0 - 1e-9 {
+        sim.step().unwrap();
+        if sim.time >= next {
+            next += 0.05;
+            let f = &sim.fluid[0];
+            let top = f.pos.z.iter().cloned().fold(f64::MIN, f64::max) + 0.005;
+            let (mut num, mut den) = (0.0, 0.0);
+            for i in 0..f.len() {
+                let exact = rho0 * 9.81 * (top - f.pos.z[i]);
+                num += (f.pressure[i] - exact).powi(2);
+                den += exact * exact;
+                dev = dev.max((f.density[i] / rho0 - 1.0).abs());
+            }
+            l2s.push((num / den).sqrt());
+        }
     }
-    let l2 = (num / den).sqrt();
-    println!("hydrostatic: L2 = {l2:.4}, max |rho/rho0 - 1| = {dev:.4}");
+    assert_eq!(sim.fluid[0].len(), 1600, "no particle may leave the tank");
+    let l2 = l2s.iter().sum::<f64>() / l2s.len() as f64;
+    let worst = l2s.iter().cloned().fold(0.0, f64::max);
+    println!(
+        "hydrostatic: mean L2 = {l2:.4} (worst {worst:.4} over {} snapshots), max |rho/rho0 - 1| = {dev:.4}",
+        l2s.len()
+    );
     assert!(l2 < 0.03, "pressure L2 error {l2}");
     assert!(dev < 0.01, "density deviation {dev}");
 }
