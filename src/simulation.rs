@@ -585,18 +585,19 @@ impl Simulation {
         let d = &self.case.domain;
         let periodic = [0, 1, 2].map(|a| d.is_periodic(a));
         for (a, f) in self.fluid.iter_mut().enumerate() {
-            let keep: Vec<bool> = (0..f.len())
-                .map(|i| {
-                    let p = f.pos.get(i);
-                    // NaN positions are kept so that the stability check reports them.
-                    (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
-                })
-                .collect();
-            let gone = keep.iter().filter(|k| !**k).count();
-            if gone > 0 {
-                f.retain(&keep);
-                self.deleted[a] += gone as u64;
+            // NaN positions are kept so that the stability check reports them.
+            let inside = |i: usize| {
+                let p = f.pos.get(i);
+                (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
+            };
+            // Most steps delete nothing: look before allocating the mask.
+            if (0..f.len()).all(inside) {
+                continue;
             }
+            let keep: Vec<bool> = (0..f.len()).map(inside).collect();
+            let gone = keep.iter().filter(|k| !**k).count();
+            f.retain(&keep);
+            self.deleted[a] += gone as u64;
         }
     }
 

@@ -1,0 +1,62 @@
+//! Particles leaving the domain box are deleted and counted per phase.
+
+mod common;
+use sphdem::simulation::Simulation;
+
+#[test]
+fn particles_leaving_the_domain_are_deleted_and_counted() {
+    let case = common::case(
+        r#"
+[simulation]
+end_time = 0.1
+dt = 1e-3
+output_interval = 0.1
+gravity = [0.0, 0.0, 0.0]
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.1]
+periodic = ["y"]
+[[phase]]
+name = "a"
+rest_density = 1000.0
+spacing = 0.01
+sound_speed = 10.0
+[[phase]]
+name = "b"
+rest_density = 1000.0
+spacing = 0.01
+sound_speed = 10.0
+[[block]]
+phase = "a"
+min = [0.05, 0.0, 0.0]
+max = [0.1, 0.1, 0.05]
+velocity = [1.0, 0.0, 0.0]
+[[block]]
+phase = "b"
+min = [0.0, 0.0, 0.06]
+max = [0.05, 0.1, 0.1]
+"#,
+    );
+    let mut sim = Simulation::new(case);
+    let start = [sim.fluid[0].len() as u64, sim.fluid[1].len() as u64];
+    assert_eq!(start, [250, 200]);
+    let mut seen_partial = false;
+    while sim.time < 0.1 - 1e-9 {
+        sim.step().unwrap();
+        for a in 0..2 {
+            assert_eq!(
+                sim.fluid[a].len() as u64 + sim.deleted[a],
+                start[a],
+                "present + deleted = initial"
+            );
+        }
+        seen_partial |= sim.deleted[0] > 0 && !sim.fluid[0].is_empty();
+    }
+    assert!(seen_partial, "the block leaves column by column");
+    // Phase a has moved 0.1 m in x, clean out of the box; b stayed, and the
+    // periodic y axis deleted nothing.
+    assert_eq!(sim.deleted, vec![250, 0]);
+    assert_eq!(sim.fluid[1].len(), 200);
+}
