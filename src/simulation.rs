@@ -333,6 +333,9 @@ impl Simulation {
             f.pos.permute(&self.order, &mut self.scratch);
             f.vel.permute(&self.order, &mut self.scratch);
             crate::particles::permute(&mut f.density, &self.order, &mut self.scratch);
+            // The continuity pass reads the neighbours' 1/rho before the
+            // pressure update refreshes it: it must follow the new order.
+            crate::particles::permute(&mut f.inv_density, &self.order, &mut self.scratch);
             f.fit_derived();
         }
         let t1 = Instant::now();
