@@ -49,10 +49,6 @@ impl Grid {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
 
-    pub fn dims(&self) -> [usize; 3] {
-        self.dims
-    }
-
     /// Cell coordinates of a point, clamped into the grid (wall particles
     /// beyond the spare layer are too far from any fluid to matter).
     #[inline]

@@ -39,11 +39,6 @@ impl Vec3s {
         self.y.push(v[1]);
         self.z.push(v[2]);
     }
-    pub fn resize(&mut self, n: usize) {
-        self.x.resize(n, 0.0);
-        self.y.resize(n, 0.0);
-        self.z.resize(n, 0.0);
-    }
     /// Reorders so that new slot k holds old element order[k].
     pub fn permute(&mut self, order: &[u32], scratch: &mut Vec<Real>) {
         for v in [&mut self.x, &mut self.y, &mut self.z] {
