@@ -1,6 +1,9 @@
 //! The case file: TOML read with serde, `--set` overrides, and validation.
 //! Every error names the file (or the `--set` argument), the line and the key.
 
+// Checks are written `!(x > 0.0)` on purpose: they also reject NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
@@ -586,13 +589,13 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
             format!("must lie in (0, 1], got {}", s.cfl),
         );
     }
-    if let TimeStep::Fixed(dt) = s.dt {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return bad(
-                &["simulation", "dt"],
-                format!("must be \"auto\" or a positive number of seconds, got {dt}"),
-            );
-        }
+    if let TimeStep::Fixed(dt) = s.dt
+        && !(dt > 0.0 && dt.is_finite())
+    {
+        return bad(
+            &["simulation", "dt"],
+            format!("must be \"auto\" or a positive number of seconds, got {dt}"),
+        );
     }
     if s.gravity.iter().any(|g| !g.is_finite()) {
         return bad(&["simulation", "gravity"], "must be finite".into());
@@ -609,10 +612,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
             "must be >= 0".into(),
         );
     }
-    if let Some(v) = s.max_speed {
-        if !(v > 0.0) {
-            return bad(&["simulation", "max_speed"], "must be positive".into());
-        }
+    if let Some(v) = s.max_speed
+        && !(v > 0.0)
+    {
+        return bad(&["simulation", "max_speed"], "must be positive".into());
     }
     let h = c.kernel.h;
     if !(h > 0.0 && h.is_finite()) {
@@ -688,10 +691,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                 ),
             ));
         }
-        if let Some(m) = p.mass {
-            if !(m > 0.0 && m.is_finite()) {
-                return Err((k("mass"), format!("must be positive, got {m}")));
-            }
+        if let Some(m) = p.mass
+            && !(m > 0.0 && m.is_finite())
+        {
+            return Err((k("mass"), format!("must be positive, got {m}")));
         }
         match p.eos {
             EosKind::Tait => {
@@ -724,10 +727,10 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                 format!("must be >= 0, got {}", p.surface_tension),
             ));
         }
-        if let Some(t) = p.surface_threshold {
-            if !(t >= 0.0) {
-                return Err((k("surface_threshold"), "must be >= 0".into()));
-            }
+        if let Some(t) = p.surface_threshold
+            && !(t >= 0.0)
+        {
+            return Err((k("surface_threshold"), "must be >= 0".into()));
         }
     }
     for (i, b) in c.blocks.iter().enumerate() {
@@ -780,13 +783,13 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         if bd.layers == 0 {
             return Err((key(&["boundary", "layers"]), "must be at least 1".into()));
         }
-        if let Some(sp) = bd.spacing {
-            if !(sp > 0.0) || sp >= h {
-                return Err((
-                    key(&["boundary", "spacing"]),
-                    format!("must be positive and below h = {h}, got {sp}"),
-                ));
-            }
+        if let Some(sp) = bd.spacing
+            && (!(sp > 0.0) || sp >= h)
+        {
+            return Err((
+                key(&["boundary", "spacing"]),
+                format!("must be positive and below h = {h}, got {sp}"),
+            ));
         }
     }
     Ok(())

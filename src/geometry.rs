@@ -147,7 +147,10 @@ mod tests {
         // (10 + 4)^3 lattice points minus the 10^3 interior.
         assert_eq!(w.len(), 14 * 14 * 14 - 1000);
         // Nothing inside the inner box; the nearest layer half a spacing away.
-        assert!(w.iter().all(|p| p.iter().any(|&c| c < 0.0 || c > 0.1)));
+        assert!(
+            w.iter()
+                .all(|p| p.iter().any(|&c| !(0.0..=0.1).contains(&c)))
+        );
         let nearest_floor = w
             .iter()
             .filter(|p| p[2] < 0.0)

@@ -78,7 +78,7 @@ pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Resu
                 w.write_all(b"\n")
             };
         f32s(w, &mut (0..n).flat_map(|i| p.pos.get(i)))?;
-        write!(w, "VERTICES {n} {}\n", 2 * n)?;
+        writeln!(w, "VERTICES {n} {}", 2 * n)?;
         for i in 0..n {
             w.write_all(&1i32.to_be_bytes())?;
             w.write_all(&(i as i32).to_be_bytes())?;
@@ -96,9 +96,12 @@ pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Resu
     })
 }
 
+/// Position and velocity of one particle read from a CSV.
+pub type ParticleRow = ([Real; 3], [Real; 3]);
+
 /// Reads a particle CSV written by sphdem: positions, and velocities when the
 /// columns are present. Errors name the file and line.
-pub fn read_particle_csv(path: &Path) -> Result<Vec<([Real; 3], [Real; 3])>, String> {
+pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate();
     let (_, header) = lines.next().ok_or_else(|| {

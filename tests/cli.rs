@@ -189,7 +189,7 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
 fn check_vtk(path: &Path, n: usize) {
     let bytes = std::fs::read(path).unwrap();
     let mut pos = 0;
-    let mut next_line = |pos: &mut usize| {
+    let next_line = |pos: &mut usize| {
         let end = bytes[*pos..].iter().position(|&b| b == b'\n').unwrap() + *pos;
         let line = String::from_utf8(bytes[*pos..end].to_vec()).unwrap();
         *pos = end + 1;

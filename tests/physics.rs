@@ -78,9 +78,9 @@ fn dam_break_front_follows_martin_moyce() {
         1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67,
     ];
     let case = common::example("dam-break", &["simulation.end_time=0.17"]);
-    let a = 0.05715;
+    let a: f64 = 0.05715;
     let dx = case.phases[0].spacing;
-    let scale = (2.0 * 9.81 / a as f64).sqrt();
+    let scale = (2.0 * 9.81 / a).sqrt();
     let mut sim = Simulation::new(case);
     let mut track = vec![];
     while sim.time * scale < 3.05 {
