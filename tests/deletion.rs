@@ -45,10 +45,10 @@ max = [0.05, 0.1, 0.1]
     let mut seen_partial = false;
     while sim.time < 0.1 - 1e-9 {
         sim.step().unwrap();
-        for a in 0..2 {
+        for (a, &n0) in start.iter().enumerate() {
             assert_eq!(
                 sim.fluid[a].len() as u64 + sim.deleted[a],
-                start[a],
+                n0,
                 "present + deleted = initial"
             );
         }
