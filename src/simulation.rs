@@ -465,17 +465,22 @@ impl Simulation {
 
     /// The step the scheme takes next: fixed, or the stable one.
     pub fn next_dt(&self) -> Real {
+        self.dt_within(&self.limits())
+    }
+
+    fn dt_within(&self, limits: &StepLimits) -> Real {
         match self.case.simulation.dt {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto(_) => self.limits().stable_dt().0,
+            TimeStep::Auto(_) => limits.stable_dt().0,
         }
     }
 
-    /// Advances one step of `dt` (or the scheme's choice). On instability the
-    /// state is left as found at detection.
+    /// Advances one step, of the fixed dt or the stable one. On instability
+    /// the state is left as found at detection.
     pub fn step(&mut self) -> Result<(), Instability> {
+        // One pass over the particles for the limits, reused by the diagnosis.
         let limits = self.limits();
-        let dt = self.next_dt();
+        let dt = self.dt_within(&limits);
         self.dt = dt;
         let t0 = Instant::now();
         let seed = self.case.simulation.scheme == Scheme::Seed;
