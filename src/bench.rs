@@ -15,7 +15,8 @@ pub struct BenchResult {
     pub steps_per_s: f64,
     pub fluid_particle_steps_per_s: f64,
     pub pair_interactions_per_s: f64,
-    pub stage_seconds: [f64; 4],
+    /// Neighbour search, density, forces, DEM, integration.
+    pub stage_seconds: [f64; 5],
 }
 
 /// Rescales the spacing (and h with it) of every phase so the case holds
@@ -36,8 +37,8 @@ pub fn scale_to(case: &mut Case, target: usize) {
     }
 }
 
-pub fn run(name: &str, case: Case, steps: u64) -> BenchResult {
-    let mut sim = Simulation::new(case);
+pub fn run(name: &str, case: Case, steps: u64) -> Result<BenchResult, String> {
+    let mut sim = Simulation::try_new(case)?;
     sim.set_need_colour(false);
     let neighbours = sim.mean_neighbours();
     // One warm-up step: page faults and buffer growth are not the steady state.
@@ -55,7 +56,7 @@ pub fn run(name: &str, case: Case, steps: u64) -> BenchResult {
     }
     let seconds = start.elapsed().as_secs_f64();
     let t = &sim.timers;
-    BenchResult {
+    Ok(BenchResult {
         case: name.to_string(),
         threads: rayon::current_num_threads(),
         particles: sim.n_fluid(),
@@ -66,17 +67,18 @@ pub fn run(name: &str, case: Case, steps: u64) -> BenchResult {
         steps_per_s: steps as f64 / seconds,
         fluid_particle_steps_per_s: fluid_steps / seconds,
         pair_interactions_per_s: (sim.pair_count - pairs0) as f64 / seconds,
-        stage_seconds: [t.neighbours, t.density, t.forces, t.integration].map(|d| d.as_secs_f64()),
-    }
+        stage_seconds: [t.neighbours, t.density, t.forces, t.dem, t.integration]
+            .map(|d| d.as_secs_f64()),
+    })
 }
 
-pub const CSV_HEADER: &str = "case,threads,fluid_particles,boundary_particles,neighbours,steps,seconds,steps_per_s,fluid_particle_steps_per_s,pair_interactions_per_s,neighbour_s,density_s,forces_s,integration_s";
+pub const CSV_HEADER: &str = "case,threads,fluid_particles,boundary_particles,neighbours,steps,seconds,steps_per_s,fluid_particle_steps_per_s,pair_interactions_per_s,neighbour_s,density_s,forces_s,dem_s,integration_s";
 
 impl BenchResult {
     pub fn csv_row(&self) -> String {
         let s = self.stage_seconds;
         format!(
-            "{},{},{},{},{:.1},{},{:.4},{:.3},{:.0},{:.0},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{:.1},{},{:.4},{:.3},{:.0},{:.0},{:.4},{:.4},{:.4},{:.4},{:.4}",
             self.case,
             self.threads,
             self.particles,
@@ -90,7 +92,8 @@ impl BenchResult {
             s[0],
             s[1],
             s[2],
-            s[3]
+            s[3],
+            s[4]
         )
     }
 }

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -22,6 +22,21 @@ pub struct Case {
     pub boundary: BoundaryCfg,
     #[serde(default)]
     pub output: OutputCfg,
+    #[serde(default)]
+    pub dem: DemCfg,
+    /// Overrides of the interaction table, phase pair by phase pair.
+    #[serde(rename = "interaction", default, skip_serializing_if = "Vec::is_empty")]
+    pub interactions: Vec<InteractionCfg>,
+    /// Particles read from CSV files written by sphdem (a settled bath).
+    #[serde(rename = "initial", default, skip_serializing_if = "Vec::is_empty")]
+    pub initial: Vec<InitialCfg>,
+    /// Lattices filling the vessel up to a height.
+    #[serde(rename = "fill", default, skip_serializing_if = "Vec::is_empty")]
+    pub fills: Vec<FillCfg>,
+    #[serde(rename = "lance", default, skip_serializing_if = "Vec::is_empty")]
+    pub lances: Vec<crate::sources::LanceCfg>,
+    #[serde(rename = "tuyere", default, skip_serializing_if = "Vec::is_empty")]
+    pub tuyeres: Vec<crate::sources::TuyereCfg>,
 }
 
 impl Case {
@@ -37,6 +52,92 @@ pub enum Scheme {
     Seed,
     /// Weakly compressible SPH with Wendland C2, Tait, leapfrog, adaptive dt.
     Wcsph,
+}
+
+/// How phases of different kinds (liquid, gas) interact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Coupling {
+    /// The thesis: each fluid sums SPH over itself (and fluids of its kind)
+    /// and the walls; liquid-gas pairs meet by DEM contact.
+    SphDem,
+    /// Every phase in one SPH sum: the failing baseline of thesis chapter 4.
+    PureSph,
+}
+
+/// The model of one phase pair in the interaction table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PairModel {
+    Sph,
+    Dem,
+    None,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionCfg {
+    pub phases: [String; 2],
+    pub model: PairModel,
+}
+
+/// The interface contact of thesis section 3.1 in its physically consistent
+/// form (see the README): Hertz normal force, damping, Coulomb friction.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DemCfg {
+    /// Contact radius of every particle as a fraction of h (thesis: 1/4).
+    #[serde(default = "default_radius_factor")]
+    pub radius_factor: f64,
+    /// Hertz stiffness K of F_n = K delta^1.5 (N / m^1.5).
+    #[serde(default = "default_dem_stiffness")]
+    pub stiffness: f64,
+    /// eta of the normal damping force eta v_n delta^0.25 (N s / m^1.25).
+    #[serde(default = "default_dem_damping")]
+    pub damping: f64,
+    /// Coulomb friction coefficient mu: |F_t| = mu |F_n| while sliding.
+    #[serde(default = "default_dem_friction")]
+    pub friction: f64,
+    /// Sub-steps per Hertz contact duration: the contact is integrated
+    /// with its own step when that is shorter than the SPH step.
+    #[serde(default = "default_steps_per_contact")]
+    pub steps_per_contact: f64,
+    /// Gas particles among liquid feel the liquid's pressure gradient (thesis 5.2.5).
+    #[serde(default = "default_true")]
+    pub buoyancy: bool,
+}
+
+impl Default for DemCfg {
+    fn default() -> Self {
+        Self {
+            radius_factor: default_radius_factor(),
+            stiffness: default_dem_stiffness(),
+            damping: default_dem_damping(),
+            friction: default_dem_friction(),
+            steps_per_contact: default_steps_per_contact(),
+            buoyancy: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialCfg {
+    pub phase: String,
+    /// A particle CSV (x, y, z and optionally vx, vy, vz columns), relative
+    /// to the case file's folder.
+    pub file: PathBuf,
+    /// The rows read from `file` when the case was loaded.
+    #[serde(skip)]
+    pub rows: Vec<crate::io::ParticleRow>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FillCfg {
+    pub phase: String,
+    /// Fill the vessel (boundary.shape) with a lattice up to this height (m).
+    pub height: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,6 +158,8 @@ pub enum AutoTag {
 pub struct SimulationCfg {
     #[serde(default = "default_scheme")]
     pub scheme: Scheme,
+    #[serde(default = "default_coupling")]
+    pub coupling: Coupling,
     pub end_time: f64,
     #[serde(default = "default_dt")]
     pub dt: TimeStep,
@@ -256,6 +359,24 @@ impl Default for OutputCfg {
 fn default_scheme() -> Scheme {
     Scheme::Wcsph
 }
+fn default_coupling() -> Coupling {
+    Coupling::SphDem
+}
+fn default_radius_factor() -> f64 {
+    0.25
+}
+fn default_dem_stiffness() -> f64 {
+    5.0e5
+}
+fn default_dem_damping() -> f64 {
+    5.0
+}
+fn default_dem_friction() -> f64 {
+    0.5
+}
+fn default_steps_per_contact() -> f64 {
+    30.0
+}
 fn default_dt() -> TimeStep {
     TimeStep::Auto(AutoTag::Auto)
 }
@@ -422,7 +543,37 @@ pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, Con
             },
         });
     }
+    let mut case = case;
+    read_initial(&mut case, name, text)?;
     Ok(case)
+}
+
+/// Reads the `[[initial]]` particle files, relative to the case file's folder.
+fn read_initial(case: &mut Case, name: &str, text: &str) -> Result<(), ConfigError> {
+    let base = Path::new(name).parent().map(Path::to_path_buf);
+    for (i, init) in case.initial.iter_mut().enumerate() {
+        if init.file.is_relative()
+            && let Some(b) = &base
+        {
+            init.file = b.join(&init.file);
+        }
+        let path = key(&["initial", &i.to_string(), "file"]);
+        init.rows = crate::io::read_particle_csv(&init.file).map_err(|message| ConfigError {
+            source: name.to_string(),
+            line: locate(text, &path),
+            key: path.join("."),
+            message,
+        })?;
+        if init.rows.is_empty() {
+            return Err(ConfigError {
+                source: name.to_string(),
+                line: locate(text, &path),
+                key: path.join("."),
+                message: format!("{}: holds no particles", init.file.display()),
+            });
+        }
+    }
+    Ok(())
 }
 
 fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigError> {
@@ -769,6 +920,126 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                 ));
             }
         }
+    }
+    let dm = &c.dem;
+    for (field, v, ok) in [
+        (
+            "radius_factor",
+            dm.radius_factor,
+            dm.radius_factor > 0.0 && dm.radius_factor <= 0.5,
+        ),
+        (
+            "stiffness",
+            dm.stiffness,
+            dm.stiffness > 0.0 && dm.stiffness.is_finite(),
+        ),
+        (
+            "damping",
+            dm.damping,
+            dm.damping >= 0.0 && dm.damping.is_finite(),
+        ),
+        (
+            "friction",
+            dm.friction,
+            dm.friction >= 0.0 && dm.friction.is_finite(),
+        ),
+        (
+            "steps_per_contact",
+            dm.steps_per_contact,
+            dm.steps_per_contact >= 1.0 && dm.steps_per_contact.is_finite(),
+        ),
+    ] {
+        if !ok {
+            let range = match field {
+                "radius_factor" => "in (0, 0.5] (contact within the support h)",
+                "stiffness" => "positive",
+                "steps_per_contact" => ">= 1",
+                _ => ">= 0",
+            };
+            return Err((key(&["dem", field]), format!("must be {range}, got {v}")));
+        }
+    }
+    let known = |name: &str| c.phases.iter().any(|p| p.name == name);
+    let names = || {
+        c.phases
+            .iter()
+            .map(|p| p.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    for (i, it) in c.interactions.iter().enumerate() {
+        let idx = i.to_string();
+        for name in &it.phases {
+            if !known(name) {
+                return Err((
+                    key(&["interaction", &idx, "phases"]),
+                    format!("unknown phase `{name}` (phases: {})", names()),
+                ));
+            }
+        }
+        if it.phases[0] == it.phases[1] {
+            return Err((
+                key(&["interaction", &idx, "phases"]),
+                "a phase always sums itself by SPH: name two different phases".into(),
+            ));
+        }
+    }
+    for (i, init) in c.initial.iter().enumerate() {
+        if !known(&init.phase) {
+            return Err((
+                key(&["initial", &i.to_string(), "phase"]),
+                format!("unknown phase `{}` (phases: {})", init.phase, names()),
+            ));
+        }
+    }
+    for (i, f) in c.fills.iter().enumerate() {
+        let idx = i.to_string();
+        if !known(&f.phase) {
+            return Err((
+                key(&["fill", &idx, "phase"]),
+                format!("unknown phase `{}` (phases: {})", f.phase, names()),
+            ));
+        }
+        if !f.height.is_finite() {
+            return Err((key(&["fill", &idx, "height"]), "must be finite".into()));
+        }
+        if c.boundary.shape == Shape::None {
+            return Err((
+                key(&["fill", &idx]),
+                "fills the vessel: needs boundary.shape = \"box\", \"converter\" or \"drum\""
+                    .into(),
+            ));
+        }
+    }
+    let sources = c
+        .lances
+        .iter()
+        .map(|l| ("lance", &l.phase, l.validate()))
+        .chain(c.tuyeres.iter().map(|t| ("tuyere", &t.phase, t.validate())));
+    let mut counts = [0usize; 2];
+    for (table, phase, check) in sources {
+        let slot = usize::from(table == "tuyere");
+        let idx = counts[slot].to_string();
+        counts[slot] += 1;
+        if let Err((sub, msg)) = check {
+            let mut path = key(&[table, &idx]);
+            path.extend(sub);
+            return Err((path, msg));
+        }
+        if !known(phase) {
+            return Err((
+                key(&[table, &idx, "phase"]),
+                format!("unknown phase `{phase}` (phases: {})", names()),
+            ));
+        }
+    }
+    if c.lances.iter().any(|l| l.height.is_some())
+        && !c.phases.iter().any(|p| p.kind == PhaseKind::Liquid)
+    {
+        return Err((
+            key(&["lance", "0", "height"]),
+            "a height above the still bath needs a liquid phase: give tip_z instead".into(),
+        ));
     }
     let bd = &c.boundary;
     if bd.shape == Shape::Box {

@@ -96,11 +96,17 @@ pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Resu
     })
 }
 
-/// Position and velocity of one particle read from a CSV.
-pub type ParticleRow = ([Real; 3], [Real; 3]);
+/// One particle read from a CSV.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleRow {
+    pub pos: [Real; 3],
+    /// Zero when the file has no vx, vy, vz columns.
+    pub vel: [Real; 3],
+    pub density: Option<Real>,
+}
 
-/// Reads a particle CSV written by sphdem: positions, and velocities when the
-/// columns are present. Errors name the file and line.
+/// Reads a particle CSV written by sphdem: positions, and velocities and
+/// density when the columns are present. Errors name the file and line.
 pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate();
@@ -122,6 +128,7 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
         _ => None,
     };
+    let rho = col("density");
     let mut out = Vec::new();
     for (ln, line) in lines {
         if line.trim().is_empty() {
@@ -157,7 +164,19 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
             Some([a, b, c]) => [num(a)?, num(b)?, num(c)?],
             None => [0.0; 3],
         };
-        out.push((p, v));
+        let density = rho.map(num).transpose()?;
+        if density.is_some_and(|d| d <= 0.0) {
+            return Err(format!(
+                "{}:{}: column `density`: must be positive",
+                path.display(),
+                ln + 1
+            ));
+        }
+        out.push(ParticleRow {
+            pos: p,
+            vel: v,
+            density,
+        });
     }
     Ok(out)
 }

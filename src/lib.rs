@@ -3,6 +3,8 @@
 
 pub mod bench;
 pub mod config;
+pub mod dem;
+pub mod diagnostics;
 pub mod examples;
 pub mod geometry;
 pub mod io;
@@ -11,6 +13,8 @@ pub mod neighbors;
 pub mod particles;
 pub mod run;
 pub mod simulation;
+pub mod sources;
+pub mod vessel;
 pub mod sph;
 
 /// Floating-point type of the particle state.

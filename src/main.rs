@@ -212,7 +212,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             if let Some(n) = particles {
                 bench::scale_to(&mut c, n);
             }
-            let r = bench::run(&name, c, steps);
+            let r = bench::run(&name, c, steps).map_err(Failure::BadInput)?;
             println!(
                 "case {}  threads {}  fluid particles {}  boundary particles {}  neighbours/particle {:.1}",
                 r.case, r.threads, r.particles, r.boundary, r.neighbours
@@ -227,8 +227,8 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             );
             let s = r.stage_seconds;
             println!(
-                "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  integration {:.3}",
-                s[0], s[1], s[2], s[3]
+                "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  DEM {:.3}  integration {:.3}",
+                s[0], s[1], s[2], s[3], s[4]
             );
             if let Some(path) = csv {
                 let exists = path.exists();
@@ -255,7 +255,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     };
     let g = c.simulation.gravity;
     let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-    let sim = Simulation::new(c);
+    let sim = Simulation::try_new(c).map_err(Failure::BadInput)?;
     println!(
         "{}: valid ({:?} scheme)",
         path.display(),
@@ -270,6 +270,18 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         );
     }
     println!("  boundary           {:>9} particles", sim.boundary.len());
+    let n = sim.props.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            println!(
+                "  {} - {}: {:?}",
+                sim.props[a].name, sim.props[b].name, sim.table[a][b]
+            );
+        }
+    }
+    for line in run::source_report(&sim) {
+        println!("  {line}");
+    }
     println!(
         "  neighbours per fluid particle: {:.1}",
         sim.mean_neighbours()
@@ -285,6 +297,22 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     println!("    force    {:.3e}", l.cfl_factor * l.force);
     println!("    viscous  {:.3e}", l.viscous);
     println!("    surface  {:.3e}", l.surface_tension);
+    if let Some(c) = &sim.contact {
+        println!(
+            "    DEM reach {:.3e}  ((h - 2 r) / (2 |v|max): the contact list covers the step)",
+            l.dem_reach
+        );
+        let step = fixed.unwrap_or(stable);
+        let sub = l.dem_contact / sim.case.dem.steps_per_contact;
+        println!(
+            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m): {} sub-steps of {:.3e} s per step",
+            l.dem_contact,
+            c.stiffness,
+            c.reach,
+            (step / sub).ceil().max(1.0),
+            sub
+        );
+    }
     println!("    binding: {binding}, {stable:.3e}");
     // Flow speeds the weakly compressible model must stay well below.
     let height: f64 = sim

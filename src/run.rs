@@ -2,8 +2,8 @@
 //! progress, and the stop on instability.
 
 use crate::config::Case;
-use crate::io;
 use crate::simulation::{Instability, Simulation};
+use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -12,7 +12,7 @@ use std::time::Instant;
 
 #[derive(Debug)]
 pub enum RunError {
-    /// The output folder cannot be used (exit 2).
+    /// The output folder cannot be used, or the case cannot be set up (exit 2).
     Output(String),
     Io(std::io::Error),
     Unstable(Instability),
@@ -81,23 +81,35 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
 
 struct Diagnostics {
     text: String,
+    /// The cavity columns: under the first lance, in the bath phase.
+    cavity: Option<(usize, [f64; 2], f64)>,
 }
 
 impl Diagnostics {
-    fn new(case: &Case) -> Self {
+    fn new(sim: &Simulation) -> Self {
+        let case = &sim.case;
         let mut text = String::from("step,time,dt");
-        for p in &case.phases {
-            write!(text, ",n_{}", p.name).unwrap();
-        }
+        let per_phase = |text: &mut String, what: &str| {
+            for p in &case.phases {
+                write!(text, ",{what}_{}", p.name).unwrap();
+            }
+        };
+        per_phase(&mut text, "n");
         text.push_str(",n_deleted");
-        for p in &case.phases {
-            write!(text, ",n_deleted_{}", p.name).unwrap();
+        per_phase(&mut text, "n_deleted");
+        per_phase(&mut text, "n_seeded");
+        per_phase(&mut text, "n_leaked");
+        per_phase(&mut text, "kinetic_energy");
+        text.push_str(",kinetic_energy,max_speed,dem_substeps");
+        let cavity = match (case.lances.first(), sim.bath_phase, sim.bath_level) {
+            (Some(l), Some(a), Some(level)) => Some((a, l.axis, level)),
+            _ => None,
+        };
+        if cavity.is_some() {
+            text.push_str(",still_level,cavity_depth,cavity_radius,splash");
         }
-        for p in &case.phases {
-            write!(text, ",kinetic_energy_{}", p.name).unwrap();
-        }
-        text.push_str(",kinetic_energy,max_speed\n");
-        Self { text }
+        text.push('\n');
+        Self { text, cavity }
     }
 
     fn record(&mut self, sim: &Simulation) {
@@ -107,14 +119,34 @@ impl Diagnostics {
             write!(t, ",{}", f.len()).unwrap();
         }
         write!(t, ",{}", sim.deleted.iter().sum::<u64>()).unwrap();
-        for d in &sim.deleted {
-            write!(t, ",{d}").unwrap();
+        for counts in [&sim.deleted, &sim.seeded, &sim.leaked] {
+            for d in counts {
+                write!(t, ",{d}").unwrap();
+            }
         }
         let ke = sim.kinetic_energy();
         for e in &ke {
             write!(t, ",{e}").unwrap();
         }
-        writeln!(t, ",{},{}", ke.iter().sum::<f64>(), sim.max_speed()).unwrap();
+        write!(
+            t,
+            ",{},{},{}",
+            ke.iter().sum::<f64>(),
+            sim.max_speed(),
+            sim.dem_substeps
+        )
+        .unwrap();
+        if let Some((a, axis, level)) = self.cavity {
+            let c = diagnostics::cavity(
+                &sim.fluid[a],
+                axis,
+                level,
+                sim.case.phases[a].spacing,
+                sim.case.kernel.h,
+            );
+            write!(t, ",{level},{},{},{}", c.depth, c.radius, c.splash).unwrap();
+        }
+        t.push('\n');
     }
 }
 
@@ -145,27 +177,76 @@ fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Re
 }
 
 /// The resolved case, every default filled in: the thesis' settings file.
-pub fn resolved_settings(case: &Case) -> String {
-    let mut c = case.clone();
+/// Derived figures (the lances' momentum flow and number) head it as comments.
+pub fn resolved_settings(sim: &Simulation) -> String {
+    let mut c = sim.case.clone();
     for p in &mut c.phases {
         p.mass = Some(p.mass());
     }
-    toml::to_string(&c).expect("a validated case serialises")
+    let mut head = String::new();
+    for line in source_report(sim) {
+        writeln!(head, "# {line}").unwrap();
+    }
+    head + &toml::to_string(&c).expect("a validated case serialises")
+}
+
+/// One line per source: rate, momentum flow M and, for a lance over a bath,
+/// the momentum number J = M / (rho_l g h^3) and the Banks-Chandrasekhara
+/// cavity depth band (K = 6.4 to 7.8).
+pub fn source_report(sim: &Simulation) -> Vec<String> {
+    let g = sim.case.simulation.gravity;
+    let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let n_lances = sim.case.lances.len();
+    sim.emitters
+        .iter()
+        .enumerate()
+        .map(|(k, (a, e))| {
+            let name = if k < n_lances {
+                format!("lance.{k}")
+            } else {
+                format!("tuyere.{}", k - n_lances)
+            };
+            let mut line = format!(
+                "{name}: {} {:.1} particles/s at {:.3} m/s, momentum flow M = {:.4e} N",
+                sim.case.phases[*a].name,
+                e.particle_rate(),
+                e.exit_speed(),
+                e.momentum_flow()
+            );
+            if k < n_lances
+                && let (Some(b), Some(level)) = (sim.bath_phase, sim.bath_level)
+            {
+                let h = e.tip_z() - level;
+                let rho = sim.props[b].rest_density;
+                if h > 0.0 && gmag > 0.0 {
+                    let j = sources::momentum_number(e.momentum_flow(), rho, gmag, h);
+                    let lo = sources::banks_chandrasekhara_depth(j, 7.8, h);
+                    let hi = sources::banks_chandrasekhara_depth(j, 6.4, h);
+                    write!(
+                        line,
+                        ", height {h:.4} m over the still bath at {level:.4} m, J = {j:.4e}, Banks-Chandrasekhara depth {lo:.4}-{hi:.4} m"
+                    )
+                    .unwrap();
+                }
+            }
+            line
+        })
+        .collect()
 }
 
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
+    let end = case.simulation.end_time;
+    let interval = case.simulation.output_interval;
+    let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
     prepare_output(&opts.out, opts.force)?;
     let out = &opts.out;
     io::write_atomic(&out.join("settings.toml"), |w| {
-        w.write_all(resolved_settings(&case).as_bytes())
+        w.write_all(resolved_settings(&sim).as_bytes())
     })?;
-    let end = case.simulation.end_time;
-    let interval = case.simulation.output_interval;
-    let mut sim = Simulation::new(case);
     if sim.case.output.csv {
         io::write_boundary_csv(&out.join("csv").join("boundary.csv"), &sim.boundary)?;
     }
-    let mut diag = Diagnostics::new(&sim.case);
+    let mut diag = Diagnostics::new(&sim);
     let bar = if opts.progress {
         let b = ProgressBar::new(1000);
         b.set_style(

@@ -3,11 +3,14 @@
 //! from the force models in `sph`.
 
 use crate::Real;
-use crate::config::{Case, Scheme, Shape, Slip, TimeStep};
+use crate::config::{Case, Coupling, PairModel, PhaseKind, Scheme, Shape, Slip, TimeStep};
+use crate::dem::{self, Contact, ContactSources, Contacts};
+use crate::diagnostics;
 use crate::geometry;
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
 use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
+use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
 use std::fmt;
 use std::time::{Duration, Instant};
@@ -23,6 +26,8 @@ pub struct StageTimes {
     pub neighbours: Duration,
     pub density: Duration,
     pub forces: Duration,
+    /// Contact list and sub-steps of the DEM interface.
+    pub dem: Duration,
     pub integration: Duration,
 }
 
@@ -37,6 +42,12 @@ pub struct StepLimits {
     pub viscous: Real,
     /// sqrt(rho h_s^3 / (2 pi sigma)).
     pub surface_tension: Real,
+    /// (h - 2 r) / (2 |v|max): no DEM pair can close in from beyond h within
+    /// one step, so the contact list built at its start is complete.
+    pub dem_reach: Real,
+    /// Hertz duration of a liquid-gas contact at the largest relative speed
+    /// (the lance speed included); sub-stepped, it does not limit dt.
+    pub dem_contact: Real,
     pub cfl_factor: Real,
 }
 
@@ -48,6 +59,7 @@ impl StepLimits {
             (self.cfl_factor * self.force, "force"),
             (self.viscous, "viscous"),
             (self.surface_tension, "surface tension"),
+            (self.dem_reach, "DEM contact reach"),
         ]
         .into_iter()
         .fold((Real::INFINITY, "none"), |best, l| {
@@ -105,7 +117,18 @@ pub struct Simulation {
     cells: Vec<CellList>,
     boundary_cells: CellList,
     grid: Grid,
+    /// The interaction table: table[a][b] is how phase a meets phase b.
+    pub table: Vec<Vec<PairModel>>,
     sph_sources: Vec<Vec<usize>>,
+    dem_partners: Vec<Vec<usize>>,
+    /// buoyant[a]: the liquid phases whose pressure lifts gas phase a.
+    buoyant: Vec<Vec<usize>>,
+    pub contact: Option<Contact>,
+    contacts: Contacts,
+    /// Smallest reduced mass of a DEM phase pair: the shortest contact.
+    m_eff: Real,
+    /// Contact sub-steps taken in the last step.
+    pub dem_substeps: usize,
     model: AnyModel,
     force: ForceParams,
     hs: Real,
@@ -113,17 +136,41 @@ pub struct Simulation {
     pub step: u64,
     /// The step size last taken.
     pub dt: Real,
+    /// Per phase: particles deleted (left the domain or leaked), the subset
+    /// that leaked through a wall, and particles seeded by sources.
     pub deleted: Vec<u64>,
+    pub leaked: Vec<u64>,
+    pub seeded: Vec<u64>,
+    /// Particles of each phase at the start: present = initial + seeded - deleted.
+    pub initial: Vec<u64>,
+    pub vessel: Vessel,
+    /// Behind the first wall layer (this far behind the inner face) a particle has leaked.
+    leak_depth: Real,
     pub timers: StageTimes,
     /// Pairs within the support evaluated so far, counted once per pass and gathering particle.
     pub pair_count: u64,
     max_speed: Real,
+    /// Lances and tuyeres, each with the phase it seeds.
+    pub emitters: Vec<(usize, Emitter)>,
+    seed_buffer: Vec<([Real; 3], [Real; 3])>,
+    /// The first liquid phase holding particles at the start, and its still level.
+    pub bath_phase: Option<usize>,
+    pub bath_level: Option<Real>,
+    /// Fastest particle the sources seed (m/s): the limits see the jet
+    /// before its first particle.
+    source_speed: Real,
     order: Vec<u32>,
     scratch: Vec<Real>,
 }
 
 impl Simulation {
+    /// Builds the initial state; panics on what `try_new` reports (tests).
     pub fn new(case: Case) -> Self {
+        Self::try_new(case).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// Builds the initial state, or says which source the case cannot realise.
+    pub fn try_new(case: Case) -> Result<Self, String> {
         let h = case.kernel.h;
         let hs = 0.5 * h;
         let periodic = [0, 1, 2].map(|a| case.domain.is_periodic(a));
@@ -192,6 +239,18 @@ impl Simulation {
             .iter()
             .map(|_| PhaseParticles::default())
             .collect();
+        // Lattices start at rest in hydrostatic balance below their top.
+        let hydrostatic = |f: &mut PhaseParticles, a: usize, start: usize, top: Real| {
+            f.fit_derived();
+            let (eos, rho0, g) = (
+                props[a].eos,
+                props[a].rest_density,
+                -case.simulation.gravity[2],
+            );
+            for i in start..f.len() {
+                f.density[i] = eos.density(rho0 * g * (top - f.pos.z[i]).max(0.0));
+            }
+        };
         for b in &case.blocks {
             let a = case.phase_index(&b.phase).expect("validated phase name");
             let f = &mut fluid[a];
@@ -199,30 +258,44 @@ impl Simulation {
             for p in geometry::lattice_block(b.min, b.max, case.phases[a].spacing) {
                 f.push(p, b.velocity);
             }
-            f.fit_derived();
-            // Start at rest in hydrostatic balance below the block's top.
-            let (eos, rho0, g) = (
-                props[a].eos,
-                props[a].rest_density,
-                -case.simulation.gravity[2],
-            );
-            for i in start..f.len() {
-                f.density[i] = eos.density(rho0 * g * (b.max[2] - f.pos.z[i]).max(0.0));
+            hydrostatic(f, a, start, b.max[2]);
+        }
+        let vessel = Vessel::of(&case);
+        for fill in &case.fills {
+            let a = case.phase_index(&fill.phase).expect("validated phase name");
+            let f = &mut fluid[a];
+            let start = f.len();
+            let dx = case.phases[a].spacing;
+            for p in vessel.fill(dx, fill.height) {
+                f.push(p, [0.0; 3]);
+            }
+            hydrostatic(f, a, start, fill.height);
+        }
+        for init in &case.initial {
+            let a = case.phase_index(&init.phase).expect("validated phase name");
+            let f = &mut fluid[a];
+            let start = f.len();
+            for row in &init.rows {
+                f.push(row.pos, row.vel);
+            }
+            // A saved state carries its density; a bare point set starts hydrostatic.
+            let top = init
+                .rows
+                .iter()
+                .map(|r| r.pos[2])
+                .fold(Real::MIN, Real::max)
+                + 0.5 * case.phases[a].spacing;
+            hydrostatic(f, a, start, top);
+            for (k, row) in init.rows.iter().enumerate() {
+                if let Some(rho) = row.density {
+                    f.density[start + k] = rho;
+                }
             }
         }
 
         let mut boundary = BoundaryParticles::default();
-        if case.boundary.shape == Shape::Box {
-            for p in geometry::box_walls(
-                case.boundary.min,
-                case.boundary.max,
-                wall_spacing,
-                case.boundary.layers,
-                case.boundary.open_top,
-                periodic,
-            ) {
-                boundary.pos.push(p);
-            }
+        for p in vessel.walls(wall_spacing, case.boundary.layers, periodic) {
+            boundary.pos.push(p);
         }
         boundary.vel = Vec3s::zeros(boundary.len());
         let mut boundary_cells = CellList::default();
@@ -247,15 +320,39 @@ impl Simulation {
             })
         };
         let n = case.phases.len();
-        // Single-fluid cases sum every phase by SPH; the DEM interface
-        // coupling will take cross-phase pairs out of this table.
-        let sph_sources = (0..n)
+        let table = interaction_table(&case);
+        // Each phase sums itself first, then its other SPH partners.
+        let sph_sources: Vec<Vec<usize>> = (0..n)
             .map(|a| {
                 std::iter::once(a)
-                    .chain((0..n).filter(|&b| b != a))
+                    .chain((0..n).filter(|&b| b != a && table[a][b] == PairModel::Sph))
                     .collect()
             })
             .collect();
+        let dem_partners: Vec<Vec<usize>> = (0..n)
+            .map(|a| (0..n).filter(|&b| table[a][b] == PairModel::Dem).collect())
+            .collect();
+        let buoyant = (0..n)
+            .map(|a| {
+                if !case.dem.buoyancy || case.phases[a].kind != PhaseKind::Gas {
+                    return Vec::new();
+                }
+                dem_partners[a]
+                    .iter()
+                    .copied()
+                    .filter(|&b| case.phases[b].kind == PhaseKind::Liquid)
+                    .collect()
+            })
+            .collect();
+        let any_dem = dem_partners.iter().any(|d| !d.is_empty());
+        let contact = any_dem.then(|| Contact::new(&case.dem, h));
+        let m_eff = (0..n)
+            .flat_map(|a| dem_partners[a].iter().map(move |&b| (a, b)))
+            .map(|(a, b)| {
+                let (ma, mb) = (props[a].mass, props[b].mass);
+                ma * mb / (ma + mb)
+            })
+            .fold(Real::INFINITY, Real::min);
         let c_max = props
             .iter()
             .map(|p| p.eos.sound_speed())
@@ -275,8 +372,13 @@ impl Simulation {
             free_slip: case.boundary.slip == Slip::FreeSlip,
         };
 
-        let mut sim = Self {
+        let mut sim = Simulation {
             deleted: vec![0; n],
+            leaked: vec![0; n],
+            seeded: vec![0; n],
+            initial: Vec::new(),
+            vessel,
+            leak_depth: 0.5 * wall_spacing,
             cells: vec![CellList::default(); n],
             case,
             props,
@@ -284,7 +386,14 @@ impl Simulation {
             boundary,
             boundary_cells,
             grid,
+            table,
             sph_sources,
+            dem_partners,
+            buoyant,
+            contact,
+            contacts: Contacts::default(),
+            m_eff,
+            dem_substeps: 0,
             model,
             force,
             hs,
@@ -294,12 +403,79 @@ impl Simulation {
             timers: StageTimes::default(),
             pair_count: 0,
             max_speed,
+            source_speed: 0.0,
+            emitters: Vec::new(),
+            seed_buffer: Vec::new(),
+            bath_phase: None,
+            bath_level: None,
             order,
             scratch,
         };
         sim.delete_outside();
+        sim.initial = sim
+            .fluid
+            .iter()
+            .zip(&sim.deleted)
+            .map(|(f, d)| f.len() as u64 + d)
+            .collect();
+        sim.bath_phase = (0..n)
+            .find(|&a| sim.case.phases[a].kind == PhaseKind::Liquid && !sim.fluid[a].is_empty());
+        sim.bath_level = sim
+            .bath_phase
+            .and_then(|a| diagnostics::still_level(&sim.fluid[a], sim.case.phases[a].spacing));
+        sim.build_emitters()?;
         sim.evaluate(0.0);
-        sim
+        Ok(sim)
+    }
+
+    fn build_emitters(&mut self) -> Result<(), String> {
+        let case = &self.case;
+        let seed = case.simulation.seed;
+        let level = self.bath_level.unwrap_or(0.0);
+        let mut index = 0;
+        for (k, l) in case.lances.iter().enumerate() {
+            let a = case.phase_index(&l.phase).expect("validated phase name");
+            let (m, dx) = (self.props[a].mass, case.phases[a].spacing);
+            let e = Emitter::lance(l, m, dx, level, seed, index)
+                .map_err(|e| format!("lance.{k}: {e}"))?;
+            self.emitters.push((a, e));
+            index += 1;
+        }
+        for (k, t) in case.tuyeres.iter().enumerate() {
+            let a = case.phase_index(&t.phase).expect("validated phase name");
+            let (m, dx) = (self.props[a].mass, case.phases[a].spacing);
+            let e =
+                Emitter::tuyere(t, m, dx, seed, index).map_err(|e| format!("tuyere.{k}: {e}"))?;
+            self.emitters.push((a, e));
+            index += 1;
+        }
+        self.source_speed = self
+            .emitters
+            .iter()
+            .map(|(_, e)| e.speed_limit())
+            .fold(0.0, Real::max);
+        Ok(())
+    }
+
+    /// Adds the particles the sources seed during the step just integrated;
+    /// they start at the phase's rest density.
+    fn seed_sources(&mut self, time: f64, dt: Real) {
+        let mut batch = std::mem::take(&mut self.seed_buffer);
+        for (a, e) in &mut self.emitters {
+            batch.clear();
+            e.emit(time, dt, &mut batch);
+            let f = &mut self.fluid[*a];
+            let start = f.len();
+            for &(p, v) in &batch {
+                f.push(p, v);
+            }
+            f.fit_derived();
+            for rho in &mut f.density[start..] {
+                *rho = self.props[*a].rest_density;
+            }
+            self.seeded[*a] += batch.len() as u64;
+        }
+        self.seed_buffer = batch;
     }
 
     /// Fluid particles the blocks of a case create.
@@ -396,11 +572,35 @@ impl Simulation {
             self.fluid[a].acc = acc;
             self.fluid[a].surface = surface;
         }
+        for a in 0..self.fluid.len() {
+            if self.buoyant[a].is_empty() {
+                continue;
+            }
+            let mut acc = std::mem::take(&mut self.fluid[a].acc);
+            let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
+            let src = self.contact_sources(&masses);
+            match &self.model {
+                AnyModel::Seed(m) => dem::buoyancy_pass(m, &src, a, &self.buoyant[a], &mut acc),
+                AnyModel::Wcsph(m) => dem::buoyancy_pass(m, &src, a, &self.buoyant[a], &mut acc),
+            }
+            self.fluid[a].acc = acc;
+        }
         let t3 = Instant::now();
         self.pair_count += pairs;
         self.timers.neighbours += t1 - t0;
         self.timers.density += t2 - t1;
         self.timers.forces += t3 - t2;
+    }
+
+    fn contact_sources<'a>(&'a self, masses: &'a [Real]) -> ContactSources<'a> {
+        ContactSources {
+            grid: &self.grid,
+            h2: self.case.kernel.h * self.case.kernel.h,
+            fluid: &self.fluid,
+            cells: &self.cells,
+            masses,
+            dem: &self.dem_partners,
+        }
     }
 
     fn sources(&self) -> Sources<'_> {
@@ -446,8 +646,18 @@ impl Simulation {
                     .sqrt()
             })
             .fold(Real::INFINITY, Real::min);
+        let vmax = vmax2.sqrt().max(self.source_speed);
+        let (dem_reach, dem_contact) = match &self.contact {
+            Some(c) if vmax > 0.0 => (
+                (self.case.kernel.h - c.reach) / (2.0 * vmax),
+                c.duration(self.m_eff, 2.0 * vmax),
+            ),
+            _ => (Real::INFINITY, Real::INFINITY),
+        };
         StepLimits {
-            cfl: hs / (c_max + vmax2.sqrt()),
+            dem_reach,
+            dem_contact,
+            cfl: hs / (c_max + vmax),
             force: if amax2 > 0.0 {
                 (hs / amax2.sqrt()).sqrt()
             } else {
@@ -484,19 +694,36 @@ impl Simulation {
         self.dt = dt;
         let t0 = Instant::now();
         let seed = self.case.simulation.scheme == Scheme::Seed;
-        for f in &mut self.fluid {
+        if !seed {
+            // Opening half kick; the closing one follows the force evaluation.
+            for f in &mut self.fluid {
+                for i in 0..f.len() {
+                    let a = f.acc[i];
+                    let mut v = f.vel.get(i);
+                    for k in 0..3 {
+                        v[k] += 0.5 * dt * a[k];
+                    }
+                    f.vel.set(i, v);
+                }
+            }
+        }
+        let t_dem = Instant::now();
+        self.build_contacts();
+        let dem_time = t_dem.elapsed();
+        for (a, f) in self.fluid.iter_mut().enumerate() {
             for i in 0..f.len() {
-                let a = f.acc[i];
+                if self.contacts.is_member(a, i) {
+                    continue;
+                }
+                let acc = f.acc[i];
                 let mut p = f.pos.get(i);
                 let mut v = f.vel.get(i);
                 for k in 0..3 {
                     if seed {
                         // Thesis eqs. 5.1-5.2.
-                        p[k] += (v[k] + 0.75 * a[k] * dt) * dt;
-                        v[k] += a[k] * dt;
+                        p[k] += (v[k] + 0.75 * acc[k] * dt) * dt;
+                        v[k] += acc[k] * dt;
                     } else {
-                        // Kick-drift; the closing half kick follows the force evaluation.
-                        v[k] += 0.5 * dt * a[k];
                         p[k] += v[k] * dt;
                     }
                 }
@@ -504,9 +731,14 @@ impl Simulation {
                 f.vel.set(i, v);
             }
         }
+        let t_dem2 = Instant::now();
+        self.integrate_contacts(dt, seed);
+        let dem_time = dem_time + t_dem2.elapsed();
+        self.timers.dem += dem_time;
+        self.seed_sources(self.time, dt);
         self.wrap_periodic();
         self.delete_outside();
-        self.timers.integration += t0.elapsed();
+        self.timers.integration += t0.elapsed() - dem_time;
         self.evaluate(dt);
         let t1 = Instant::now();
         if !seed {
@@ -525,6 +757,42 @@ impl Simulation {
         self.time += dt;
         self.step += 1;
         self.check(dt, &limits)
+    }
+
+    /// Lists the particles with a DEM partner within h, from the arrays and
+    /// cell lists the last evaluation sorted.
+    fn build_contacts(&mut self) {
+        let Some(contact) = self.contact else {
+            return;
+        };
+        let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
+        let mut contacts = std::mem::take(&mut self.contacts);
+        contacts.build(&self.contact_sources(&masses), &contact);
+        self.contacts = contacts;
+    }
+
+    /// Moves the contact list's particles over `dt` in contact sub-steps.
+    fn integrate_contacts(&mut self, dt: Real, seed: bool) {
+        self.dem_substeps = 0;
+        let Some(contact) = self.contact else {
+            return;
+        };
+        if self.contacts.is_empty() {
+            return;
+        }
+        let sub = self
+            .contacts
+            .sub_dt(&contact, self.m_eff, self.case.dem.steps_per_contact);
+        let n = ((dt / sub).ceil() as usize).max(1);
+        let fluid = &self.fluid;
+        // The SPH acceleration is constant over the step: the thesis'
+        // integrator applies it in every sub-step, the leapfrog kicks apply it
+        // around the drift.
+        self.contacts.integrate(&contact, dt, n, seed, |a, i| {
+            if seed { fluid[a].acc[i] } else { [0.0; 3] }
+        });
+        self.contacts.store(&mut self.fluid);
+        self.dem_substeps = n;
     }
 
     fn check(&self, dt: Real, limits: &StepLimits) -> Result<(), Instability> {
@@ -588,24 +856,29 @@ impl Simulation {
         }
     }
 
-    /// Deletes particles that left the domain box (thesis 5.4), counted per phase.
+    /// Deletes particles that left the domain box (thesis 5.4) or leaked
+    /// through a wall, counted per phase.
     fn delete_outside(&mut self) {
         let d = &self.case.domain;
         let periodic = [0, 1, 2].map(|a| d.is_periodic(a));
+        let (vessel, depth) = (&self.vessel, self.leak_depth);
         for (a, f) in self.fluid.iter_mut().enumerate() {
             // NaN positions are kept so that the stability check reports them.
             let inside = |i: usize| {
                 let p = f.pos.get(i);
                 (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
             };
+            let leaked = |i: usize| vessel.leaked(f.pos.get(i), depth);
             // Most steps delete nothing: look before allocating the mask.
-            if (0..f.len()).all(inside) {
+            if (0..f.len()).all(|i| inside(i) && !leaked(i)) {
                 continue;
             }
-            let keep: Vec<bool> = (0..f.len()).map(inside).collect();
+            let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
+            let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
             let gone = keep.iter().filter(|k| !**k).count();
             f.retain(&keep);
             self.deleted[a] += gone as u64;
+            self.leaked[a] += through_wall as u64;
         }
     }
 
@@ -670,5 +943,100 @@ impl Simulation {
             }
         }
         total as f64 / n as f64
+    }
+}
+
+/// Which phase pairs meet by SPH and which by DEM: pure SPH puts every pair
+/// in the SPH sums; SPH-DEM keeps SPH between phases of one kind (steel and
+/// slag) and puts DEM between a liquid and a gas; `[[interaction]]` entries
+/// override single pairs.
+pub fn interaction_table(case: &Case) -> Vec<Vec<PairModel>> {
+    let n = case.phases.len();
+    let mut t = vec![vec![PairModel::Sph; n]; n];
+    for a in 0..n {
+        for b in 0..n {
+            if a != b
+                && case.simulation.coupling == Coupling::SphDem
+                && case.phases[a].kind != case.phases[b].kind
+            {
+                t[a][b] = PairModel::Dem;
+            }
+        }
+    }
+    for it in &case.interactions {
+        let a = case
+            .phase_index(&it.phases[0])
+            .expect("validated phase name");
+        let b = case
+            .phase_index(&it.phases[1])
+            .expect("validated phase name");
+        t[a][b] = it.model;
+        t[b][a] = it.model;
+    }
+    t
+}
+
+/// The vessel the walls sample: where fills go and what counts as leakage.
+pub enum Vessel {
+    None,
+    Box {
+        min: [Real; 3],
+        max: [Real; 3],
+        open_top: bool,
+        periodic: [bool; 3],
+    },
+}
+
+impl Vessel {
+    pub fn of(case: &Case) -> Self {
+        let b = &case.boundary;
+        match b.shape {
+            Shape::None => Vessel::None,
+            Shape::Box => Vessel::Box {
+                min: b.min,
+                max: b.max,
+                open_top: b.open_top,
+                periodic: [0, 1, 2].map(|a| case.domain.is_periodic(a)),
+            },
+        }
+    }
+
+    fn walls(&self, spacing: Real, layers: u32, periodic: [bool; 3]) -> Vec<[Real; 3]> {
+        match self {
+            Vessel::None => Vec::new(),
+            Vessel::Box {
+                min, max, open_top, ..
+            } => geometry::box_walls(*min, *max, spacing, layers, *open_top, periodic),
+        }
+    }
+
+    /// A lattice of spacing `dx` filling the vessel up to `height`.
+    pub fn fill(&self, dx: Real, height: Real) -> Vec<[Real; 3]> {
+        match self {
+            Vessel::None => Vec::new(),
+            Vessel::Box { min, max, .. } => {
+                if height <= min[2] {
+                    return Vec::new();
+                }
+                geometry::lattice_block(*min, [max[0], max[1], height.min(max[2])], dx)
+            }
+        }
+    }
+
+    /// Whether `p` lies behind the wall, beyond `depth` from its inner face:
+    /// a particle there has leaked through (an open top is no wall).
+    pub fn leaked(&self, p: [Real; 3], depth: Real) -> bool {
+        match self {
+            Vessel::None => false,
+            Vessel::Box {
+                min,
+                max,
+                open_top,
+                periodic,
+            } => (0..3).any(|a| {
+                !periodic[a]
+                    && (p[a] < min[a] - depth || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
+            }),
+        }
     }
 }

@@ -151,7 +151,7 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
     let mut lines = diag.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "step,time,dt,n_water,n_deleted,n_deleted_water,kinetic_energy_water,kinetic_energy,max_speed"
+        "step,time,dt,n_water,n_deleted,n_deleted_water,n_seeded_water,n_leaked_water,kinetic_energy_water,kinetic_energy,max_speed,dem_substeps"
     );
     assert_eq!(lines.count(), 3, "snapshots at t = 0, 0.001, 0.002");
     assert!(out.join("csv/boundary.csv").exists());
@@ -164,7 +164,7 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
     let first = sphdem::io::read_particle_csv(&out.join("csv/water_000000.csv")).unwrap();
     assert_eq!(first.len(), 6400);
     assert_eq!(
-        first[0].0,
+        first[0].pos,
         [0.0028575 / 2.0, 0.0028575 / 2.0, 0.0028575 / 2.0]
     );
     check_vtk(&out.join("vtk/water_000000.vtk"), 6400);

@@ -1,0 +1,500 @@
+//! The liquid-gas interface by DEM contact (thesis chapter 3 and 4.3), and the
+//! buoyancy a gas particle feels among liquid (thesis 5.2.5).
+//!
+//! Each particle is a sphere of radius `radius_factor * h`. Two particles of
+//! phases that meet by DEM overlap by delta = 2 r - d when closer than 2 r;
+//! the force on i is
+//!   F_n = (K delta^1.5 - eta v_n delta^0.25) n, never attractive,
+//!   F_t = -min(mu |F_n|, m* |v_t| / dt) v_t / |v_t|,
+//! with n = (x_i - x_j) / d and v = v_i - v_j split into v_n = v . n and
+//! v_t = v - v_n n. j feels exactly the opposite: its own evaluation sees
+//! d and v negated, which IEEE arithmetic reproduces bit for bit, so momentum
+//! is conserved to round-off while every particle only gathers.
+//!
+//! The contact is far stiffer than the SPH forces: it is integrated with its
+//! own sub-step inside the SPH step, over the particles that have a partner
+//! within h at the start of the step (the step limit `dem_reach` keeps every
+//! pair that can touch within that list).
+
+use crate::Real;
+use crate::config::DemCfg;
+use crate::neighbors::{CellList, Grid};
+use crate::particles::PhaseParticles;
+use crate::sph::Model;
+use rayon::prelude::*;
+
+/// Hertz contact constants.
+#[derive(Debug, Clone, Copy)]
+pub struct Contact {
+    /// Centre distance below which two particles touch: 2 r.
+    pub reach: Real,
+    pub stiffness: Real,
+    pub damping: Real,
+    pub friction: Real,
+}
+
+impl Contact {
+    pub fn new(cfg: &DemCfg, h: Real) -> Self {
+        Self {
+            reach: 2.0 * cfg.radius_factor * h,
+            stiffness: cfg.stiffness,
+            damping: cfg.damping,
+            friction: cfg.friction,
+        }
+    }
+
+    /// Force on i from j: `d` = x_i - x_j, `u` = v_i - v_j, `m_eff` the
+    /// reduced mass, `dt` the contact step (friction never reverses sliding
+    /// within one step).
+    #[inline]
+    pub fn force(&self, d: [Real; 3], u: [Real; 3], m_eff: Real, dt: Real) -> [Real; 3] {
+        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if r2 >= self.reach * self.reach || r2 == 0.0 {
+            return [0.0; 3];
+        }
+        let r = r2.sqrt();
+        let n = [d[0] / r, d[1] / r, d[2] / r];
+        let delta = self.reach - r;
+        let vn = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+        let fn_ = (self.stiffness * delta * delta.sqrt() - self.damping * vn * delta.sqrt().sqrt())
+            .max(0.0);
+        let ut = [u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2]];
+        let ut_mag = (ut[0] * ut[0] + ut[1] * ut[1] + ut[2] * ut[2]).sqrt();
+        let ft = if ut_mag > 0.0 {
+            (self.friction * fn_).min(m_eff * ut_mag / dt) / ut_mag
+        } else {
+            0.0
+        };
+        [
+            fn_ * n[0] - ft * ut[0],
+            fn_ * n[1] - ft * ut[1],
+            fn_ * n[2] - ft * ut[2],
+        ]
+    }
+
+    /// Hertz contact duration of a head-on impact at relative speed `v`:
+    /// 2.94 delta_max / v with (2/5) K delta_max^2.5 = m* v^2 / 2.
+    pub fn duration(&self, m_eff: Real, v: Real) -> Real {
+        3.21 * (m_eff / self.stiffness).powf(0.4) * v.max(1e-9).powf(-0.2)
+    }
+
+    /// Oscillation period of a contact held at overlap `delta` (the
+    /// linearised Hertz spring 1.5 K delta^0.5).
+    pub fn period(&self, m_eff: Real, delta: Real) -> Real {
+        if delta <= 0.0 {
+            return Real::INFINITY;
+        }
+        2.0 * std::f64::consts::PI * (m_eff / (1.5 * self.stiffness * delta.sqrt())).sqrt()
+    }
+}
+
+/// A contact partner: a local index into the participant arrays and the
+/// periodic image shift to subtract from the participant's position.
+#[derive(Debug, Clone, Copy)]
+struct Partner {
+    local: u32,
+    shift: [Real; 3],
+}
+
+/// Particles with a DEM partner within h, their partners, and the state
+/// integrated by the contact sub-steps.
+#[derive(Debug, Default)]
+pub struct Contacts {
+    /// (phase, index) of each participant.
+    members: Vec<(u32, u32)>,
+    start: Vec<u32>,
+    partners: Vec<Partner>,
+    /// local[a][i]: the participant index of particle i of phase a, or MAX.
+    local: Vec<Vec<u32>>,
+    pos: Vec<[Real; 3]>,
+    vel: Vec<[Real; 3]>,
+    mass: Vec<Real>,
+    force: Vec<[Real; 3]>,
+    /// Largest relative speed and overlap among the listed pairs.
+    pub max_rel_speed: Real,
+    pub max_overlap: Real,
+}
+
+/// What the contact pass needs to read.
+pub struct ContactSources<'a> {
+    pub grid: &'a Grid,
+    pub h2: Real,
+    pub fluid: &'a [PhaseParticles],
+    pub cells: &'a [CellList],
+    pub masses: &'a [Real],
+    /// dem[a]: the phases phase a meets by DEM.
+    pub dem: &'a [Vec<usize>],
+}
+
+impl Contacts {
+    pub fn len(&self) -> usize {
+        self.members.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.members.is_empty()
+    }
+
+    /// Lists every particle with a DEM partner within h, from the current
+    /// (sorted) arrays and cell lists.
+    pub fn build(&mut self, src: &ContactSources, contact: &Contact) {
+        let n_phases = src.fluid.len();
+        self.local.resize(n_phases, Vec::new());
+        self.members.clear();
+        let mut lists: Vec<Vec<Vec<(usize, usize, [Real; 3])>>> = Vec::with_capacity(n_phases);
+        for a in 0..n_phases {
+            let me = &src.fluid[a];
+            let local = &mut self.local[a];
+            local.clear();
+            local.resize(me.len(), u32::MAX);
+            if src.dem[a].is_empty() {
+                lists.push(Vec::new());
+                continue;
+            }
+            // Partners per particle, in a fixed order: phase, then cell order.
+            let found: Vec<Vec<(usize, usize, [Real; 3])>> = (0..me.len())
+                .into_par_iter()
+                .with_min_len(512)
+                .map(|i| {
+                    let q = me.pos.get(i);
+                    let cell = src.cells[a].coords(src.grid, i);
+                    let mut out = Vec::new();
+                    for &b in &src.dem[a] {
+                        let other = &src.fluid[b];
+                        src.grid
+                            .for_each_range(cell, &src.cells[b].cell_start, |s, e, sh| {
+                                for j in s..e {
+                                    let d = [
+                                        q[0] - sh[0] - other.pos.x[j],
+                                        q[1] - sh[1] - other.pos.y[j],
+                                        q[2] - sh[2] - other.pos.z[j],
+                                    ];
+                                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
+                                        out.push((b, j, sh));
+                                    }
+                                }
+                            });
+                    }
+                    out
+                })
+                .collect();
+            for (i, f) in found.iter().enumerate() {
+                if !f.is_empty() {
+                    local[i] = self.members.len() as u32;
+                    self.members.push((a as u32, i as u32));
+                }
+            }
+            lists.push(found);
+        }
+        self.start.clear();
+        self.partners.clear();
+        self.pos.clear();
+        self.vel.clear();
+        self.mass.clear();
+        let (mut vmax2, mut overlap) = (0.0 as Real, 0.0 as Real);
+        for &(a, i) in &self.members {
+            let (a, i) = (a as usize, i as usize);
+            self.start.push(self.partners.len() as u32);
+            let me = &src.fluid[a];
+            let (p, v) = (me.pos.get(i), me.vel.get(i));
+            self.pos.push(p);
+            self.vel.push(v);
+            self.mass.push(src.masses[a]);
+            for &(b, j, shift) in &lists[a][i] {
+                let q = src.fluid[b].pos.get(j);
+                let w = src.fluid[b].vel.get(j);
+                let u = [v[0] - w[0], v[1] - w[1], v[2] - w[2]];
+                vmax2 = vmax2.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+                let d = [
+                    p[0] - shift[0] - q[0],
+                    p[1] - shift[1] - q[1],
+                    p[2] - shift[2] - q[2],
+                ];
+                let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                overlap = overlap.max(contact.reach - r);
+                self.partners.push(Partner {
+                    local: self.local[b][j],
+                    shift,
+                });
+            }
+        }
+        self.start.push(self.partners.len() as u32);
+        self.force.resize(self.members.len(), [0.0; 3]);
+        self.max_rel_speed = vmax2.sqrt();
+        self.max_overlap = overlap;
+    }
+
+    /// The contact step: a fraction `1 / steps_per_contact` of the shortest of
+    /// the Hertz impact duration and the period of the deepest held contact.
+    pub fn sub_dt(&self, contact: &Contact, m_eff: Real, steps_per_contact: Real) -> Real {
+        let t = contact
+            .duration(m_eff, self.max_rel_speed)
+            .min(contact.period(m_eff, self.max_overlap));
+        t / steps_per_contact
+    }
+
+    fn compute_forces(&mut self, contact: &Contact, dt: Real) {
+        let (pos, vel, mass, start, partners) = (
+            &self.pos,
+            &self.vel,
+            &self.mass,
+            &self.start,
+            &self.partners,
+        );
+        self.force
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(k, out)| {
+                let (p, v, m) = (pos[k], vel[k], mass[k]);
+                let mut f = [0.0; 3];
+                for pt in &partners[start[k] as usize..start[k + 1] as usize] {
+                    let l = pt.local as usize;
+                    let (q, w) = (pos[l], vel[l]);
+                    let d = [
+                        p[0] - pt.shift[0] - q[0],
+                        p[1] - pt.shift[1] - q[1],
+                        p[2] - pt.shift[2] - q[2],
+                    ];
+                    let u = [v[0] - w[0], v[1] - w[1], v[2] - w[2]];
+                    let m_eff = m * mass[l] / (m + mass[l]);
+                    let c = contact.force(d, u, m_eff, dt);
+                    f = [f[0] + c[0], f[1] + c[1], f[2] + c[2]];
+                }
+                *out = f;
+            });
+    }
+
+    /// Advances the participants over `dt` in `n` contact sub-steps; `slow`
+    /// gives each one's constant acceleration from everything else during the
+    /// sub-steps, and `seed` picks the thesis' integrator (eqs. 5.1-5.2)
+    /// over symplectic Euler. Returns nothing: write back with `store`.
+    pub fn integrate(
+        &mut self,
+        contact: &Contact,
+        dt: Real,
+        n: usize,
+        seed: bool,
+        slow: impl Fn(usize, usize) -> [Real; 3] + Sync,
+    ) {
+        let h = dt / n as Real;
+        let slow_acc: Vec<[Real; 3]> = self
+            .members
+            .iter()
+            .map(|&(a, i)| slow(a as usize, i as usize))
+            .collect();
+        for _ in 0..n {
+            self.compute_forces(contact, h);
+            let (pos, vel) = (&mut self.pos, &mut self.vel);
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut())
+                .zip(self.force.par_iter().zip(&self.mass))
+                .zip(&slow_acc)
+                .with_min_len(512)
+                .for_each(|(((p, v), (f, m)), s)| {
+                    for k in 0..3 {
+                        let a = s[k] + f[k] / m;
+                        if seed {
+                            p[k] += (v[k] + 0.75 * a * h) * h;
+                            v[k] += a * h;
+                        } else {
+                            v[k] += a * h;
+                            p[k] += v[k] * h;
+                        }
+                    }
+                });
+        }
+    }
+
+    /// Writes the participants' positions and velocities back.
+    pub fn store(&self, fluid: &mut [PhaseParticles]) {
+        for (k, &(a, i)) in self.members.iter().enumerate() {
+            let f = &mut fluid[a as usize];
+            f.pos.set(i as usize, self.pos[k]);
+            f.vel.set(i as usize, self.vel[k]);
+        }
+    }
+
+    /// Whether particle i of phase a is integrated by the contact sub-steps.
+    #[inline]
+    pub fn is_member(&self, a: usize, i: usize) -> bool {
+        self.local
+            .get(a)
+            .and_then(|l| l.get(i))
+            .is_some_and(|&k| k != u32::MAX)
+    }
+}
+
+/// Buoyancy of the gas phase `a` (thesis 5.2.5): each gas particle among
+/// liquid feels -grad p of the liquid at its position, fitted by weighted
+/// least squares (p ~ p0 + G . (x_j - x_i), weights V_j W_ij) to its liquid
+/// neighbours: exact for a linear pressure field however one-sided the
+/// neighbourhood, and no liquid density or mass ever enters a gas sum.
+/// The force -V_i G is faded in with the liquid's kernel coverage S_i =
+/// sum V_j W_ij from 0 at S = 0.25 to full at S = 0.5 (half immersed), so a
+/// gas particle merely touching the bath is not lifted. Adds the acceleration
+/// -G / rho_i to `acc`.
+pub fn buoyancy_pass<M: Model>(
+    model: &M,
+    src: &ContactSources,
+    a: usize,
+    liquids: &[usize],
+    acc: &mut [[Real; 3]],
+) {
+    let me = &src.fluid[a];
+    acc.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, out)| {
+            let q = me.pos.get(i);
+            let cell = src.cells[a].coords(src.grid, i);
+            // Normal equations of the fit, unknowns (p0, Gx, Gy, Gz).
+            let mut m = [[0.0 as Real; 4]; 4];
+            let mut rhs = [0.0 as Real; 4];
+            for &b in liquids {
+                let other = &src.fluid[b];
+                let mass = src.masses[b];
+                src.grid
+                    .for_each_range(cell, &src.cells[b].cell_start, |s, e, sh| {
+                        for j in s..e {
+                            let r = [
+                                other.pos.x[j] - (q[0] - sh[0]),
+                                other.pos.y[j] - (q[1] - sh[1]),
+                                other.pos.z[j] - (q[2] - sh[2]),
+                            ];
+                            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                            if r2 >= src.h2 {
+                                continue;
+                            }
+                            let w = mass * other.inv_density[j] * model.density_w(r2);
+                            let basis = [1.0, r[0], r[1], r[2]];
+                            for (row, bi) in m.iter_mut().zip(basis) {
+                                for (c, bj) in row.iter_mut().zip(basis) {
+                                    *c += w * bi * bj;
+                                }
+                            }
+                            for (c, bi) in rhs.iter_mut().zip(basis) {
+                                *c += w * other.pressure[j] * bi;
+                            }
+                        }
+                    });
+            }
+            let coverage = m[0][0];
+            let fade = ((coverage - 0.25) / 0.25).clamp(0.0, 1.0);
+            if fade == 0.0 {
+                return;
+            }
+            if let Some(x) = solve4(m, rhs) {
+                let k = -fade * me.inv_density[i];
+                out[0] += k * x[1];
+                out[1] += k * x[2];
+                out[2] += k * x[3];
+            }
+        });
+}
+
+/// Gaussian elimination with partial pivoting; None when the system is
+/// singular relative to its scale (neighbours on a plane or a line).
+fn solve4(mut m: [[Real; 4]; 4], mut b: [Real; 4]) -> Option<[Real; 4]> {
+    let scale = (0..4).map(|i| m[i][i].abs()).fold(0.0, Real::max);
+    if scale == 0.0 {
+        return None;
+    }
+    for col in 0..4 {
+        let piv = (col..4).max_by(|&x, &y| m[x][col].abs().total_cmp(&m[y][col].abs()))?;
+        if m[piv][col].abs() < 1e-10 * scale {
+            return None;
+        }
+        m.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..4 {
+            let f = m[row][col] / m[col][col];
+            for k in col..4 {
+                m[row][k] -= f * m[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = [0.0; 4];
+    for row in (0..4).rev() {
+        let mut s = b[row];
+        for k in row + 1..4 {
+            s -= m[row][k] * x[k];
+        }
+        x[row] = s / m[row][row];
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn contact() -> Contact {
+        Contact {
+            reach: 0.025,
+            stiffness: 5e5,
+            damping: 5.0,
+            friction: 0.5,
+        }
+    }
+
+    #[test]
+    fn force_is_repulsive_hertzian_and_antisymmetric() {
+        let c = Contact {
+            damping: 0.0,
+            ..contact()
+        };
+        let d = [0.02, 0.0, 0.0];
+        let f = c.force(d, [0.0; 3], 1e-3, 1e-5);
+        let delta: Real = 0.005;
+        assert!((f[0] - 5e5 * delta.powf(1.5)).abs() < 1e-9 * f[0]);
+        assert_eq!(f[1], 0.0);
+        let g = c.force([-0.02, 0.0, 0.0], [0.0; 3], 1e-3, 1e-5);
+        assert_eq!(g[0], -f[0]);
+        assert_eq!(c.force([0.03, 0.0, 0.0], [0.0; 3], 1e-3, 1e-5), [0.0; 3]);
+    }
+
+    #[test]
+    fn damping_opposes_approach_and_friction_is_capped_by_coulomb() {
+        let c = contact();
+        let d = [0.0, 0.0, 0.02];
+        let still = c.force(d, [0.0; 3], 1.0, 1.0)[2];
+        let approaching = c.force(d, [0.0, 0.0, -1.0], 1.0, 1.0)[2];
+        let leaving = c.force(d, [0.0, 0.0, 1.0], 1.0, 1.0)[2];
+        assert!(approaching > still && leaving < still);
+        // Sliding along x: friction mu |F_n| against it (large reduced mass:
+        // the no-reversal cap does not bind).
+        let f = c.force(d, [2.0, 0.0, 0.0], 1e3, 1.0);
+        assert!((f[0] + 0.5 * f[2]).abs() < 1e-12 * f[2]);
+        // A light pair cannot be reversed within one step.
+        let f = c.force(d, [2.0, 0.0, 0.0], 1e-6, 1e-3);
+        assert!((f[0] + 1e-6 * 2.0 / 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn duration_matches_the_hertz_formula() {
+        // validation.md: t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5), K = 4/3 E* sqrt(R*).
+        let (k, m, v, r): (Real, Real, Real, Real) = (5e5, 3.76e-4, 7.0, 0.0125);
+        let e = 3.0 * k / (4.0 * r.sqrt());
+        let tc = 2.87 * (m * m / (r * e * e * v)).powf(0.2);
+        let c = contact();
+        assert!((c.duration(m, v) / tc - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn least_squares_solve_recovers_a_linear_system() {
+        let m = [
+            [4.0, 1.0, 0.0, 0.5],
+            [1.0, 3.0, 0.2, 0.0],
+            [0.0, 0.2, 2.0, 0.1],
+            [0.5, 0.0, 0.1, 1.0],
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let b = [0, 1, 2, 3].map(|r| (0..4).map(|c| m[r][c] * x[c]).sum::<Real>());
+        let got = solve4(m, b).unwrap();
+        for k in 0..4 {
+            assert!((got[k] - x[k]).abs() < 1e-12);
+        }
+        assert!(solve4([[0.0; 4]; 4], [1.0; 4]).is_none());
+    }
+}

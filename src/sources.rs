@@ -1,0 +1,1075 @@
+//! Gas sources: the oxygen lance (a star of nozzles above the bath, thesis
+//! section 5.6) and bottom-stirring tuyeres. An [`Emitter`] seeds gas particles
+//! on each nozzle's exit disc in batches, at the mean rate and momentum flow the
+//! case asks for, deterministically from a seed.
+
+// Checks are written `!(x > 0.0)` on purpose: they also reject NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::Real;
+use crate::config::Invalid;
+use rand_pcg::Pcg64;
+use rand_pcg::rand_core::Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A top-blown lance: `nozzles` exits on a circle around the lance axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LanceCfg {
+    /// The gas phase seeded (e.g. "oxygen").
+    pub phase: String,
+    /// x, y of the lance axis.
+    #[serde(default)]
+    pub axis: [Real; 2],
+    /// Absolute height of the nozzle exits (give this or `height`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_z: Option<Real>,
+    /// Height of the nozzle exits above the still bath level.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<Real>,
+    /// The thesis uses a star of six.
+    #[serde(default = "default_nozzles")]
+    pub nozzles: u32,
+    /// Angle of each nozzle axis from the vertical, tilted outwards. The thesis
+    /// blows straight down; industrial lances use 12 to 17.5 degrees.
+    #[serde(default)]
+    pub inclination_deg: Real,
+    #[serde(default = "default_circle_radius")]
+    pub nozzle_circle_radius: Real,
+    /// Exit diameter of each nozzle (the thesis' throat, 7 mm).
+    #[serde(default = "default_nozzle_diameter")]
+    pub nozzle_diameter: Real,
+    /// Exit speed of the seeded particles (m/s, thesis about 7); default: the
+    /// real exit speed from `flow_rate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<Real>,
+    /// Half-width of the uniform random velocity added on each axis
+    /// transverse to the nozzle (m/s).
+    #[serde(default = "default_spread")]
+    pub speed_spread: Real,
+    /// Seeded particles per second, all nozzles together.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<Real>,
+    /// Seeded gas mass per second (kg/s), all nozzles together.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_rate: Option<Real>,
+    /// Real gas volume flow of all nozzles (m^3/s at `gas_density`): the
+    /// simulation then matches the real momentum flow.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_rate: Option<Real>,
+    /// Density of the real gas at the exit (kg/m^3), with `flow_rate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gas_density: Option<Real>,
+    #[serde(default)]
+    pub start_time: Real,
+    /// Default: the lance never stops.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_time: Option<Real>,
+}
+
+/// Bottom stirring: a single nozzle in the floor, blowing upward by default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TuyereCfg {
+    pub phase: String,
+    /// Centre of the exit disc.
+    pub position: [Real; 3],
+    #[serde(default = "default_up")]
+    pub direction: [Real; 3],
+    pub diameter: Real,
+    pub speed: Real,
+    #[serde(default = "default_spread")]
+    pub speed_spread: Real,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<Real>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_rate: Option<Real>,
+    #[serde(default)]
+    pub start_time: Real,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_time: Option<Real>,
+}
+
+fn default_nozzles() -> u32 {
+    6
+}
+fn default_circle_radius() -> Real {
+    0.035
+}
+fn default_nozzle_diameter() -> Real {
+    0.007
+}
+fn default_spread() -> Real {
+    0.08
+}
+fn default_up() -> [Real; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+fn bad(key: &str, message: String) -> Result<(), Invalid> {
+    Err((vec![key.to_string()], message))
+}
+
+fn positive(key: &str, v: Real) -> Result<(), Invalid> {
+    if !(v > 0.0 && v.is_finite()) {
+        return bad(key, format!("must be a positive number, got {v}"));
+    }
+    Ok(())
+}
+
+fn positive_opt(key: &str, v: Option<Real>) -> Result<(), Invalid> {
+    v.map_or(Ok(()), |v| positive(key, v))
+}
+
+/// Checks shared by lances and tuyeres.
+fn validate_common(spread: Real, start: Real, end: Option<Real>) -> Result<(), Invalid> {
+    if !(spread >= 0.0 && spread.is_finite()) {
+        return bad("speed_spread", format!("must be >= 0, got {spread}"));
+    }
+    if !(start >= 0.0 && start.is_finite()) {
+        return bad("start_time", format!("must be >= 0, got {start}"));
+    }
+    if let Some(e) = end
+        && !(e > start && e.is_finite())
+    {
+        return bad(
+            "end_time",
+            format!("must be after start_time ({start}), got {e}"),
+        );
+    }
+    Ok(())
+}
+
+/// The key of the second rate given, if more than one is.
+fn second_rate(given: &[(&str, bool)]) -> Option<String> {
+    let mut keys = given.iter().filter(|(_, g)| *g).map(|(k, _)| *k);
+    keys.next()?;
+    keys.next().map(str::to_string)
+}
+
+impl LanceCfg {
+    /// The key path (relative to the lance table) and message of the first problem.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        if self.phase.trim().is_empty() {
+            return bad("phase", "must name the gas phase to seed".into());
+        }
+        if self.axis.iter().any(|a| !a.is_finite()) {
+            return bad("axis", "must be finite".into());
+        }
+        match (self.tip_z, self.height) {
+            (Some(_), Some(_)) => {
+                return bad(
+                    "height",
+                    "give either tip_z (absolute) or height (above the bath), not both".into(),
+                );
+            }
+            (None, None) => {
+                return bad(
+                    "height",
+                    "give the nozzle height: tip_z (absolute) or height (above the bath)".into(),
+                );
+            }
+            (Some(z), None) if !z.is_finite() => {
+                return bad("tip_z", format!("must be finite, got {z}"));
+            }
+            (None, Some(h)) => positive("height", h)?,
+            _ => {}
+        }
+        if self.nozzles < 1 {
+            return bad("nozzles", "a lance needs at least one nozzle".into());
+        }
+        let inc = self.inclination_deg;
+        if !(0.0..90.0).contains(&inc) {
+            return bad(
+                "inclination_deg",
+                format!("must lie in [0, 90) degrees from the vertical, got {inc}"),
+            );
+        }
+        let r = self.nozzle_circle_radius;
+        if !(r >= 0.0 && r.is_finite()) {
+            return bad("nozzle_circle_radius", format!("must be >= 0, got {r}"));
+        }
+        if self.nozzles > 1 && r == 0.0 {
+            return bad(
+                "nozzle_circle_radius",
+                "must be positive for more than one nozzle, or the exits coincide".into(),
+            );
+        }
+        positive("nozzle_diameter", self.nozzle_diameter)?;
+        positive_opt("speed", self.speed)?;
+        positive_opt("rate", self.rate)?;
+        positive_opt("mass_rate", self.mass_rate)?;
+        positive_opt("flow_rate", self.flow_rate)?;
+        positive_opt("gas_density", self.gas_density)?;
+        let physical = self.flow_rate.is_some() || self.gas_density.is_some();
+        if let Some(key) = second_rate(&[
+            ("rate", self.rate.is_some()),
+            ("mass_rate", self.mass_rate.is_some()),
+            ("flow_rate", physical),
+        ]) {
+            return bad(
+                &key,
+                "give one rate only: rate, mass_rate, or flow_rate with gas_density".into(),
+            );
+        }
+        match (self.flow_rate, self.gas_density) {
+            (Some(_), None) => {
+                return bad(
+                    "gas_density",
+                    "flow_rate needs gas_density, the real gas density at the exit".into(),
+                );
+            }
+            (None, Some(_)) => {
+                return bad(
+                    "flow_rate",
+                    "gas_density is only used with flow_rate, the real volume flow".into(),
+                );
+            }
+            _ => {}
+        }
+        if self.speed.is_none() && self.flow_rate.is_none() {
+            return bad(
+                "speed",
+                "give the jet exit speed, or flow_rate and gas_density to derive it".into(),
+            );
+        }
+        validate_common(self.speed_spread, self.start_time, self.end_time)
+    }
+}
+
+impl TuyereCfg {
+    /// The key path (relative to the tuyere table) and message of the first problem.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        if self.phase.trim().is_empty() {
+            return bad("phase", "must name the gas phase to seed".into());
+        }
+        if self.position.iter().any(|a| !a.is_finite()) {
+            return bad("position", "must be finite".into());
+        }
+        let d = self.direction;
+        if !d.iter().all(|a| a.is_finite()) || dot(d, d) == 0.0 {
+            return bad("direction", "must be a finite, non-zero vector".into());
+        }
+        positive("diameter", self.diameter)?;
+        positive("speed", self.speed)?;
+        positive_opt("rate", self.rate)?;
+        positive_opt("mass_rate", self.mass_rate)?;
+        if self.rate.is_some() && self.mass_rate.is_some() {
+            return bad("mass_rate", "give one rate only: rate or mass_rate".into());
+        }
+        validate_common(self.speed_spread, self.start_time, self.end_time)
+    }
+}
+
+/// One nozzle exit: a disc perpendicular to `axis` centred on `exit`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Nozzle {
+    pub exit: [Real; 3],
+    /// Unit vector of the jet.
+    pub axis: [Real; 3],
+    /// Unit vectors spanning the exit disc.
+    e1: [Real; 3],
+    e2: [Real; 3],
+}
+
+impl Nozzle {
+    fn new(exit: [Real; 3], axis: [Real; 3], e1: [Real; 3]) -> Self {
+        Self {
+            exit,
+            axis,
+            e1,
+            e2: cross(axis, e1),
+        }
+    }
+}
+
+/// What the lance and tuyere constructors share.
+struct Jet<'a> {
+    phase: &'a str,
+    nozzles: Vec<Nozzle>,
+    diameter: Real,
+    speed: Real,
+    spread: Real,
+    /// Particles per second; `None`: every point of the disc pattern each batch.
+    rate: Option<Real>,
+    start_time: Real,
+    end_time: Option<Real>,
+}
+
+/// Seeds gas particles; the whole state serializes for checkpoints.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Emitter {
+    phase: String,
+    nozzles: Vec<Nozzle>,
+    /// Offsets on the exit disc along (e1, e2), farthest-point first so that
+    /// any run of consecutive entries is spread over the disc.
+    pattern: Vec<[Real; 2]>,
+    speed: Real,
+    spread: Real,
+    mass: Real,
+    /// Batch interval: the last batch has moved one spacing from the exit.
+    tau: Real,
+    /// Mean particles per batch, all nozzles together.
+    per_batch: Real,
+    start_time: Real,
+    end_time: Option<Real>,
+    rng: Pcg64,
+    /// Index of the next batch, due at start_time + batch * tau. The rounding
+    /// of per_batch is carried by it: batches 0..k hold floor(k per_batch).
+    batch: u64,
+}
+
+impl Emitter {
+    /// A lance seeding particles of mass `gas_particle_mass` at `gas_spacing`;
+    /// `bath_level` is the still bath height that `height` is measured from.
+    /// Emitters built with the same seed differ through `index`.
+    pub fn lance(
+        cfg: &LanceCfg,
+        gas_particle_mass: Real,
+        gas_spacing: Real,
+        bath_level: Real,
+        seed: u64,
+        index: u64,
+    ) -> Result<Self, String> {
+        cfg.validate().map_err(describe)?;
+        let tip_z = match (cfg.tip_z, cfg.height) {
+            (Some(z), _) => z,
+            (None, h) => bath_level + h.expect("validated: tip_z or height"),
+        };
+        let n = cfg.nozzles as Real;
+        let inc = cfg.inclination_deg.to_radians();
+        let nozzles = (0..cfg.nozzles)
+            .map(|k| {
+                let phi = 2.0 * PI * k as Real / n;
+                let (s, c) = phi.sin_cos();
+                let r = cfg.nozzle_circle_radius;
+                Nozzle::new(
+                    [cfg.axis[0] + r * c, cfg.axis[1] + r * s, tip_z],
+                    [inc.sin() * c, inc.sin() * s, -inc.cos()],
+                    // Tangential, so the pattern turns with the star.
+                    [-s, c, 0.0],
+                )
+            })
+            .collect();
+        let real_speed = cfg
+            .flow_rate
+            .map(|q| q / (n * PI * cfg.nozzle_diameter.powi(2) / 4.0));
+        let speed = cfg
+            .speed
+            .or(real_speed)
+            .expect("validated: speed or flow_rate");
+        let rate = match (cfg.rate, cfg.mass_rate, cfg.flow_rate, cfg.gas_density) {
+            (Some(r), ..) => Some(r),
+            (_, Some(mr), ..) => Some(mr / gas_particle_mass),
+            // Match the real momentum flow rho_g Q u0 with the simulated R m u.
+            (.., Some(q), Some(rho)) => {
+                let u0 = real_speed.expect("flow_rate given");
+                Some(rho * q * u0 / (gas_particle_mass * speed))
+            }
+            _ => None,
+        };
+        Self::build(
+            Jet {
+                phase: &cfg.phase,
+                nozzles,
+                diameter: cfg.nozzle_diameter,
+                speed,
+                spread: cfg.speed_spread,
+                rate,
+                start_time: cfg.start_time,
+                end_time: cfg.end_time,
+            },
+            gas_particle_mass,
+            gas_spacing,
+            seed,
+            index,
+        )
+    }
+
+    /// A tuyere; see [`Emitter::lance`] for the other arguments.
+    pub fn tuyere(
+        cfg: &TuyereCfg,
+        gas_particle_mass: Real,
+        gas_spacing: Real,
+        seed: u64,
+        index: u64,
+    ) -> Result<Self, String> {
+        cfg.validate().map_err(describe)?;
+        let axis = scale(
+            cfg.direction,
+            1.0 / dot(cfg.direction, cfg.direction).sqrt(),
+        );
+        let helper = if axis[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let e1 = cross(axis, helper);
+        let e1 = scale(e1, 1.0 / dot(e1, e1).sqrt());
+        Self::build(
+            Jet {
+                phase: &cfg.phase,
+                nozzles: vec![Nozzle::new(cfg.position, axis, e1)],
+                diameter: cfg.diameter,
+                speed: cfg.speed,
+                spread: cfg.speed_spread,
+                rate: cfg.rate.or(cfg.mass_rate.map(|mr| mr / gas_particle_mass)),
+                start_time: cfg.start_time,
+                end_time: cfg.end_time,
+            },
+            gas_particle_mass,
+            gas_spacing,
+            seed,
+            index,
+        )
+    }
+
+    fn build(jet: Jet, mass: Real, spacing: Real, seed: u64, index: u64) -> Result<Self, String> {
+        if !(mass > 0.0 && mass.is_finite()) {
+            return Err(format!(
+                "the gas particle mass must be positive, got {mass}"
+            ));
+        }
+        if !(spacing > 0.0 && spacing.is_finite()) {
+            return Err(format!("the gas spacing must be positive, got {spacing}"));
+        }
+        let pattern = disc_pattern(jet.diameter, spacing);
+        let points = pattern.len() as Real;
+        let n = jet.nozzles.len() as Real;
+        let tau = spacing / jet.speed;
+        let per_batch = jet.rate.map_or(points * n, |r| r * tau);
+        let need = (per_batch.ceil() / n).ceil();
+        if need > points {
+            return Err(format!(
+                "the rate needs {need} particles per batch on each nozzle but an exit \
+                 disc of diameter {} holds only {points} at spacing {spacing}: \
+                 lower the rate, widen the nozzle or raise the speed",
+                jet.diameter
+            ));
+        }
+        Ok(Self {
+            phase: jet.phase.to_string(),
+            nozzles: jet.nozzles,
+            pattern,
+            speed: jet.speed,
+            spread: jet.spread,
+            mass,
+            tau,
+            per_batch,
+            start_time: jet.start_time,
+            end_time: jet.end_time,
+            rng: stream_rng(seed, index),
+            batch: 0,
+        })
+    }
+
+    /// Appends the (position, velocity) of the particles seeded in
+    /// [time, time + dt), positioned at time + dt. Batches due earlier and not
+    /// yet emitted are emitted too, advanced by their age, so none is lost.
+    pub fn emit(&mut self, time: Real, dt: Real, out: &mut Vec<([Real; 3], [Real; 3])>) {
+        let now = time + dt;
+        let n = self.nozzles.len() as u64;
+        let points = self.pattern.len() as u64;
+        loop {
+            let t = self.start_time + self.batch as Real * self.tau;
+            if !(t < now) || self.end_time.is_some_and(|e| t >= e) {
+                return;
+            }
+            let age = now - t;
+            let before = cumulative(self.batch, self.per_batch);
+            let after = cumulative(self.batch + 1, self.per_batch);
+            for (j, nz) in (0u64..).zip(&self.nozzles) {
+                // Particle c of the whole run goes to nozzle c mod n, so each
+                // nozzle gets its share of the rounding; it walks the pattern
+                // cyclically so every disc point is used equally in the long run.
+                let done = (before + n - 1 - j) / n;
+                let count = (after + n - 1 - j) / n - done;
+                for i in done..done + count {
+                    let [a, b] = self.pattern[(i % points) as usize];
+                    let u1 = symmetric(&mut self.rng, self.spread);
+                    let u2 = symmetric(&mut self.rng, self.spread);
+                    let v = add(
+                        scale(nz.axis, self.speed),
+                        add(scale(nz.e1, u1), scale(nz.e2, u2)),
+                    );
+                    let x = add(
+                        nz.exit,
+                        add(add(scale(nz.e1, a), scale(nz.e2, b)), scale(v, age)),
+                    );
+                    out.push((x, v));
+                }
+            }
+            self.batch += 1;
+        }
+    }
+
+    /// The simulated momentum flow R m u (N), all nozzles together.
+    pub fn momentum_flow(&self) -> Real {
+        self.particle_rate() * self.mass * self.speed
+    }
+
+    /// Mean seeded particles per second, all nozzles together.
+    pub fn particle_rate(&self) -> Real {
+        self.per_batch / self.tau
+    }
+
+    /// Particles seeded so far.
+    pub fn seeded(&self) -> u64 {
+        cumulative(self.batch, self.per_batch)
+    }
+
+    /// Height of the nozzle exits (of the first nozzle for a tuyere).
+    pub fn tip_z(&self) -> Real {
+        self.nozzles[0].exit[2]
+    }
+
+    /// Speed of the seeded particles along the nozzle axis.
+    pub fn exit_speed(&self) -> Real {
+        self.speed
+    }
+
+    /// The fastest seeded particle: the transverse parts are orthogonal to the axis.
+    pub fn speed_limit(&self) -> Real {
+        (self.speed.powi(2) + 2.0 * self.spread.powi(2)).sqrt()
+    }
+
+    /// The gas phase the particles join.
+    pub fn phase(&self) -> &str {
+        &self.phase
+    }
+
+    /// The exits, lance nozzle k at angle 2 pi k / n.
+    pub fn nozzles(&self) -> &[Nozzle] {
+        &self.nozzles
+    }
+}
+
+/// Momentum number J = M / (rho_l g h^3) of a jet of momentum flow `m_flow`
+/// from height `lance_height` above the bath.
+pub fn momentum_number(m_flow: Real, rho_liquid: Real, g: Real, lance_height: Real) -> Real {
+    m_flow / (rho_liquid * g * lance_height.powi(3))
+}
+
+/// Cavity depth n (m) from Banks and Chandrasekhara's
+/// J = pi / (2 K^2) (n/h) (1 + n/h)^2, for momentum number `j`, jet constant
+/// `k` and lance height `h`.
+pub fn banks_chandrasekhara_depth(j: Real, k: Real, h: Real) -> Real {
+    let c = 2.0 * k * k * j / PI;
+    // x (1 + x)^2 is increasing and convex for x >= 0, so Newton from an upper
+    // bound of the root decreases monotonically to it: stop when it stalls.
+    let mut x = c.min(c.cbrt());
+    loop {
+        let f = x * (1.0 + x).powi(2) - c;
+        let df = (1.0 + x) * (1.0 + 3.0 * x);
+        let next = x - f / df;
+        if !(next < x) {
+            return x * h;
+        }
+        x = next;
+    }
+}
+
+/// floor(k q): particles in batches 0..k.
+fn cumulative(k: u64, q: Real) -> u64 {
+    (k as Real * q).floor() as u64
+}
+
+/// A square lattice of the gas spacing clipped to the disc, so that batches one
+/// spacing apart seed one particle per spacing^3, the gas phase's own packing.
+fn disc_pattern(diameter: Real, spacing: Real) -> Vec<[Real; 2]> {
+    let r = 0.5 * diameter / spacing;
+    let m = r.floor() as i64;
+    let pts: Vec<[Real; 2]> = (-m..=m)
+        .flat_map(|j| (-m..=m).map(move |i| [i as Real, j as Real]))
+        // The tolerance keeps points that sit on the rim up to rounding.
+        .filter(|p| p[0] * p[0] + p[1] * p[1] <= r * r + 1e-9)
+        .map(|p| [p[0] * spacing, p[1] * spacing])
+        .collect();
+    let mut near: Vec<Real> = pts.iter().map(|p| p[0].hypot(p[1])).collect();
+    let mut next = near
+        .iter()
+        .position(|&d| d == 0.0)
+        .expect("the centre is a lattice point");
+    let mut order = Vec::with_capacity(pts.len());
+    loop {
+        let c = pts[next];
+        order.push(c);
+        near[next] = Real::NEG_INFINITY;
+        for (d, p) in near.iter_mut().zip(&pts) {
+            *d = d.min((p[0] - c[0]).hypot(p[1] - c[1]));
+        }
+        // The first of equal distances wins, so the order is reproducible.
+        let (i, far) = near
+            .iter()
+            .enumerate()
+            .fold((0, Real::NEG_INFINITY), |best, (i, &d)| {
+                if d > best.1 { (i, d) } else { best }
+            });
+        if far == Real::NEG_INFINITY {
+            return order;
+        }
+        next = i;
+    }
+}
+
+/// The generator of emitter `index`: Pcg64 streams that differ only in the
+/// increment can be correlated, so the index also scrambles the state.
+fn stream_rng(seed: u64, index: u64) -> Pcg64 {
+    let hi = splitmix64(seed);
+    let lo = splitmix64(hi ^ splitmix64(index));
+    Pcg64::new((u128::from(hi) << 64) | u128::from(lo), u128::from(index))
+}
+
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Uniform in [-half, half): 53 random bits scaled, the same on every platform.
+fn symmetric(rng: &mut Pcg64, half: Real) -> Real {
+    let u = (rng.next_u64() >> 11) as Real / (1u64 << 53) as Real;
+    half * (2.0 * u - 1.0)
+}
+
+fn describe((key, message): Invalid) -> String {
+    format!("key `{}`: {message}", key.join("."))
+}
+
+fn add(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn scale(a: [Real; 3], s: Real) -> [Real; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn dot(a: [Real; 3], b: [Real; 3]) -> Real {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const S: Real = 0.003;
+    const RHO_G: Real = 1.2;
+
+    fn mass() -> Real {
+        RHO_G * S.powi(3)
+    }
+
+    fn lance_cfg(extra: &str) -> LanceCfg {
+        toml::from_str(&format!("phase = \"oxygen\"\n{extra}")).expect("valid lance table")
+    }
+
+    fn lance(extra: &str, spacing: Real, seed: u64) -> Emitter {
+        Emitter::lance(&lance_cfg(extra), mass(), spacing, 0.0, seed, 0).expect("feasible lance")
+    }
+
+    /// Steps from 0 to `until` (the last step shortened); each particle comes
+    /// with the end time of its step, when its position holds.
+    fn run(e: &mut Emitter, dt: Real, until: Real) -> Vec<(Real, [Real; 3], [Real; 3])> {
+        let (mut out, mut all) = (Vec::new(), Vec::new());
+        for i in 0u64.. {
+            let t = i as Real * dt;
+            if t >= until {
+                break;
+            }
+            let step = dt.min(until - t);
+            e.emit(t, step, &mut out);
+            all.extend(out.drain(..).map(|(x, v)| (t + step, x, v)));
+        }
+        all
+    }
+
+    fn sub(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
+        add(a, scale(b, -1.0))
+    }
+
+    fn norm(a: [Real; 3]) -> Real {
+        dot(a, a).sqrt()
+    }
+
+    /// The nozzle a particle came from (nearest exit line) and its emission time.
+    fn origin(e: &Emitter, x: [Real; 3]) -> (usize, Real) {
+        let (k, _) = e
+            .nozzles()
+            .iter()
+            .map(|nz| {
+                let r = sub(x, nz.exit);
+                norm(sub(r, scale(nz.axis, dot(r, nz.axis))))
+            })
+            .enumerate()
+            .fold(
+                (0, Real::INFINITY),
+                |b, (i, d)| if d < b.1 { (i, d) } else { b },
+            );
+        let nz = &e.nozzles()[k];
+        (k, dot(sub(x, nz.exit), nz.axis) / e.exit_speed())
+    }
+
+    #[test]
+    fn star_exits_are_equally_spaced_on_the_circle_at_tip_z() {
+        let e = lance(
+            "tip_z = 1.2\naxis = [0.1, -0.2]\ninclination_deg = 15.0\nspeed = 7.0",
+            0.01,
+            1,
+        );
+        assert_eq!(e.tip_z(), 1.2);
+        let inc = 15.0_f64.to_radians();
+        for (k, nz) in e.nozzles().iter().enumerate() {
+            let phi = 2.0 * PI * k as Real / 6.0;
+            let want = [0.1 + 0.035 * phi.cos(), -0.2 + 0.035 * phi.sin(), 1.2];
+            assert!(
+                norm(sub(nz.exit, want)) < 1e-12,
+                "nozzle {k}: {:?}",
+                nz.exit
+            );
+            let axis = [inc.sin() * phi.cos(), inc.sin() * phi.sin(), -inc.cos()];
+            assert!(
+                norm(sub(nz.axis, axis)) < 1e-12,
+                "nozzle {k}: {:?}",
+                nz.axis
+            );
+        }
+        // The spacing exceeds the 7 mm exit: one particle per nozzle, at its
+        // centre, once moved back by its age.
+        let mut e = e;
+        let tau = 0.01 / 7.0;
+        let mut out = Vec::new();
+        e.emit(0.0, 0.5 * tau, &mut out);
+        assert_eq!(out.len(), 6);
+        for (k, (x, v)) in out.iter().enumerate() {
+            let back = sub(*x, scale(*v, 0.5 * tau));
+            assert!(norm(sub(back, e.nozzles()[k].exit)) < 1e-12);
+        }
+    }
+
+    #[test]
+    fn mean_velocity_of_each_nozzle_follows_its_inclined_axis() {
+        let mut e = lance("tip_z = 1.0\ninclination_deg = 12.0\nspeed = 7.0", 0.01, 3);
+        let all = run(&mut e, 0.3 * 0.01 / 7.0, 3.0);
+        let inc = 12.0_f64.to_radians();
+        let spread = 0.08;
+        for (k, nz) in e.nozzles().iter().enumerate() {
+            let vs: Vec<[Real; 3]> = all
+                .iter()
+                .filter(|(_, x, _)| origin(&e, *x).0 == k)
+                .map(|p| p.2)
+                .collect();
+            let n = vs.len() as Real;
+            assert!(n > 2000.0, "nozzle {k}: only {n} particles");
+            let mean = scale(vs.iter().fold([0.0; 3], |s, v| add(s, *v)), 1.0 / n);
+            assert!((dot(mean, nz.axis) - 7.0).abs() < 1e-9);
+            // Each transverse mean is uniform noise of sd spread / sqrt(3 n).
+            let tol = 4.0 * spread / (3.0 * n).sqrt();
+            let transverse = sub(mean, scale(nz.axis, dot(mean, nz.axis)));
+            assert!(
+                norm(transverse) < 2.0_f64.sqrt() * tol,
+                "nozzle {k}: {transverse:?}"
+            );
+            let angle = (-mean[2] / norm(mean)).acos();
+            assert!((angle - inc).abs() < tol / 7.0 * 2.0, "nozzle {k}: {angle}");
+            let phi = 2.0 * PI * k as Real / 6.0;
+            let outwards = mean[0] * phi.cos() + mean[1] * phi.sin();
+            assert!(outwards > 0.9 * 7.0 * inc.sin());
+            // The spread is really there: sd of a transverse component spread / sqrt(3).
+            let var = vs
+                .iter()
+                .map(|v| dot(sub(*v, mean), nz.e1).powi(2))
+                .sum::<Real>()
+                / n;
+            let sd = var.sqrt() * 3.0_f64.sqrt();
+            assert!((sd - spread).abs() < 0.1 * spread, "nozzle {k}: sd {sd}");
+        }
+    }
+
+    #[test]
+    fn long_run_rate_matches_every_spec_for_any_step() {
+        let m = mass();
+        let specs = [
+            ("speed = 7.0", 5.0 * 6.0 * 7.0 / S),
+            ("speed = 7.0\nrate = 25000.0", 25000.0),
+            ("speed = 7.0\nmass_rate = 1e-3", 1e-3 / m),
+            ("flow_rate = 1.5e-3\ngas_density = 1.2", 1.5e-3 * 1.2 / m),
+        ];
+        for (spec, rate) in specs {
+            let probe = lance(&format!("tip_z = 1.0\n{spec}"), S, 1);
+            let rel = (probe.particle_rate() - rate).abs() / rate;
+            assert!(rel < 1e-12, "{spec}: rate {}", probe.particle_rate());
+            let tau = S / probe.exit_speed();
+            let batch = (rate * tau).ceil();
+            for dt in [0.25 * tau, 0.37 * tau, 2.3 * tau] {
+                let mut e = lance(&format!("tip_z = 1.0\n{spec}"), S, 1);
+                let count = run(&mut e, dt, 1.0).len() as Real;
+                assert!(
+                    (count - rate).abs() <= batch,
+                    "{spec}, dt {dt}: {count} particles in 1 s, want {rate}"
+                );
+                assert_eq!(e.seeded() as Real, count);
+            }
+        }
+    }
+
+    #[test]
+    fn batches_never_overlap_the_previous_batch_of_their_nozzle() {
+        let s = 0.002;
+        for spec in ["", "rate = 40000.0"] {
+            for dt in [0.37 * s / 7.0, 2.3 * s / 7.0] {
+                let cfg = format!(
+                    "tip_z = 1.0\ninclination_deg = 15.0\nspeed = 7.0\nspeed_spread = 0.3\n{spec}"
+                );
+                let mut e = lance(&cfg, s, 5);
+                let tau = s / 7.0;
+                let all = run(&mut e, dt, 40.0 * tau);
+                let mut batches: std::collections::BTreeMap<(usize, i64), Vec<_>> =
+                    Default::default();
+                for &(t_end, x, v) in &all {
+                    let (k, age) = origin(&e, x);
+                    let b = ((t_end - age) / tau).round() as i64;
+                    batches.entry((k, b)).or_default().push((t_end, x, v));
+                }
+                assert!(batches.len() > 6 * 30);
+                let at = |p: &(Real, [Real; 3], [Real; 3]), t: Real| add(p.1, scale(p.2, t - p.0));
+                for ((k, b), this) in &batches {
+                    let Some(prev) = batches.get(&(*k, b - 1)) else {
+                        continue;
+                    };
+                    for later in [0.0, 5.0, 50.0] {
+                        let t = (*b as Real + later) * tau;
+                        for p in this {
+                            for q in prev {
+                                let d = norm(sub(at(p, t), at(q, t)));
+                                assert!(d >= 0.9 * s, "{spec} dt {dt}: batches {b}-1, {b}: {d}");
+                            }
+                        }
+                    }
+                    // At emission the batch itself sits on the lattice of the spacing.
+                    let t = *b as Real * tau;
+                    for (i, p) in this.iter().enumerate() {
+                        for q in &this[i + 1..] {
+                            assert!(norm(sub(at(p, t), at(q, t))) >= 0.999 * s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn physical_spec_matches_the_real_momentum_flow() {
+        // Water-air validation case: one vertical 4 mm nozzle, 60 L/min.
+        let base = "height = 0.1\nnozzles = 1\nnozzle_circle_radius = 0.0\n\
+                    nozzle_diameter = 0.004\nflow_rate = 1e-3\ngas_density = 1.204";
+        let (q, rho) = (1e-3, 1.204);
+        let s: Real = 0.002;
+        let m = rho * s.powi(3);
+        let e = Emitter::lance(&lance_cfg(base), m, s, 0.25, 1, 0).unwrap();
+        assert!((e.tip_z() - 0.35).abs() < 1e-12);
+        let u0 = e.exit_speed();
+        assert!((u0 - q / (PI * 0.004_f64.powi(2) / 4.0)).abs() < 1e-9);
+        assert!((u0 - 79.6).abs() < 0.05, "u0 = {u0}");
+        let big_m = rho * q * u0;
+        assert!((e.momentum_flow() - big_m).abs() < 1e-12 * big_m);
+        assert!((e.momentum_flow() - 0.0958).abs() < 1e-4);
+
+        // A slower simulated jet carries the same momentum flow in more mass.
+        let cfg = lance_cfg(&format!("{base}\nspeed = 7.0"));
+        let heavy = 1e-6;
+        let mut e = Emitter::lance(&cfg, heavy, s, 0.25, 1, 0).unwrap();
+        assert_eq!(e.exit_speed(), 7.0);
+        assert!((e.particle_rate() * heavy * 7.0 - big_m).abs() < 1e-12 * big_m);
+        let axis = e.nozzles()[0].axis;
+        let span = 0.5;
+        let seeded: Real = run(&mut e, 1e-4, span)
+            .iter()
+            .map(|p| heavy * dot(p.2, axis))
+            .sum::<Real>()
+            / span;
+        let one_batch = (e.particle_rate() * s / 7.0).ceil() * heavy * 7.0 / span;
+        assert!((seeded - big_m).abs() <= one_batch, "{seeded} vs {big_m}");
+        // With the gas's own light particles that mass does not fit the disc.
+        let err = Emitter::lance(&cfg, m, s, 0.25, 1, 0).unwrap_err();
+        assert!(err.contains("holds only"), "{err}");
+    }
+
+    #[test]
+    fn banks_chandrasekhara_depths_match_the_validation_table() {
+        let j = momentum_number(0.0958, 998.0, 9.81, 0.05);
+        assert!((j - 7.8e-2).abs() < 1e-3, "J = {j}");
+        for (h, n64, n75) in [
+            (0.05, 0.035, 0.042),
+            (0.1, 0.018, 0.023),
+            (0.2, 0.006, 0.008),
+        ] {
+            let j = momentum_number(0.0958, 998.0, 9.81, h);
+            for (k, want) in [(6.4, n64), (7.5, n75)] {
+                let n = banks_chandrasekhara_depth(j, k, h);
+                assert!((n - want).abs() < 1e-3, "h {h}, K {k}: {n}");
+                let x = n / h;
+                let back = PI / (2.0 * k * k) * x * (1.0 + x).powi(2);
+                assert!((back - j).abs() < 1e-12 * j);
+            }
+        }
+        assert_eq!(banks_chandrasekhara_depth(0.0, 6.4, 0.1), 0.0);
+    }
+
+    #[test]
+    fn same_seed_same_particles_bit_for_bit() {
+        let cfg = "tip_z = 1.0\ninclination_deg = 14.0\nspeed = 7.0\nrate = 30000.0";
+        let bits = |seed: u64, index: u64| -> Vec<u64> {
+            let mut e = Emitter::lance(&lance_cfg(cfg), mass(), S, 0.0, seed, index).unwrap();
+            run(&mut e, 1.7e-4, 0.05)
+                .iter()
+                .flat_map(|p| p.1.into_iter().chain(p.2))
+                .map(Real::to_bits)
+                .collect()
+        };
+        let a = bits(42, 0);
+        assert!(!a.is_empty());
+        assert_eq!(a, bits(42, 0));
+        assert_ne!(a, bits(43, 0));
+        assert_ne!(a, bits(42, 1));
+        // Saved and read back mid-run, as a checkpoint would, it continues identically.
+        let mut e = Emitter::lance(&lance_cfg(cfg), mass(), S, 0.0, 7, 0).unwrap();
+        run(&mut e, 1e-4, 0.01);
+        let saved = toml::to_string(&e).unwrap();
+        let mut copy: Emitter = toml::from_str(&saved).unwrap();
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        e.emit(0.01, 1e-3, &mut x);
+        copy.emit(0.01, 1e-3, &mut y);
+        assert!(!x.is_empty());
+        assert_eq!(x, y);
+    }
+
+    #[test]
+    fn nothing_is_seeded_outside_the_blowing_window() {
+        let mut e = lance(
+            "tip_z = 1.0\nspeed = 7.0\nstart_time = 0.1\nend_time = 0.2",
+            S,
+            1,
+        );
+        let all = run(&mut e, 1e-4, 0.5);
+        let tau = S / 7.0;
+        let first = all.first().unwrap().0;
+        assert!(first > 0.1 && first <= 0.1 + 1e-4 + 1e-12);
+        for (t_end, x, _) in &all {
+            let born = t_end - origin(&e, *x).1;
+            assert!((0.1 - 1e-12..0.2).contains(&born), "born at {born}");
+        }
+        let batches = ((0.2 - 0.1) / tau).ceil();
+        assert_eq!(all.len() as Real, batches * 30.0);
+    }
+
+    #[test]
+    fn no_particle_exceeds_the_speed_limit() {
+        let mut e = lance("tip_z = 1.0\nspeed = 7.0\nspeed_spread = 0.5", S, 9);
+        let limit = e.speed_limit();
+        assert!(limit > 7.0 && limit < 7.0 + 0.5 * 2.0_f64.sqrt());
+        let all = run(&mut e, 1e-4, 0.1);
+        let fastest = all.iter().map(|p| norm(p.2)).fold(0.0, Real::max);
+        assert!(fastest <= limit);
+        assert!(fastest > 7.0 + 0.5 * (limit - 7.0));
+    }
+
+    #[test]
+    fn tuyere_blows_along_its_direction_from_a_perpendicular_disc() {
+        let cfg: TuyereCfg = toml::from_str(
+            "phase = \"air\"\nposition = [0.1, 0.0, 0.0]\ndirection = [1.0, 0.0, 1.0]\n\
+             diameter = 0.01\nspeed = 2.0\nrate = 5000.0",
+        )
+        .unwrap();
+        let mut e = Emitter::tuyere(&cfg, mass(), S, 1, 0).unwrap();
+        assert!((e.particle_rate() - 5000.0).abs() < 1e-9);
+        let axis = [0.5_f64.sqrt(), 0.0, 0.5_f64.sqrt()];
+        assert!(norm(sub(e.nozzles()[0].axis, axis)) < 1e-12);
+        let dt = 1e-4;
+        let all = run(&mut e, dt, 0.2);
+        let tau = S / 2.0;
+        for (t_end, x, v) in &all {
+            // Back at its emission time the particle lies on the exit disc.
+            let age = t_end - ((t_end / tau).floor() * tau).min(*t_end);
+            let back = sub(sub(*x, scale(*v, age)), cfg.position);
+            assert!(dot(back, axis).abs() < 1e-9);
+            assert!(norm(back) <= 0.005 + 1e-9);
+        }
+        let n = all.len() as Real;
+        let mean = scale(all.iter().fold([0.0; 3], |s, p| add(s, p.2)), 1.0 / n);
+        assert!(norm(sub(mean, scale(axis, 2.0))) < 0.01);
+    }
+
+    fn rejects(extra: &str, key: &str) {
+        let cfg = lance_cfg(extra);
+        let (path, message) = cfg.validate().expect_err(extra);
+        assert_eq!(path, vec![key.to_string()], "{extra}: {message}");
+        let err = Emitter::lance(&cfg, mass(), S, 0.0, 1, 0).unwrap_err();
+        assert!(err.contains(key), "{err}");
+    }
+
+    #[test]
+    fn validation_rejects_bad_lances() {
+        lance_cfg("tip_z = 1.0\nspeed = 7.0").validate().unwrap();
+        rejects("tip_z = 1.0\nheight = 0.5\nspeed = 7.0", "height");
+        rejects("speed = 7.0", "height");
+        rejects("tip_z = 1.0", "speed");
+        rejects(
+            "tip_z = 1.0\nspeed = 7.0\nrate = 1e4\nmass_rate = 1e-3",
+            "mass_rate",
+        );
+        rejects(
+            "tip_z = 1.0\nrate = 1e4\nflow_rate = 1e-3\ngas_density = 1.2",
+            "flow_rate",
+        );
+        rejects("tip_z = 1.0\nflow_rate = 1e-3", "gas_density");
+        rejects("tip_z = 1.0\nspeed = 7.0\ngas_density = 1.2", "flow_rate");
+        rejects("tip_z = 1.0\nspeed = 7.0\nnozzles = 0", "nozzles");
+        rejects("tip_z = 1.0\nspeed = -7.0", "speed");
+        rejects(
+            "tip_z = 1.0\nspeed = 7.0\ninclination_deg = 90.0",
+            "inclination_deg",
+        );
+        rejects("height = -0.1\nspeed = 7.0", "height");
+        rejects(
+            "tip_z = 1.0\nspeed = 7.0\nnozzle_diameter = 0.0",
+            "nozzle_diameter",
+        );
+        rejects("tip_z = 1.0\nspeed = 7.0\nend_time = 0.0", "end_time");
+        assert!(toml::from_str::<LanceCfg>("phase = \"o\"\nspeeed = 7.0").is_err());
+    }
+
+    #[test]
+    fn validation_rejects_bad_tuyeres() {
+        let tuyere = |extra: &str| -> TuyereCfg {
+            toml::from_str(&format!(
+                "phase = \"air\"\nposition = [0.0, 0.0, 0.0]\ndiameter = 0.01\n{extra}"
+            ))
+            .unwrap()
+        };
+        tuyere("speed = 1.0").validate().unwrap();
+        let key = |extra: &str| tuyere(extra).validate().unwrap_err().0;
+        assert_eq!(key("speed = 0.0"), vec!["speed"]);
+        assert_eq!(
+            key("speed = 1.0\ndirection = [0.0, 0.0, 0.0]"),
+            vec!["direction"]
+        );
+        assert_eq!(
+            key("speed = 1.0\nrate = 1.0\nmass_rate = 1.0"),
+            vec!["mass_rate"]
+        );
+        assert_eq!(
+            key("speed = 1.0\nspeed_spread = -1.0"),
+            vec!["speed_spread"]
+        );
+    }
+}

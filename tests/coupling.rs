@@ -1,0 +1,343 @@
+//! The SPH-DEM interface: contact mechanics, buoyancy, and pure SPH against
+//! SPH-DEM at the steel-oxygen density ratio.
+
+mod common;
+use sphdem::simulation::Simulation;
+
+/// Two fluids in a box without walls, zero gravity, the thesis' masses.
+fn pair_case(scheme: &str, extra: &str) -> String {
+    format!(
+        r#"
+[simulation]
+scheme = "{scheme}"
+end_time = 1.0
+output_interval = 1.0
+dt = 5.0e-4
+gravity = [0.0, 0.0, 0.0]
+[kernel]
+h = 0.05
+[domain]
+min = [-1.0, -1.0, -1.0]
+max = [1.0, 1.0, 1.0]
+[[phase]]
+name = "steel"
+kind = "liquid"
+rest_density = 7050.0
+spacing = 0.0175
+mass = 0.038
+eos = "ideal-gas"
+stiffness = 12.0
+[[phase]]
+name = "oxygen"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0336
+mass = 0.00038
+eos = "ideal-gas"
+stiffness = 12.0
+{extra}
+"#
+    )
+}
+
+fn momentum(sim: &Simulation) -> [f64; 3] {
+    let mut p = [0.0; 3];
+    for (f, props) in sim.fluid.iter().zip(&sim.props) {
+        for i in 0..f.len() {
+            let v = f.vel.get(i);
+            for k in 0..3 {
+                p[k] += props.mass * v[k];
+            }
+        }
+    }
+    p
+}
+
+#[test]
+fn head_on_liquid_gas_collision_conserves_momentum_and_separates() {
+    for scheme in ["wcsph", "seed"] {
+        // One-particle blocks: a resting steel particle, an oxygen particle
+        // 0.04 m above it at the lance speed.
+        let blocks = r#"
+[[block]]
+phase = "steel"
+min = [-0.00875, -0.00875, -0.00875]
+max = [0.00875, 0.00875, 0.00875]
+[[block]]
+phase = "oxygen"
+min = [-0.0168, -0.0168, 0.0232]
+max = [0.0168, 0.0168, 0.0568]
+velocity = [0.0, 0.0, -7.0]
+"#;
+        let sim_case = common::case(&pair_case(scheme, blocks));
+        let mut sim = Simulation::new(sim_case);
+        assert_eq!((sim.fluid[0].len(), sim.fluid[1].len()), (1, 1));
+        let p0 = momentum(&sim);
+        let scale = 0.00038 * 7.0;
+        let mut closest = f64::INFINITY;
+        for _ in 0..40 {
+            sim.step().unwrap();
+            let d = sim.fluid[1].pos.z[0] - sim.fluid[0].pos.z[0];
+            closest = closest.min(d);
+            let p = momentum(&sim);
+            for k in 0..3 {
+                assert!(
+                    (p[k] - p0[k]).abs() < 1e-12 * scale,
+                    "{scheme}: momentum drift {:e}",
+                    p[k] - p0[k]
+                );
+            }
+        }
+        let d = sim.fluid[1].pos.z[0] - sim.fluid[0].pos.z[0];
+        let vrel = sim.fluid[1].vel.z[0] - sim.fluid[0].vel.z[0];
+        println!(
+            "{scheme}: closest approach {closest:.5} m, final gap {d:.4} m, relative speed {vrel:.3} m/s, sub-steps {}",
+            sim.dem_substeps
+        );
+        assert!(
+            closest > 0.0 && closest < 0.025,
+            "{scheme}: the pair touched"
+        );
+        assert!(d > 0.025 && vrel > 0.0, "{scheme}: the pair separates");
+    }
+}
+
+/// A steel layer at rest on a floor (periodic sideways), the thesis'
+/// steel and oxygen; `extra` adds the oxygen.
+fn bath_case(scheme: &str, coupling: &str, extra: &str) -> String {
+    let steel_eos = if scheme == "seed" {
+        "eos = \"ideal-gas\"\nstiffness = 12.0\nviscosity = 28.0"
+    } else {
+        "eos = \"tait\"\nsound_speed = 15.0\nviscosity = 1.0"
+    };
+    format!(
+        r#"
+[simulation]
+scheme = "{scheme}"
+coupling = "{coupling}"
+end_time = 1.0
+output_interval = 1.0
+dt = {dt}
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.21, 0.21, 0.6]
+periodic = ["x", "y"]
+[[phase]]
+name = "steel"
+kind = "liquid"
+rest_density = 7050.0
+spacing = 0.0175
+mass = 0.038
+{steel_eos}
+[[phase]]
+name = "oxygen"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0336
+mass = 0.00038
+eos = "ideal-gas"
+stiffness = 12.0
+viscosity = 1.0
+[[block]]
+phase = "steel"
+min = [0.0, 0.0, 0.0]
+max = [0.21, 0.21, 0.105]
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.21, 0.21, 0.6]
+open_top = true
+{extra}
+"#,
+        dt = if scheme == "seed" {
+            "5.0e-4"
+        } else {
+            "\"auto\""
+        }
+    )
+}
+
+/// Highest steel particle centre (the top layer).
+fn steel_top(sim: &Simulation) -> f64 {
+    sim.fluid[0].pos.z.iter().cloned().fold(f64::MIN, f64::max)
+}
+
+#[test]
+fn a_gas_particle_fired_at_the_bath_does_not_pass_through() {
+    for scheme in ["wcsph", "seed"] {
+        let one = r#"
+[[block]]
+phase = "oxygen"
+min = [0.0882, 0.0882, 0.1882]
+max = [0.1218, 0.1218, 0.2218]
+velocity = [0.0, 0.0, -7.0]
+"#;
+        let mut sim = Simulation::new(common::case(&bath_case(scheme, "sph-dem", one)));
+        assert_eq!(sim.fluid[1].len(), 1);
+        let top0 = steel_top(&sim);
+        let mut lowest = f64::INFINITY;
+        while sim.time < 0.05 {
+            sim.step().unwrap();
+            lowest = lowest.min(sim.fluid[1].pos.z[0]);
+        }
+        println!(
+            "{scheme}: steel top {top0:.4} m, lowest oxygen {lowest:.4} m, final vz {:.3} m/s",
+            sim.fluid[1].vel.z[0]
+        );
+        assert!(
+            lowest > top0,
+            "{scheme}: the oxygen particle entered the steel"
+        );
+        assert_eq!(sim.fluid[1].len(), 1);
+    }
+}
+
+/// Oxygen fired down onto steel as a 3 x 3 x 4 block at 7 m/s, the thesis'
+/// seed scheme: with pure SPH the oxygen passes into the steel or the run
+/// blows up (thesis chapter 4); with SPH-DEM it stays above the surface.
+#[test]
+fn pure_sph_lets_oxygen_into_steel_where_sph_dem_does_not() {
+    let jet = r#"
+[[block]]
+phase = "oxygen"
+min = [0.0546, 0.0546, 0.15]
+max = [0.1554, 0.1554, 0.2844]
+velocity = [0.0, 0.0, -7.0]
+"#;
+    let mut inside = Vec::new();
+    for coupling in ["sph-dem", "pure-sph"] {
+        let mut sim = Simulation::new(common::case(&bath_case("seed", coupling, jet)));
+        let n = sim.fluid[1].len();
+        assert_eq!(n, 36);
+        let top0 = steel_top(&sim);
+        let mut worst: f64 = 0.0;
+        let mut blew_up = false;
+        while sim.time < 0.08 {
+            if sim.step().is_err() {
+                blew_up = true;
+                break;
+            }
+            // Oxygen deeper than one steel spacing under the surface.
+            let below = sim.fluid[1]
+                .pos
+                .z
+                .iter()
+                .filter(|&&z| z < top0 - 0.0175)
+                .count();
+            worst = worst.max(below as f64 / n as f64);
+        }
+        println!(
+            "{coupling}: max fraction of oxygen inside the steel {:.1} %, blew up: {blew_up}, deleted {}",
+            100.0 * worst,
+            sim.deleted[1]
+        );
+        inside.push((worst, blew_up || sim.deleted[1] > 0));
+    }
+    assert!(
+        inside[0].0 < 0.05 && !inside[0].1,
+        "SPH-DEM keeps the oxygen out"
+    );
+    assert!(
+        inside[1].0 > 0.2 || inside[1].1,
+        "pure SPH lets the oxygen in"
+    );
+}
+
+/// A 4 x 4 cm air pocket (2D: periodic across y) released near the bottom
+/// of a 20 cm water column rises to the surface (thesis 5.2.5: buoyancy).
+#[test]
+fn a_gas_pocket_rises_through_a_water_column() {
+    let dir = std::env::temp_dir().join(format!("sphdem-pocket-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dx = 0.01;
+    let mut water = String::from("x,y,z\n");
+    for k in 0..20 {
+        for j in 0..8 {
+            for i in 0..12 {
+                let p = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
+                let in_pocket = (0.04..0.08).contains(&p[0]) && (0.02..0.06).contains(&p[2]);
+                if !in_pocket {
+                    water.push_str(&format!("{},{},{}\n", p[0], p[1], p[2]));
+                }
+            }
+        }
+    }
+    std::fs::write(dir.join("water.csv"), water).unwrap();
+    let text = |buoyancy: bool| {
+        format!(
+            r#"
+[simulation]
+end_time = 1.0
+output_interval = 1.0
+artificial_viscosity = 0.05
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.08, 0.3]
+periodic = ["y"]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 1000.0
+spacing = 0.01
+sound_speed = 20.0
+viscosity = 1.0e-3
+[[phase]]
+name = "air"
+kind = "gas"
+rest_density = 1.2
+spacing = 0.01
+sound_speed = 20.0
+viscosity = 1.8e-5
+[dem]
+stiffness = 6600.0
+damping = 0.1
+friction = 0.0
+buoyancy = {buoyancy}
+[[initial]]
+phase = "water"
+file = "water.csv"
+[[block]]
+phase = "air"
+min = [0.04, 0.0, 0.02]
+max = [0.08, 0.08, 0.06]
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.08, 0.3]
+open_top = true
+"#
+        )
+    };
+    let mut risen = Vec::new();
+    for buoyancy in [true, false] {
+        let case = sphdem::config::parse(
+            dir.join("pocket.toml").to_str().unwrap(),
+            &text(buoyancy),
+            &[],
+        )
+        .unwrap();
+        let mut sim = Simulation::new(case);
+        assert_eq!((sim.fluid[0].len(), sim.fluid[1].len()), (1904, 128));
+        let mean_z = |sim: &Simulation| {
+            let z = &sim.fluid[1].pos.z;
+            z.iter().sum::<f64>() / z.len() as f64
+        };
+        let z0 = mean_z(&sim);
+        let mut top: f64 = z0;
+        while sim.time < 0.6 {
+            sim.step().unwrap();
+            top = top.max(mean_z(&sim));
+        }
+        println!(
+            "buoyancy {buoyancy}: mean air height {z0:.3} -> highest {top:.3} m, end {:.3} m, water surface 0.20 m",
+            mean_z(&sim)
+        );
+        risen.push(top);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(risen[0] > 0.17, "with buoyancy the pocket reaches the surface");
+}
