@@ -294,6 +294,10 @@ pub struct BlockCfg {
 pub enum Shape {
     None,
     Box,
+    /// The parametric vessel of `[boundary.converter]`, axis vertical.
+    Converter,
+    /// The horizontal rotating cylinder of `[boundary.drum]`.
+    Drum,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -322,6 +326,11 @@ pub struct BoundaryCfg {
     pub spacing: Option<f64>,
     #[serde(default = "default_slip")]
     pub slip: Slip,
+    /// Dimensions of the converter (default: the thesis' 1:4 model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub converter: Option<crate::vessel::ConverterCfg>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drum: Option<crate::vessel::DrumCfg>,
 }
 
 impl Default for BoundaryCfg {
@@ -334,6 +343,8 @@ impl Default for BoundaryCfg {
             layers: 2,
             spacing: None,
             slip: Slip::NoSlip,
+            converter: None,
+            drum: None,
         }
     }
 }
@@ -1042,6 +1053,42 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         ));
     }
     let bd = &c.boundary;
+    let sub = |table: &str, r: Result<(), Invalid>| {
+        r.map_err(|(rest, msg)| {
+            let mut path = key(&["boundary", table]);
+            path.extend(rest);
+            (path, msg)
+        })
+    };
+    match bd.shape {
+        Shape::Converter => sub(
+            "converter",
+            bd.converter.clone().unwrap_or_default().validate(),
+        )?,
+        Shape::Drum => match &bd.drum {
+            Some(d) => sub("drum", d.validate())?,
+            None => {
+                return Err((
+                    key(&["boundary", "drum"]),
+                    "shape = \"drum\" needs a [boundary.drum] table (centre, radius, length)"
+                        .into(),
+                ));
+            }
+        },
+        Shape::Box | Shape::None => {}
+    }
+    if bd.shape != Shape::None
+        && let Some(sp) = bd.spacing
+        && (!(sp > 0.0) || sp >= h)
+    {
+        return Err((
+            key(&["boundary", "spacing"]),
+            format!("must be positive and below h = {h}, got {sp}"),
+        ));
+    }
+    if bd.shape != Shape::None && bd.layers == 0 {
+        return Err((key(&["boundary", "layers"]), "must be at least 1".into()));
+    }
     if bd.shape == Shape::Box {
         for a in 0..3 {
             if !(bd.max[a] > bd.min[a]) {
@@ -1050,17 +1097,6 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                     format!("must exceed boundary.min on every axis (axis {a})"),
                 ));
             }
-        }
-        if bd.layers == 0 {
-            return Err((key(&["boundary", "layers"]), "must be at least 1".into()));
-        }
-        if let Some(sp) = bd.spacing
-            && (!(sp > 0.0) || sp >= h)
-        {
-            return Err((
-                key(&["boundary", "spacing"]),
-                format!("must be positive and below h = {h}, got {sp}"),
-            ));
         }
     }
     Ok(())

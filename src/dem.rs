@@ -88,6 +88,9 @@ impl Contact {
     }
 }
 
+/// A partner as found: phase, index, periodic shift.
+type Found = (usize, usize, [Real; 3]);
+
 /// A contact partner: a local index into the participant arrays and the
 /// periodic image shift to subtract from the participant's position.
 #[derive(Debug, Clone, Copy)]
@@ -140,7 +143,7 @@ impl Contacts {
         let n_phases = src.fluid.len();
         self.local.resize(n_phases, Vec::new());
         self.members.clear();
-        let mut lists: Vec<Vec<Vec<(usize, usize, [Real; 3])>>> = Vec::with_capacity(n_phases);
+        let mut lists: Vec<Vec<Vec<Found>>> = Vec::with_capacity(n_phases);
         for a in 0..n_phases {
             let me = &src.fluid[a];
             let local = &mut self.local[a];
@@ -151,7 +154,7 @@ impl Contacts {
                 continue;
             }
             // Partners per particle, in a fixed order: phase, then cell order.
-            let found: Vec<Vec<(usize, usize, [Real; 3])>> = (0..me.len())
+            let found: Vec<Vec<Found>> = (0..me.len())
                 .into_par_iter()
                 .with_min_len(512)
                 .map(|i| {
@@ -338,6 +341,7 @@ pub fn buoyancy_pass<M: Model>(
     src: &ContactSources,
     a: usize,
     liquids: &[usize],
+    max_gradient: Real,
     acc: &mut [[Real; 3]],
 ) {
     let me = &src.fluid[a];
@@ -379,18 +383,27 @@ pub fn buoyancy_pass<M: Model>(
                     });
             }
             let coverage = m[0][0];
-            let fade = ((coverage - 0.25) / 0.25).clamp(0.0, 1.0);
+            let fade = ((coverage - FADE_START) / FADE_WIDTH).clamp(0.0, 1.0);
             if fade == 0.0 {
                 return;
             }
             if let Some(x) = solve4(m, rhs) {
-                let k = -fade * me.inv_density[i];
+                let g = (x[1] * x[1] + x[2] * x[2] + x[3] * x[3]).sqrt();
+                let cap = if g > max_gradient {
+                    max_gradient / g
+                } else {
+                    1.0
+                };
+                let k = -fade * cap * me.inv_density[i];
                 out[0] += k * x[1];
                 out[1] += k * x[2];
                 out[2] += k * x[3];
             }
         });
 }
+
+const FADE_START: Real = 0.3;
+const FADE_WIDTH: Real = 0.2;
 
 /// Gaussian elimination with partial pivoting; None when the system is
 /// singular relative to its scale (neighbours on a plane or a line).
@@ -408,8 +421,9 @@ fn solve4(mut m: [[Real; 4]; 4], mut b: [Real; 4]) -> Option<[Real; 4]> {
         b.swap(col, piv);
         for row in col + 1..4 {
             let f = m[row][col] / m[col][col];
-            for k in col..4 {
-                m[row][k] -= f * m[col][k];
+            let pivot_row = m[col];
+            for (x, p) in m[row][col..].iter_mut().zip(&pivot_row[col..]) {
+                *x -= f * p;
             }
             b[row] -= f * b[col];
         }

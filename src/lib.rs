@@ -14,8 +14,8 @@ pub mod particles;
 pub mod run;
 pub mod simulation;
 pub mod sources;
-pub mod vessel;
 pub mod sph;
+pub mod vessel;
 
 /// Floating-point type of the particle state.
 pub type Real = f64;

@@ -12,8 +12,12 @@ use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
+use crate::vessel::{ConverterCfg, DrumAxis, DrumCfg};
 use std::fmt;
 use std::time::{Duration, Instant};
+
+/// Largest liquid pressure gradient a gas particle feels, in rho_l |g|.
+const BUOYANCY_CAP: Real = 2.0;
 
 enum AnyModel {
     Seed(SeedModel),
@@ -150,6 +154,9 @@ pub struct Simulation {
     /// Pairs within the support evaluated so far, counted once per pass and gathering particle.
     pub pair_count: u64,
     max_speed: Real,
+    /// Wall positions at t = 0, in the walls' current order: a moving
+    /// vessel is placed from them every step, so it never distorts.
+    wall_reference: Vec<[Real; 3]>,
     /// Lances and tuyeres, each with the phase it seeds.
     pub emitters: Vec<(usize, Emitter)>,
     seed_buffer: Vec<([Real; 3], [Real; 3])>,
@@ -303,6 +310,11 @@ impl Simulation {
         let mut scratch = Vec::new();
         boundary_cells.build(&grid, &boundary.pos, &mut order);
         boundary.pos.permute(&order, &mut scratch);
+        let wall_reference: Vec<[Real; 3]> =
+            (0..boundary.len()).map(|i| boundary.pos.get(i)).collect();
+        if let Vessel::Drum(d) = &vessel {
+            d.rotate(&wall_reference, 0.0, &mut boundary.pos, &mut boundary.vel);
+        }
 
         let model = if seed {
             AnyModel::Seed(SeedModel {
@@ -404,6 +416,7 @@ impl Simulation {
             pair_count: 0,
             max_speed,
             source_speed: 0.0,
+            wall_reference,
             emitters: Vec::new(),
             seed_buffer: Vec::new(),
             bath_phase: None,
@@ -579,9 +592,19 @@ impl Simulation {
             let mut acc = std::mem::take(&mut self.fluid[a].acc);
             let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
             let src = self.contact_sources(&masses);
+            // Liquid pressure gradients beyond twice the hydrostatic one
+            // are taken for noise of the fit (see dem::buoyancy_pass).
+            let g = self.case.simulation.gravity;
+            let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+            let rho_l = self.buoyant[a]
+                .iter()
+                .map(|&b| self.props[b].rest_density)
+                .fold(0.0, Real::max);
+            let cap = BUOYANCY_CAP * rho_l * gmag;
+            let liquids = &self.buoyant[a];
             match &self.model {
-                AnyModel::Seed(m) => dem::buoyancy_pass(m, &src, a, &self.buoyant[a], &mut acc),
-                AnyModel::Wcsph(m) => dem::buoyancy_pass(m, &src, a, &self.buoyant[a], &mut acc),
+                AnyModel::Seed(m) => dem::buoyancy_pass(m, &src, a, liquids, cap, &mut acc),
+                AnyModel::Wcsph(m) => dem::buoyancy_pass(m, &src, a, liquids, cap, &mut acc),
             }
             self.fluid[a].acc = acc;
         }
@@ -736,6 +759,7 @@ impl Simulation {
         let dem_time = dem_time + t_dem2.elapsed();
         self.timers.dem += dem_time;
         self.seed_sources(self.time, dt);
+        self.move_walls(self.time + dt);
         self.wrap_periodic();
         self.delete_outside();
         self.timers.integration += t0.elapsed() - dem_time;
@@ -757,6 +781,24 @@ impl Simulation {
         self.time += dt;
         self.step += 1;
         self.check(dt, &limits)
+    }
+
+    /// Places a rotating drum at time `t` and re-sorts its particles.
+    fn move_walls(&mut self, t: f64) {
+        let Vessel::Drum(d) = &self.vessel else {
+            return;
+        };
+        if d.angular_velocity == 0.0 {
+            return;
+        }
+        let b = &mut self.boundary;
+        d.rotate(&self.wall_reference, t, &mut b.pos, &mut b.vel);
+        self.boundary_cells
+            .build(&self.grid, &b.pos, &mut self.order);
+        b.pos.permute(&self.order, &mut self.scratch);
+        b.vel.permute(&self.order, &mut self.scratch);
+        let reference = std::mem::take(&mut self.wall_reference);
+        self.wall_reference = self.order.iter().map(|&o| reference[o as usize]).collect();
     }
 
     /// Lists the particles with a DEM partner within h, from the arrays and
@@ -951,18 +993,22 @@ impl Simulation {
 /// slag) and puts DEM between a liquid and a gas; `[[interaction]]` entries
 /// override single pairs.
 pub fn interaction_table(case: &Case) -> Vec<Vec<PairModel>> {
-    let n = case.phases.len();
-    let mut t = vec![vec![PairModel::Sph; n]; n];
-    for a in 0..n {
-        for b in 0..n {
-            if a != b
-                && case.simulation.coupling == Coupling::SphDem
-                && case.phases[a].kind != case.phases[b].kind
-            {
-                t[a][b] = PairModel::Dem;
-            }
-        }
-    }
+    let kinds: Vec<PhaseKind> = case.phases.iter().map(|p| p.kind).collect();
+    let mut t: Vec<Vec<PairModel>> = kinds
+        .iter()
+        .map(|ka| {
+            kinds
+                .iter()
+                .map(|kb| {
+                    if case.simulation.coupling == Coupling::SphDem && ka != kb {
+                        PairModel::Dem
+                    } else {
+                        PairModel::Sph
+                    }
+                })
+                .collect()
+        })
+        .collect();
     for it in &case.interactions {
         let a = case
             .phase_index(&it.phases[0])
@@ -979,6 +1025,8 @@ pub fn interaction_table(case: &Case) -> Vec<Vec<PairModel>> {
 /// The vessel the walls sample: where fills go and what counts as leakage.
 pub enum Vessel {
     None,
+    Converter(ConverterCfg),
+    Drum(DrumCfg),
     Box {
         min: [Real; 3],
         max: [Real; 3],
@@ -998,6 +1046,8 @@ impl Vessel {
                 open_top: b.open_top,
                 periodic: [0, 1, 2].map(|a| case.domain.is_periodic(a)),
             },
+            Shape::Converter => Vessel::Converter(b.converter.clone().unwrap_or_default()),
+            Shape::Drum => Vessel::Drum(b.drum.clone().expect("validated drum table")),
         }
     }
 
@@ -1007,6 +1057,8 @@ impl Vessel {
             Vessel::Box {
                 min, max, open_top, ..
             } => geometry::box_walls(*min, *max, spacing, layers, *open_top, periodic),
+            Vessel::Converter(c) => c.walls(spacing, layers),
+            Vessel::Drum(d) => d.walls(spacing, layers),
         }
     }
 
@@ -1020,6 +1072,8 @@ impl Vessel {
                 }
                 geometry::lattice_block(*min, [max[0], max[1], height.min(max[2])], dx)
             }
+            Vessel::Converter(c) => c.fill(dx, height),
+            Vessel::Drum(d) => d.fill(dx, height),
         }
     }
 
@@ -1037,6 +1091,31 @@ impl Vessel {
                 !periodic[a]
                     && (p[a] < min[a] - depth || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
             }),
+            // The vessel grown by `depth` all round (radii out, floor down):
+            // outside it and below the open top, a particle is in or behind the wall.
+            Vessel::Converter(c) => {
+                let grown = ConverterCfg {
+                    floor_z: c.floor_z - depth,
+                    bottom_radius: c.bottom_radius + depth,
+                    barrel_radius: c.barrel_radius + depth,
+                    mouth_radius: c.mouth_radius.map(|r| r + depth),
+                    ..c.clone()
+                };
+                p[2] < c.top() && !grown.contains(p, 0.0)
+            }
+            Vessel::Drum(d) => {
+                let grown = DrumCfg {
+                    radius: d.radius + depth,
+                    length: d.length + if d.end_caps { 2.0 * depth } else { 0.0 },
+                    ..d.clone()
+                };
+                let along = match d.axis {
+                    DrumAxis::X => 0,
+                    DrumAxis::Y => 1,
+                };
+                let open_end = !d.end_caps && (p[along] - d.centre[along]).abs() > 0.5 * d.length;
+                !open_end && !grown.contains(p, 0.0)
+            }
         }
     }
 }

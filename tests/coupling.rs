@@ -246,17 +246,24 @@ velocity = [0.0, 0.0, -7.0]
 }
 
 /// A 4 x 4 cm air pocket (2D: periodic across y) released near the bottom
-/// of a 20 cm water column rises to the surface (thesis 5.2.5: buoyancy).
+/// of a 12 cm water column rises to the surface with buoyancy (thesis
+/// 5.2.5), and barely moves in the same time without it (DEM contact
+/// alone). The gas must be stiff against the load: rho_g k = 4800 Pa over
+/// a hydrostatic 800 Pa (with k = 400 the pocket is crushed and creeps up).
 #[test]
 fn a_gas_pocket_rises_through_a_water_column() {
     let dir = std::env::temp_dir().join(format!("sphdem-pocket-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let dx = 0.01;
     let mut water = String::from("x,y,z\n");
-    for k in 0..20 {
+    for k in 0..12 {
         for j in 0..8 {
             for i in 0..12 {
-                let p = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
+                let p = [
+                    (i as f64 + 0.5) * dx,
+                    (j as f64 + 0.5) * dx,
+                    (k as f64 + 0.5) * dx,
+                ];
                 let in_pocket = (0.04..0.08).contains(&p[0]) && (0.02..0.06).contains(&p[2]);
                 if !in_pocket {
                     water.push_str(&format!("{},{},{}\n", p[0], p[1], p[2]));
@@ -289,8 +296,9 @@ viscosity = 1.0e-3
 name = "air"
 kind = "gas"
 rest_density = 1.2
-spacing = 0.01
-sound_speed = 20.0
+spacing = 0.02
+eos = "ideal-gas"
+stiffness = 4000.0
 viscosity = 1.8e-5
 [dem]
 stiffness = 6600.0
@@ -312,7 +320,9 @@ open_top = true
 "#
         )
     };
+    let surface = 0.12;
     let mut risen = Vec::new();
+    let mut until = 1.0;
     for buoyancy in [true, false] {
         let case = sphdem::config::parse(
             dir.join("pocket.toml").to_str().unwrap(),
@@ -321,23 +331,34 @@ open_top = true
         )
         .unwrap();
         let mut sim = Simulation::new(case);
-        assert_eq!((sim.fluid[0].len(), sim.fluid[1].len()), (1904, 128));
+        assert_eq!((sim.fluid[0].len(), sim.fluid[1].len()), (1024, 16));
         let mean_z = |sim: &Simulation| {
             let z = &sim.fluid[1].pos.z;
             z.iter().sum::<f64>() / z.len() as f64
         };
         let z0 = mean_z(&sim);
-        let mut top: f64 = z0;
-        while sim.time < 0.6 {
+        // Arrived: the pocket's centre within one gas spacing of the surface.
+        let arrived = surface - 0.02;
+        while sim.time < until && mean_z(&sim) < arrived {
             sim.step().unwrap();
-            top = top.max(mean_z(&sim));
         }
+        until = sim.time;
         println!(
-            "buoyancy {buoyancy}: mean air height {z0:.3} -> highest {top:.3} m, end {:.3} m, water surface 0.20 m",
-            mean_z(&sim)
+            "buoyancy {buoyancy}: mean air height {z0:.3} m -> {:.3} m at t = {:.3} s (surface {surface} m), air deleted {}",
+            mean_z(&sim),
+            sim.time,
+            sim.deleted[1]
         );
-        risen.push(top);
+        assert_eq!(sim.deleted[1], 0, "no air particle leaks");
+        risen.push((mean_z(&sim) - z0) / (arrived - z0));
     }
     std::fs::remove_dir_all(&dir).ok();
-    assert!(risen[0] > 0.17, "with buoyancy the pocket reaches the surface");
+    assert!(
+        risen[0] >= 1.0,
+        "with buoyancy the pocket reaches the surface"
+    );
+    assert!(
+        risen[1] < 0.5,
+        "without it, DEM contact alone does not lift it"
+    );
 }
