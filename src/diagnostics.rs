@@ -64,10 +64,11 @@ fn surface_in_ring(
 
 /// Cavity depth and radius around the vertical axis through `axis`, and the
 /// splash count, of liquid `f` against its still `level`. The axis column
-/// has radius max(h, 2 spacings); rings of width h step outwards.
+/// has radius 1.5 spacings (wider, the walls of a narrow cavity fill it);
+/// rings of width h step outwards.
 pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h: Real) -> Cavity {
     let mut scratch = Vec::new();
-    let r_axis = h.max(2.0 * spacing);
+    let r_axis = 1.5 * spacing;
     let depth =
         surface_in_ring(f, axis, 0.0, r_axis, spacing, &mut scratch).map_or(0.0, |s| level - s);
     let r_max = (0..f.len())

@@ -7,6 +7,21 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
         include_str!("../examples/dam-break.toml"),
     ),
     (
+        "converter-water",
+        "cold water-air model of the converter at 1:4 scale: an air jet digs a cavity (wcsph, SPH-DEM)",
+        include_str!("../examples/converter-water.toml"),
+    ),
+    (
+        "converter-steel",
+        "the thesis' steel converter: 175 k steel particles, six-nozzle oxygen lance, its own parameters",
+        include_str!("../examples/converter-steel.toml"),
+    ),
+    (
+        "converter-fill",
+        "fills the thesis' converter with steel and lets it settle; its last CSV starts later runs",
+        include_str!("../examples/converter-fill.toml"),
+    ),
+    (
         "droplet",
         "a water cube in zero gravity pulled into a sphere by surface tension",
         include_str!("../examples/droplet.toml"),

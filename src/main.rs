@@ -175,7 +175,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
         Command::Init { example, dir, list } => {
             if list || example.is_none() {
                 for (name, about, _) in examples::EXAMPLES {
-                    println!("{name:12} {about}");
+                    println!("{name:16} {about}");
                 }
                 return Ok(());
             }

@@ -16,6 +16,9 @@ use crate::vessel::{ConverterCfg, DrumAxis, DrumCfg};
 use std::fmt;
 use std::time::{Duration, Instant};
 
+/// Lowest continuity density, as a fraction of the rest density.
+const DENSITY_FLOOR: Real = 0.5;
+
 /// Largest liquid pressure gradient a gas particle feels, in rho_l |g|.
 const BUOYANCY_CAP: Real = 2.0;
 
@@ -199,6 +202,9 @@ impl Simulation {
             }
         };
 
+        let g0 = case.simulation.gravity;
+        let gmag0 = (g0[0] * g0[0] + g0[1] * g0[1] + g0[2] * g0[2]).sqrt();
+        let height0 = case.domain.max[2] - case.domain.min[2];
         let props: Vec<PhaseProps> = case
             .phases
             .iter()
@@ -235,7 +241,12 @@ impl Simulation {
                     }),
                     wall_mass,
                     wall_contact_distance: 0.5 * (dx + wall_spacing),
-                    wall_contact_stiffness: p.rest_density * p.sound_speed().powi(2) / dx,
+                    // Stiff against impacts (rho0 c^2) and against the
+                    // deepest hydrostatic load: a column the domain's height
+                    // presses into the wall by under a tenth of a spacing.
+                    wall_contact_stiffness: (p.rest_density * p.sound_speed().powi(2))
+                        .max(10.0 * p.rest_density * gmag0 * height0)
+                        / dx,
                     density_norm,
                 }
             })
@@ -559,9 +570,14 @@ impl Simulation {
                     self.fluid[a].drho = drho;
                     self.fluid[a].normal = normal;
                 }
-                for f in &mut self.fluid {
+                for (f, props) in self.fluid.iter_mut().zip(&self.props) {
+                    // Streams crossing each other (a gas jet through its own
+                    // rebound) can drive the continuity density to zero and
+                    // below; the floor keeps 1/rho finite (DualSPHysics
+                    // bounds the density likewise, RhopOutMin).
+                    let floor = DENSITY_FLOOR * props.rest_density;
                     for (rho, dr) in f.density.iter_mut().zip(&f.drho) {
-                        *rho += dt * dr;
+                        *rho = (*rho + dt * dr).max(floor);
                     }
                 }
                 for (f, props) in self.fluid.iter_mut().zip(&self.props) {
