@@ -278,3 +278,78 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
         "earlier snapshots are kept"
     );
 }
+
+#[test]
+fn bad_converter_input_names_file_line_and_key() {
+    let dir = tempdir("conv");
+    let base = sphdem::examples::find("dam-break").unwrap();
+    // A malformed initial CSV: its file and line.
+    std::fs::write(
+        dir.join("bath.csv"),
+        "x,y,z\n0.01,0.01,0.01\n0.02,oops,0.01\n",
+    )
+    .unwrap();
+    let cases = [
+        (
+            "[[initial]]\nphase = \"water\"\nfile = \"bath.csv\"\n",
+            vec!["bath.csv:3", "column `y`", "initial.0.file"],
+        ),
+        (
+            "[[lance]]\nphase = \"water\"\ntip_z = 0.1\nspeed = 7.0\nrate = 100.0\nmass_rate = 0.1\n",
+            vec!["case.toml:", "lance.0"],
+        ),
+        (
+            "[[lance]]\nphase = \"oxygen\"\ntip_z = 0.1\nspeed = 7.0\n",
+            vec!["case.toml:", "lance.0.phase", "oxygen"],
+        ),
+    ];
+    for (extra, wants) in cases {
+        let path = dir.join("case.toml");
+        std::fs::write(&path, format!("{base}\n{extra}")).unwrap();
+        let o = sphdem(&["check", path.to_str().unwrap()], &dir);
+        let msg = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{extra}: {msg}");
+        for w in wants {
+            assert!(msg.contains(w), "{extra}: `{w}` in {msg}");
+        }
+    }
+    let text = sphdem::examples::find("converter-water").unwrap();
+    let path = dir.join("case.toml");
+    std::fs::write(
+        &path,
+        text.replace("barrel_radius = 0.725", "barrel_radius = -1.0"),
+    )
+    .unwrap();
+    let o = sphdem(&["check", path.to_str().unwrap()], &dir);
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    assert!(msg.contains("boundary.converter.barrel_radius"), "{msg}");
+    let line = line_of(&path, "barrel_radius = -1.0");
+    assert!(msg.contains(&format!("case.toml:{line}:")), "{msg}");
+}
+
+#[test]
+fn check_reports_the_interface_and_the_jet() {
+    let dir = tempdir("convcheck");
+    let o = sphdem(&["init", "converter-water", "."], &dir);
+    assert!(o.status.success());
+    let o = sphdem(&["check", "converter-water.toml"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for want in [
+        "water - air: Dem",
+        "momentum flow M =",
+        "J = ",
+        "Banks-Chandrasekhara depth",
+        "DEM contact",
+        "sub-steps",
+        "DEM reach",
+    ] {
+        assert!(out.contains(want), "`{want}` in {out}");
+    }
+    let o = sphdem(&["init", "--list"], &dir);
+    let list = String::from_utf8_lossy(&o.stdout);
+    for name in ["converter-water", "converter-steel", "converter-fill"] {
+        assert!(list.contains(name), "{list}");
+    }
+}
