@@ -127,6 +127,46 @@ pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) 
     total / (offsets * offsets) as Real
 }
 
+/// Distance from a particle dx/2 above a flat wall to the `w`-weighted
+/// centroid of the wall particles it sees, averaged over in-plane offsets:
+/// the nominal value of the wall-normal distance the contact force uses.
+pub fn wall_centroid_distance(
+    dx: Real,
+    h: Real,
+    spacing: Real,
+    layers: u32,
+    w: impl Fn(Real) -> Real,
+) -> Real {
+    let n = (h / spacing).ceil() as i64 + 1;
+    let offsets = 4;
+    let mut total = 0.0;
+    for oy in 0..offsets {
+        for ox in 0..offsets {
+            let (fx, fy) = (
+                ox as Real / offsets as Real * spacing,
+                oy as Real / offsets as Real * spacing,
+            );
+            let (mut sw, mut swz) = (0.0, 0.0);
+            for k in 0..layers {
+                let z = 0.5 * dx + (k as Real + 0.5) * spacing;
+                for j in -n..=n {
+                    for i in -n..=n {
+                        let x = i as Real * spacing + fx;
+                        let y = j as Real * spacing + fy;
+                        let v = w(x * x + y * y + z * z);
+                        sw += v;
+                        swz += v * z;
+                    }
+                }
+            }
+            if sw > 0.0 {
+                total += swz / sw;
+            }
+        }
+    }
+    total / (offsets * offsets) as Real
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

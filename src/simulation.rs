@@ -241,6 +241,15 @@ impl Simulation {
                     }),
                     wall_mass,
                     wall_contact_distance: 0.5 * (dx + wall_spacing),
+                    wall_normal_distance: geometry::wall_centroid_distance(
+                        dx,
+                        h,
+                        wall_spacing,
+                        case.boundary.layers,
+                        density_w,
+                    ),
+                    spacing: dx,
+                    wall_normal_force: p.kind == PhaseKind::Gas,
                     // Stiff against impacts (rho0 c^2) and against the
                     // deepest hydrostatic load: a column the domain's height
                     // presses into the wall by under a tenth of a spacing.
@@ -448,6 +457,14 @@ impl Simulation {
             .bath_phase
             .and_then(|a| diagnostics::still_level(&sim.fluid[a], sim.case.phases[a].spacing));
         sim.build_emitters()?;
+        // Walls also stop the fastest seeded particle within a fraction of
+        // a spacing: gas rebounding from the bath at jet speed otherwise
+        // passes through them (its own rho0 c^2 is tiny).
+        let v = sim.source_speed;
+        for (p, cfg) in sim.props.iter_mut().zip(&sim.case.phases) {
+            let impact = 20.0 * p.rest_density * v * v / cfg.spacing;
+            p.wall_contact_stiffness = p.wall_contact_stiffness.max(impact);
+        }
         sim.evaluate(0.0);
         Ok(sim)
     }
@@ -933,6 +950,14 @@ impl Simulation {
             }
             let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
             let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
+            for i in (0..f.len()).filter(|&i| leaked(i)) {
+                eprintln!(
+                    "LEAK phase {a} pos {:?} vel {:?} rho {:.3}",
+                    f.pos.get(i),
+                    f.vel.get(i),
+                    f.density[i]
+                );
+            }
             let gone = keep.iter().filter(|k| !**k).count();
             f.retain(&keep);
             self.deleted[a] += gone as u64;

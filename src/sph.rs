@@ -147,6 +147,14 @@ pub struct PhaseProps {
     /// and the contact pressure per metre closer (rho0 c^2 / spacing).
     pub wall_contact_distance: Real,
     pub wall_contact_stiffness: Real,
+    /// Nominal distance to the weighted centroid of the walls in view, and
+    /// the phase spacing: closer than that, a particle is pushed back along
+    /// the wall normal with the contact pressure over one spacing.
+    pub wall_normal_distance: Real,
+    pub spacing: Real,
+    /// Gas phases only: a liquid's own pressure scale already holds it, and
+    /// the extra force would disturb a resting column.
+    pub wall_normal_force: bool,
     /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
     pub density_norm: Real,
 }
@@ -431,9 +439,31 @@ pub fn force_pass<M: Model>(
             // own pressure is zero, cannot sink through the floor.
             let rho_i = si.density;
             let mut nearest2 = Real::INFINITY;
-            gather_walls(src, cell, q, |_, _, r2| {
+            let (mut sw, mut swd) = (0.0, [0.0; 3]);
+            gather_walls(src, cell, q, |_, d, r2| {
                 nearest2 = nearest2.min(r2);
+                let w = model.density_w(r2);
+                sw += w;
+                swd = [swd[0] + w * d[0], swd[1] + w * d[1], swd[2] + w * d[2]];
             });
+            // The kernel pressure of the wall layers fades as a fast gas
+            // particle reaches them (the gradient vanishes at r = 0): a force along
+            // the wall normal, growing with the depth inside the nominal
+            // distance to the walls' centroid (less a quarter spacing),
+            // stops it before it crosses.
+            if props.wall_normal_force && sw > 0.0 {
+                let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
+                let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+                // A quarter spacing of slack: particles at rest against a wall
+                // (compressed, or off the calibration lattice) feel nothing.
+                let depth_n = props.wall_normal_distance - 0.25 * props.spacing - dn;
+                if depth_n > 0.0 && dn > 0.0 {
+                    let k = props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
+                    acc_i[0] += k * c[0];
+                    acc_i[1] += k * c[1];
+                    acc_i[2] += k * c[2];
+                }
+            }
             let depth = props.wall_contact_distance - nearest2.sqrt();
             let p_own = if depth > 0.0 {
                 si.pressure.max(props.wall_contact_stiffness * depth)

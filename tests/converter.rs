@@ -78,7 +78,7 @@ fn blow(height: f64, speed: f64) -> (f64, f64, f64, f64) {
     let (mut sum, mut n) = (0.0, 0);
     while sim.time < 0.6 {
         sim.step().unwrap();
-        if sim.time > 0.3 && sim.step % 5 == 0 {
+        if sim.time > 0.3 && sim.step.is_multiple_of(5) {
             sum += diagnostics::cavity(&sim.fluid[a], [0.0, 0.0], level, dx, h).depth;
             n += 1;
         }

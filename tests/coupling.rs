@@ -362,3 +362,123 @@ open_top = true
         "without it, DEM contact alone does not lift it"
     );
 }
+
+/// Gas rebounding from the bath at jet speed meets the walls: it must not
+/// cross them (its own pressure scale rho c^2 is a few hundred Pa).
+#[test]
+fn gas_at_jet_speed_does_not_cross_a_wall() {
+    for v in [10.0, 20.0, 30.0] {
+        let text = format!(
+            r#"
+[simulation]
+end_time = 1.0
+output_interval = 1.0
+cfl = 0.25
+gravity = [0.0, 0.0, 0.0]
+[kernel]
+h = 0.0625
+[domain]
+min = [-0.5, -0.5, -0.5]
+max = [0.5, 0.5, 0.5]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 998.0
+spacing = 0.025
+sound_speed = 25.0
+[[phase]]
+name = "air"
+kind = "gas"
+rest_density = 1.2
+spacing = 0.05
+eos = "ideal-gas"
+stiffness = 400.0
+[[block]]
+phase = "air"
+min = [0.0, -0.025, -0.025]
+max = [0.05, 0.025, 0.025]
+velocity = [{v}, 0.0, 0.0]
+[boundary]
+shape = "box"
+min = [-0.3, -0.3, -0.3]
+max = [0.3, 0.3, 0.3]
+spacing = 0.0125
+# A lance at 20 m/s that never blows: the walls are sized for its jet.
+[[lance]]
+phase = "air"
+tip_z = 0.2
+nozzles = 1
+nozzle_circle_radius = 0.0
+nozzle_diameter = 0.05
+speed = 20.0
+speed_spread = 2.5
+start_time = 100.0
+"#
+        );
+        let mut sim = Simulation::new(common::case(&text));
+        let mut deepest: f64 = 0.0;
+        while sim.time < 0.03 && sim.fluid[1].len() == 1 {
+            sim.step().unwrap();
+            if let Some(&x) = sim.fluid[1].pos.x.first() {
+                deepest = deepest.max(x);
+            }
+        }
+        println!("air at {v} m/s: deepest x {deepest:.4} m (wall face 0.3 m)");
+        assert_eq!(sim.leaked[1], 0, "{v} m/s: crossed the wall");
+        assert!(sim.fluid[1].vel.x[0] < 0.0, "{v} m/s: rebounds");
+    }
+}
+
+/// Thesis 5.3: any number of fluids. A slag layer sums SPH with the steel
+/// (both liquids) and meets the oxygen by DEM; pure SPH sums everything;
+/// `[[interaction]]` overrides one pair.
+#[test]
+fn the_interaction_table_takes_any_number_of_fluids() {
+    use sphdem::config::PairModel::{self, Dem, Sph};
+    let phases = r#"
+[simulation]
+end_time = 1.0
+output_interval = 1.0
+coupling = "COUPLING"
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+[[phase]]
+name = "steel"
+kind = "liquid"
+rest_density = 7050.0
+spacing = 0.0175
+sound_speed = 20.0
+[[phase]]
+name = "slag"
+kind = "liquid"
+rest_density = 3000.0
+spacing = 0.0175
+sound_speed = 20.0
+[[phase]]
+name = "oxygen"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0336
+sound_speed = 20.0
+"#;
+    let table = |coupling: &str, extra: &str| {
+        let case = common::case(&format!("{}{extra}", phases.replace("COUPLING", coupling)));
+        sphdem::simulation::interaction_table(&case)
+    };
+    let t = table("sph-dem", "");
+    assert_eq!(t[0], vec![Sph, Sph, Dem]);
+    assert_eq!(t[1], vec![Sph, Sph, Dem]);
+    assert_eq!(t[2], vec![Dem, Dem, Sph]);
+    assert!(table("pure-sph", "").iter().flatten().all(|m| *m == Sph));
+    let t = table(
+        "sph-dem",
+        "[[interaction]]\nphases = [\"oxygen\", \"slag\"]\nmodel = \"none\"\n",
+    );
+    assert_eq!(
+        (t[1][2], t[2][1], t[0][2]),
+        (PairModel::None, PairModel::None, Dem)
+    );
+}
