@@ -82,7 +82,7 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
 struct Diagnostics {
     text: String,
     /// The cavity columns: under the first lance, in the bath phase.
-    cavity: Option<(usize, [f64; 2], f64)>,
+    cavity: Option<(usize, [f64; 2])>,
 }
 
 impl Diagnostics {
@@ -102,7 +102,7 @@ impl Diagnostics {
         per_phase(&mut text, "kinetic_energy");
         text.push_str(",kinetic_energy,max_speed,dem_substeps");
         let cavity = match (case.lances.first(), sim.bath_phase, sim.bath_level) {
-            (Some(l), Some(a), Some(level)) => Some((a, l.axis, level)),
+            (Some(l), Some(a), Some(_)) => Some((a, l.axis)),
             _ => None,
         };
         if cavity.is_some() {
@@ -136,7 +136,7 @@ impl Diagnostics {
             sim.dem_substeps
         )
         .unwrap();
-        if let Some((a, axis, level)) = self.cavity {
+        if let (Some((a, axis)), Some(level)) = (self.cavity, sim.bath_level) {
             let c = diagnostics::cavity(
                 &sim.fluid[a],
                 axis,

@@ -166,6 +166,9 @@ pub struct Simulation {
     /// The first liquid phase holding particles at the start, and its still level.
     pub bath_phase: Option<usize>,
     pub bath_level: Option<Real>,
+    /// A lance that starts late (after a bath filled in place has settled)
+    /// takes the still level again when it starts.
+    level_time: Option<f64>,
     /// Fastest particle the sources seed (m/s): the limits see the jet
     /// before its first particle.
     source_speed: Real,
@@ -441,6 +444,7 @@ impl Simulation {
             seed_buffer: Vec::new(),
             bath_phase: None,
             bath_level: None,
+            level_time: None,
             order,
             scratch,
         };
@@ -457,6 +461,12 @@ impl Simulation {
             .bath_phase
             .and_then(|a| diagnostics::still_level(&sim.fluid[a], sim.case.phases[a].spacing));
         sim.build_emitters()?;
+        sim.level_time = sim
+            .case
+            .lances
+            .first()
+            .map(|l| l.start_time)
+            .filter(|&t| t > 0.0);
         // Walls also stop the fastest seeded particle within a fraction of
         // a spacing: gas rebounding from the bath at jet speed otherwise
         // passes through them (its own rho0 c^2 is tiny).
@@ -813,6 +823,12 @@ impl Simulation {
         self.timers.integration += t1.elapsed();
         self.time += dt;
         self.step += 1;
+        if let (Some(t), Some(a)) = (self.level_time, self.bath_phase)
+            && self.time >= t
+        {
+            self.bath_level = diagnostics::still_level(&self.fluid[a], self.case.phases[a].spacing);
+            self.level_time = None;
+        }
         self.check(dt, &limits)
     }
 
