@@ -508,13 +508,35 @@ impl Simulation {
         Ok(())
     }
 
-    /// Adds the particles the sources seed during the step just integrated;
-    /// they start at the phase's rest density.
+    /// Adds the particles the sources seed during the step just integrated
+    /// (except inside a liquid); they start at the phase's rest density.
     fn seed_sources(&mut self, time: f64, dt: Real) {
         let mut batch = std::mem::take(&mut self.seed_buffer);
+        let reach = self.contact.map_or(0.0, |c| c.reach);
         for (a, e) in &mut self.emitters {
             batch.clear();
             e.emit(time, dt, &mut batch);
+            // A seed point inside a DEM partner's contact (a splash over the
+            // nozzle) is skipped: the Hertz energy of the overlap would fire
+            // the new particle off at hundreds of m/s.
+            let (grid, cells, fluid) = (&self.grid, &self.cells, &self.fluid);
+            batch.retain(|&(p, _)| {
+                !self.dem_partners[*a].iter().any(|&b| {
+                    let other = &fluid[b];
+                    let mut hit = false;
+                    grid.for_each_range(grid.coords(p), &cells[b].cell_start, |s, e, sh| {
+                        for j in s..e.min(other.len()) {
+                            let d = [
+                                p[0] - sh[0] - other.pos.x[j],
+                                p[1] - sh[1] - other.pos.y[j],
+                                p[2] - sh[2] - other.pos.z[j],
+                            ];
+                            hit |= d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach;
+                        }
+                    });
+                    hit
+                })
+            });
             let f = &mut self.fluid[*a];
             let start = f.len();
             for &(p, v) in &batch {
