@@ -100,12 +100,18 @@ pub fn lattice_sums(dx: Real, h: Real, w: impl Fn(Real) -> Real) -> (Real, Real)
     (full, half)
 }
 
-/// Sum of `w` over the wall layers seen by a particle dx/2 above a flat wall,
-/// averaged over in-plane offsets between the wall and fluid lattices.
-pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) -> Real) -> Real {
+/// Visits the wall particles a particle dx/2 above a flat wall sees, for
+/// each of 4 x 4 in-plane offsets between the wall and fluid lattices:
+/// `f(offset, [x, y, z])`, offsets in order, z the height below the particle.
+fn flat_wall_points(
+    dx: Real,
+    h: Real,
+    spacing: Real,
+    layers: u32,
+    mut f: impl FnMut(usize, [Real; 3]),
+) -> usize {
     let n = (h / spacing).ceil() as i64 + 1;
     let offsets = 4;
-    let mut total = 0.0;
     for oy in 0..offsets {
         for ox in 0..offsets {
             let (fx, fy) = (
@@ -118,13 +124,23 @@ pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) 
                     for i in -n..=n {
                         let x = i as Real * spacing + fx;
                         let y = j as Real * spacing + fy;
-                        total += w(x * x + y * y + z * z);
+                        f(oy * offsets + ox, [x, y, z]);
                     }
                 }
             }
         }
     }
-    total / (offsets * offsets) as Real
+    offsets * offsets
+}
+
+/// Sum of `w` over the wall layers seen by a particle dx/2 above a flat wall,
+/// averaged over in-plane offsets between the wall and fluid lattices.
+pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) -> Real) -> Real {
+    let mut total = 0.0;
+    let n = flat_wall_points(dx, h, spacing, layers, |_, [x, y, z]| {
+        total += w(x * x + y * y + z * z);
+    });
+    total / n as Real
 }
 
 /// Distance from a particle dx/2 above a flat wall to the `w`-weighted
@@ -137,34 +153,18 @@ pub fn wall_centroid_distance(
     layers: u32,
     w: impl Fn(Real) -> Real,
 ) -> Real {
-    let n = (h / spacing).ceil() as i64 + 1;
-    let offsets = 4;
-    let mut total = 0.0;
-    for oy in 0..offsets {
-        for ox in 0..offsets {
-            let (fx, fy) = (
-                ox as Real / offsets as Real * spacing,
-                oy as Real / offsets as Real * spacing,
-            );
-            let (mut sw, mut swz) = (0.0, 0.0);
-            for k in 0..layers {
-                let z = 0.5 * dx + (k as Real + 0.5) * spacing;
-                for j in -n..=n {
-                    for i in -n..=n {
-                        let x = i as Real * spacing + fx;
-                        let y = j as Real * spacing + fy;
-                        let v = w(x * x + y * y + z * z);
-                        sw += v;
-                        swz += v * z;
-                    }
-                }
-            }
-            if sw > 0.0 {
-                total += swz / sw;
-            }
-        }
-    }
-    total / (offsets * offsets) as Real
+    let mut sums = [(0.0, 0.0); 16];
+    let n = flat_wall_points(dx, h, spacing, layers, |o, [x, y, z]| {
+        let v = w(x * x + y * y + z * z);
+        sums[o].0 += v;
+        sums[o].1 += v * z;
+    });
+    let total: Real = sums[..n]
+        .iter()
+        .filter(|(sw, _)| *sw > 0.0)
+        .map(|(sw, swz)| swz / sw)
+        .sum();
+    total / n as Real
 }
 
 #[cfg(test)]

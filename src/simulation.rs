@@ -784,16 +784,7 @@ impl Simulation {
         let seed = self.case.simulation.scheme == Scheme::Seed;
         if !seed {
             // Opening half kick; the closing one follows the force evaluation.
-            for f in &mut self.fluid {
-                for i in 0..f.len() {
-                    let a = f.acc[i];
-                    let mut v = f.vel.get(i);
-                    for k in 0..3 {
-                        v[k] += 0.5 * dt * a[k];
-                    }
-                    f.vel.set(i, v);
-                }
-            }
+            self.half_kick(dt);
         }
         let t_dem = Instant::now();
         self.build_contacts();
@@ -831,16 +822,7 @@ impl Simulation {
         self.evaluate(dt);
         let t1 = Instant::now();
         if !seed {
-            for f in &mut self.fluid {
-                for i in 0..f.len() {
-                    let a = f.acc[i];
-                    let mut v = f.vel.get(i);
-                    for k in 0..3 {
-                        v[k] += 0.5 * dt * a[k];
-                    }
-                    f.vel.set(i, v);
-                }
-            }
+            self.half_kick(dt);
         }
         self.timers.integration += t1.elapsed();
         self.time += dt;
@@ -852,6 +834,20 @@ impl Simulation {
             self.level_time = None;
         }
         self.check(dt, &limits)
+    }
+
+    /// v += dt/2 a, every fluid particle (the leapfrog's kicks).
+    fn half_kick(&mut self, dt: Real) {
+        for f in &mut self.fluid {
+            for i in 0..f.len() {
+                let a = f.acc[i];
+                let mut v = f.vel.get(i);
+                for k in 0..3 {
+                    v[k] += 0.5 * dt * a[k];
+                }
+                f.vel.set(i, v);
+            }
+        }
     }
 
     /// Places a rotating drum at time `t` and re-sorts its particles.
