@@ -13,8 +13,9 @@
 //!
 //! The contact is far stiffer than the SPH forces: it is integrated with its
 //! own sub-step inside the SPH step, over the particles that have a partner
-//! within h at the start of the step (the step limit `dem_reach` keeps every
-//! pair that can touch within that list).
+//! close enough at the start of the step to touch during it (2 r plus what
+//! two particles at the top speed close in one step; the step limit
+//! `dem_reach` keeps that within h, the reach of the cell list).
 
 use crate::Real;
 use crate::config::DemCfg;
@@ -137,10 +138,28 @@ impl Contacts {
         self.members.is_empty()
     }
 
-    /// Lists every particle with a DEM partner within h, from the current
-    /// (sorted) arrays and cell lists.
-    pub fn build(&mut self, src: &ContactSources, contact: &Contact) {
+    /// Lists every particle with a DEM partner that can touch it within the
+    /// next `dt`: closer than 2 r plus the distance two particles at the top
+    /// speed close in `dt` (at most h, which the `DEM reach` limit keeps
+    /// above that), from the current (sorted) arrays and cell lists.
+    pub fn build(&mut self, src: &ContactSources, contact: &Contact, dt: Real) {
         let n_phases = src.fluid.len();
+        let mut vmax: Real = 0.0;
+        for (a, f) in src.fluid.iter().enumerate() {
+            if src.dem[a].is_empty() {
+                continue;
+            }
+            // The speed a particle can reach within the step under its SPH
+            // acceleration (buoyancy lifts gas by up to 2 rho_l g / rho_g).
+            for i in 0..f.len() {
+                let (v, a) = (f.vel.get(i), f.acc[i]);
+                let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+                    + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt;
+                vmax = vmax.max(speed);
+            }
+        }
+        let list_reach = (contact.reach + 2.0 * vmax * dt).min(src.h2.sqrt());
+        let list_reach2 = list_reach * list_reach;
         self.local.resize(n_phases, Vec::new());
         self.members.clear();
         let mut lists: Vec<Vec<Vec<Found>>> = Vec::with_capacity(n_phases);
@@ -171,7 +190,7 @@ impl Contacts {
                                         q[1] - sh[1] - other.pos.y[j],
                                         q[2] - sh[2] - other.pos.z[j],
                                     ];
-                                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
+                                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < list_reach2 {
                                         out.push((b, j, sh));
                                     }
                                 }
@@ -193,7 +212,7 @@ impl Contacts {
         self.pos.clear();
         self.vel.clear();
         self.mass.clear();
-        let (mut vmax2, mut overlap) = (0.0 as Real, 0.0 as Real);
+        let (mut vrel2, mut overlap) = (0.0 as Real, 0.0 as Real);
         for &(a, i) in &self.members {
             let (a, i) = (a as usize, i as usize);
             self.start.push(self.partners.len() as u32);
@@ -206,7 +225,7 @@ impl Contacts {
                 let q = src.fluid[b].pos.get(j);
                 let w = src.fluid[b].vel.get(j);
                 let u = [v[0] - w[0], v[1] - w[1], v[2] - w[2]];
-                vmax2 = vmax2.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+                vrel2 = vrel2.max(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
                 let d = [
                     p[0] - shift[0] - q[0],
                     p[1] - shift[1] - q[1],
@@ -222,7 +241,7 @@ impl Contacts {
         }
         self.start.push(self.partners.len() as u32);
         self.force.resize(self.members.len(), [0.0; 3]);
-        self.max_rel_speed = vmax2.sqrt();
+        self.max_rel_speed = vrel2.sqrt();
         self.max_overlap = overlap;
     }
 

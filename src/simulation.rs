@@ -787,7 +787,7 @@ impl Simulation {
             self.half_kick(dt);
         }
         let t_dem = Instant::now();
-        self.build_contacts();
+        self.build_contacts(dt);
         let dem_time = t_dem.elapsed();
         for (a, f) in self.fluid.iter_mut().enumerate() {
             for i in 0..f.len() {
@@ -868,15 +868,15 @@ impl Simulation {
         self.wall_reference = self.order.iter().map(|&o| reference[o as usize]).collect();
     }
 
-    /// Lists the particles with a DEM partner within h, from the arrays and
+    /// Lists the particles with a DEM partner in reach this step, from the arrays and
     /// cell lists the last evaluation sorted.
-    fn build_contacts(&mut self) {
+    fn build_contacts(&mut self, dt: Real) {
         let Some(contact) = self.contact else {
             return;
         };
         let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
         let mut contacts = std::mem::take(&mut self.contacts);
-        contacts.build(&self.contact_sources(&masses), &contact);
+        contacts.build(&self.contact_sources(&masses), &contact, dt);
         self.contacts = contacts;
     }
 
