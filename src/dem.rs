@@ -19,9 +19,8 @@
 
 use crate::Real;
 use crate::config::DemCfg;
-use crate::neighbors::{CellList, Grid};
 use crate::particles::PhaseParticles;
-use crate::sph::Model;
+use crate::sph::{Model, Sources};
 use rayon::prelude::*;
 
 /// Hertz contact constants.
@@ -119,17 +118,6 @@ pub struct Contacts {
     pub max_overlap: Real,
 }
 
-/// What the contact pass needs to read.
-pub struct ContactSources<'a> {
-    pub grid: &'a Grid,
-    pub h2: Real,
-    pub fluid: &'a [PhaseParticles],
-    pub cells: &'a [CellList],
-    pub masses: &'a [Real],
-    /// dem[a]: the phases phase a meets by DEM.
-    pub dem: &'a [Vec<usize>],
-}
-
 impl Contacts {
     pub fn len(&self) -> usize {
         self.members.len()
@@ -142,7 +130,7 @@ impl Contacts {
     /// next `dt`: closer than 2 r plus the distance two particles at the top
     /// speed close in `dt` (at most h, which the `DEM reach` limit keeps
     /// above that), from the current (sorted) arrays and cell lists.
-    pub fn build(&mut self, src: &ContactSources, contact: &Contact, dt: Real) {
+    pub fn build(&mut self, src: &Sources, contact: &Contact, dt: Real) {
         let n_phases = src.fluid.len();
         let mut vmax: Real = 0.0;
         for (a, f) in src.fluid.iter().enumerate() {
@@ -220,7 +208,7 @@ impl Contacts {
             let (p, v) = (me.pos.get(i), me.vel.get(i));
             self.pos.push(p);
             self.vel.push(v);
-            self.mass.push(src.masses[a]);
+            self.mass.push(src.phases[a].mass);
             for &(b, j, shift) in &lists[a][i] {
                 let q = src.fluid[b].pos.get(j);
                 let w = src.fluid[b].vel.get(j);
@@ -357,7 +345,7 @@ impl Contacts {
 /// -G / rho_i to `acc`.
 pub fn buoyancy_pass<M: Model>(
     model: &M,
-    src: &ContactSources,
+    src: &Sources,
     a: usize,
     liquids: &[usize],
     max_gradient: Real,
@@ -375,7 +363,7 @@ pub fn buoyancy_pass<M: Model>(
             let mut rhs = [0.0 as Real; 4];
             for &b in liquids {
                 let other = &src.fluid[b];
-                let mass = src.masses[b];
+                let mass = src.phases[b].mass;
                 src.grid
                     .for_each_range(cell, &src.cells[b].cell_start, |s, e, sh| {
                         for j in s..e {

@@ -4,7 +4,7 @@
 
 use crate::Real;
 use crate::config::{Case, Coupling, PairModel, PhaseKind, Scheme, Shape, Slip, TimeStep};
-use crate::dem::{self, Contact, ContactSources, Contacts};
+use crate::dem::{self, Contact, Contacts};
 use crate::diagnostics;
 use crate::geometry;
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
@@ -655,8 +655,7 @@ impl Simulation {
                 continue;
             }
             let mut acc = std::mem::take(&mut self.fluid[a].acc);
-            let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
-            let src = self.contact_sources(&masses);
+            let src = self.sources();
             // Liquid pressure gradients beyond twice the hydrostatic one
             // are taken for noise of the fit (see dem::buoyancy_pass).
             let g = self.case.simulation.gravity;
@@ -680,17 +679,6 @@ impl Simulation {
         self.timers.forces += t3 - t2;
     }
 
-    fn contact_sources<'a>(&'a self, masses: &'a [Real]) -> ContactSources<'a> {
-        ContactSources {
-            grid: &self.grid,
-            h2: self.case.kernel.h * self.case.kernel.h,
-            fluid: &self.fluid,
-            cells: &self.cells,
-            masses,
-            dem: &self.dem_partners,
-        }
-    }
-
     fn sources(&self) -> Sources<'_> {
         Sources {
             grid: &self.grid,
@@ -701,6 +689,7 @@ impl Simulation {
             boundary: &self.boundary,
             boundary_cells: &self.boundary_cells,
             sph: &self.sph_sources,
+            dem: &self.dem_partners,
         }
     }
 
@@ -874,9 +863,8 @@ impl Simulation {
         let Some(contact) = self.contact else {
             return;
         };
-        let masses: Vec<Real> = self.props.iter().map(|p| p.mass).collect();
         let mut contacts = std::mem::take(&mut self.contacts);
-        contacts.build(&self.contact_sources(&masses), &contact, dt);
+        contacts.build(&self.sources(), &contact, dt);
         self.contacts = contacts;
     }
 

@@ -239,6 +239,8 @@ pub struct Sources<'a> {
     pub boundary_cells: &'a CellList,
     /// sph[a]: the phases whose particles phase a sums by SPH (itself included).
     pub sph: &'a [Vec<usize>],
+    /// dem[a]: the phases phase a meets by DEM contact.
+    pub dem: &'a [Vec<usize>],
 }
 
 /// Visits every particle of a set within the support of `q`.
