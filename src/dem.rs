@@ -170,8 +170,12 @@ impl Contacts {
                     let mut out = Vec::new();
                     for &b in &src.dem[a] {
                         let other = &src.fluid[b];
-                        src.grid
-                            .for_each_range(cell, &src.cells[b].cell_start, |s, e, sh| {
+                        src.grid.for_each_range(
+                            cell,
+                            q,
+                            list_reach,
+                            &src.cells[b].cell_start,
+                            |s, e, sh| {
                                 for j in s..e {
                                     let d = [
                                         q[0] - sh[0] - other.pos.x[j],
@@ -182,7 +186,8 @@ impl Contacts {
                                         out.push((b, j, sh));
                                     }
                                 }
-                            });
+                            },
+                        );
                     }
                     out
                 })
@@ -365,7 +370,7 @@ pub fn buoyancy_pass<M: Model>(
                 let other = &src.fluid[b];
                 let mass = src.phases[b].mass;
                 src.grid
-                    .for_each_range(cell, &src.cells[b].cell_start, |s, e, sh| {
+                    .for_each_range(cell, q, src.h, &src.cells[b].cell_start, |s, e, sh| {
                         for j in s..e {
                             let r = [
                                 other.pos.x[j] - (q[0] - sh[0]),

@@ -1,9 +1,15 @@
-//! Uniform cell list: cell edge >= h, particles of each set sorted by cell
-//! index (x fastest) so the three x-adjacent cells of a row are one contiguous
-//! range. A query visits 9 rows (27 cells) and never allocates.
+//! Cell list after the thesis' (cells of edge h, 27 around a query), with
+//! the x-rows split finer: cells are h (at least) across in y and z and
+//! h / X_SPLIT along x. Particles of each set are sorted by cell index (x
+//! fastest), so a row of x-adjacent cells is one contiguous range, and a
+//! query visits 9 rows, each cut to the chord the support sphere leaves in
+//! it: about half the candidates of whole 3-cell rows, with no search.
 
 use crate::Real;
 use crate::particles::Vec3s;
+
+/// Cells per h along x.
+const X_SPLIT: usize = 4;
 
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -15,8 +21,9 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// Non-periodic axes get one spare cell on each side for wall particles;
-    /// periodic axes are split into whole cells of at least `h`.
+    /// Non-periodic axes get a spare h on each side for wall particles;
+    /// periodic axes are split into whole cells (of at least h in y and z,
+    /// of at least h / X_SPLIT in x).
     pub fn new(min: [Real; 3], max: [Real; 3], h: Real, periodic: [bool; 3]) -> Self {
         let mut origin = [0.0; 3];
         let mut inv_cell = [0.0; 3];
@@ -24,16 +31,17 @@ impl Grid {
         let mut period = [0.0; 3];
         for a in 0..3 {
             let len = max[a] - min[a];
+            let split = if a == 0 { X_SPLIT } else { 1 };
             if periodic[a] {
-                let n = ((len / h).floor() as usize).max(1);
+                let n = ((len / h).floor() as usize).max(1) * split;
                 origin[a] = min[a];
                 inv_cell[a] = n as Real / len;
                 dims[a] = n;
                 period[a] = len;
             } else {
                 origin[a] = min[a] - h;
-                inv_cell[a] = 1.0 / h;
-                dims[a] = ((len / h).ceil() as usize).max(1) + 2;
+                inv_cell[a] = split as Real / h;
+                dims[a] = (((len / h).ceil() as usize).max(1) + 2) * split;
             }
         }
         Self {
@@ -55,14 +63,24 @@ impl Grid {
     pub fn coords(&self, p: [Real; 3]) -> [usize; 3] {
         let mut c = [0usize; 3];
         for a in 0..3 {
-            let f = ((p[a] - self.origin[a]) * self.inv_cell[a]).floor();
-            c[a] = if f <= 0.0 {
-                0
-            } else {
-                (f as usize).min(self.dims[a] - 1)
-            };
+            c[a] = self.clamped(a, self.cell_of(a, p[a]));
         }
         c
+    }
+
+    /// Unclamped cell coordinate of `x` along `axis`.
+    #[inline(always)]
+    fn cell_of(&self, axis: usize, x: Real) -> i64 {
+        // floor() without SSE4.1 is a libm call: truncate, then step down
+        // for negative non-integers.
+        let v = (x - self.origin[axis]) * self.inv_cell[axis];
+        let t = v as i64;
+        t - (v < t as Real) as i64
+    }
+
+    #[inline(always)]
+    fn clamped(&self, axis: usize, c: i64) -> usize {
+        c.clamp(0, self.dims[axis] as i64 - 1) as usize
     }
 
     #[inline]
@@ -77,47 +95,83 @@ impl Grid {
         [i % nx, (i / nx) % ny, i / (nx * ny)]
     }
 
-    /// Calls `f(start, end, shift)` for each contiguous run of particles in the
-    /// 27 cells around `c`; `shift` is the periodic image offset to subtract
-    /// from the query point.
+    /// Calls `f(start, end, shift)` for each contiguous run of particles that
+    /// can lie within `radius` (at most h) of `q`, whose cell (y and z) is
+    /// `c`; `shift` is the periodic image offset to subtract from the query
+    /// point. Each of the 9 rows of y-z cells around `c` is cut to the cells
+    /// along x that the sphere reaches through it.
     #[inline(always)]
     pub fn for_each_range(
         &self,
         c: [usize; 3],
+        q: [Real; 3],
+        radius: Real,
         cell_start: &[u32],
         mut f: impl FnMut(usize, usize, [Real; 3]),
     ) {
         let [nx, ny, nz] = self.dims;
+        // Rounding of the cell bounds: a tolerance that only widens the cut.
+        let tol = 1e-9 * radius;
+        let r2 = radius * radius;
         for dz in -1i64..=1 {
             let Some((cz, sz)) = self.wrap(2, c[2] as i64 + dz, nz) else {
                 continue;
             };
+            let ez = self.gap(2, cz, q[2] - sz, tol);
             for dy in -1i64..=1 {
                 let Some((cy, sy)) = self.wrap(1, c[1] as i64 + dy, ny) else {
                     continue;
                 };
+                let ey = self.gap(1, cy, q[1] - sy, tol);
+                let rem = r2 - ey * ey - ez * ez;
+                if rem <= 0.0 {
+                    continue;
+                }
+                let chord = rem.sqrt() + tol;
                 let row = nx * (cy + ny * cz);
-                let x = c[0] as i64;
+                let lo = self.cell_of(0, q[0] - chord);
+                let hi = self.cell_of(0, q[0] + chord);
                 if self.periodic[0] {
-                    for dx in -1i64..=1 {
-                        let (cx, sx) = self.wrap(0, x + dx, nx).expect("periodic axes always wrap");
-                        let s = cell_start[row + cx] as usize;
-                        let e = cell_start[row + cx + 1] as usize;
+                    // The cut may run over either end: one run per image.
+                    let n = nx as i64;
+                    for image in -1i64..=1 {
+                        let (a, b) = (lo.max(image * n), hi.min(image * n + n - 1));
+                        if a > b {
+                            continue;
+                        }
+                        let s = cell_start[row + (a - image * n) as usize] as usize;
+                        let e = cell_start[row + (b - image * n) as usize + 1] as usize;
                         if e > s {
-                            f(s, e, [sx, sy, sz]);
+                            f(s, e, [image as Real * self.period[0], sy, sz]);
                         }
                     }
                 } else {
-                    let lo = (x - 1).max(0) as usize;
-                    let hi = ((x + 1) as usize).min(nx - 1);
-                    let s = cell_start[row + lo] as usize;
-                    let e = cell_start[row + hi + 1] as usize;
+                    let s = cell_start[row + self.clamped(0, lo)] as usize;
+                    let e = cell_start[row + self.clamped(0, hi) + 1] as usize;
                     if e > s {
                         f(s, e, [0.0, sy, sz]);
                     }
                 }
             }
         }
+    }
+
+    /// Distance along `axis` from coordinate `p` to the slab of cell `c`, less
+    /// `tol`. The end cells of a non-periodic axis also hold the particles
+    /// clamped into them from beyond the grid: their slab is open outwards.
+    #[inline(always)]
+    fn gap(&self, axis: usize, c: usize, p: Real, tol: Real) -> Real {
+        let size = 1.0 / self.inv_cell[axis];
+        let lo = self.origin[axis] + c as Real * size;
+        let hi = lo + size;
+        let open = !self.periodic[axis];
+        let below = if open && c == 0 { 0.0 } else { lo - p };
+        let above = if open && c + 1 == self.dims[axis] {
+            0.0
+        } else {
+            p - hi
+        };
+        (below.max(above) - tol).max(0.0)
     }
 
     #[inline(always)]
@@ -232,7 +286,7 @@ mod tests {
             for i in 0..sorted.len() {
                 let q = sorted.get(i);
                 let mut found = Vec::new();
-                grid.for_each_range(cells.coords(&grid, i), &cells.cell_start, |s, e, shift| {
+                grid.for_each_range(cells.coords(&grid, i), q, h, &cells.cell_start, |s, e, shift| {
                     for j in s..e {
                         let p = sorted.get(j);
                         let d = [q[0] - shift[0] - p[0], q[1] - shift[1] - p[1], q[2] - shift[2] - p[2]];

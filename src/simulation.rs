@@ -524,7 +524,10 @@ impl Simulation {
                 !self.dem_partners[*a].iter().any(|&b| {
                     let other = &fluid[b];
                     let mut hit = false;
-                    grid.for_each_range(grid.coords(p), &cells[b].cell_start, |s, e, sh| {
+                    // A window of h, not the reach: the cell list (and its x
+                    // order) is from the start of the step.
+                    let h = self.case.kernel.h;
+                    grid.for_each_range(grid.coords(p), p, h, &cells[b].cell_start, |s, e, sh| {
                         for j in s..e.min(other.len()) {
                             let d = [
                                 p[0] - sh[0] - other.pos.x[j],
@@ -682,6 +685,7 @@ impl Simulation {
     fn sources(&self) -> Sources<'_> {
         Sources {
             grid: &self.grid,
+            h: self.case.kernel.h,
             h2: self.case.kernel.h * self.case.kernel.h,
             phases: &self.props,
             fluid: &self.fluid,
@@ -1028,7 +1032,7 @@ impl Simulation {
                 let q = f.pos.get(i);
                 let mut count = |pos: &Vec3s, cells: &CellList| {
                     self.grid
-                        .for_each_range(cell, &cells.cell_start, |s, e, sh| {
+                        .for_each_range(cell, q, src.h, &cells.cell_start, |s, e, sh| {
                             for j in s..e {
                                 let d = [
                                     q[0] - sh[0] - pos.x[j],

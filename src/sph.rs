@@ -231,6 +231,7 @@ impl Eos {
 /// Read-only view of everything the passes gather from.
 pub struct Sources<'a> {
     pub grid: &'a Grid,
+    pub h: Real,
     pub h2: Real,
     pub phases: &'a [PhaseProps],
     pub fluid: &'a [PhaseParticles],
@@ -256,33 +257,37 @@ fn gather(
     let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
     let h2 = src.h2;
     src.grid
-        .for_each_range(cell, &cells.cell_start, |s, e, shift| {
+        .for_each_range(cell, q, src.h, &cells.cell_start, |s, e, shift| {
             let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
             // Only about one candidate in five lies within the support, too few
-            // for the branch predictor: candidates are first compacted without a
-            // branch, in blocks, then the hits are visited.
+            // for the branch predictor. Distances are computed a block at a
+            // time in a loop the compiler vectorises, the hits marked in a
+            // bit mask, and only the hits visited.
             const BLOCK: usize = 64;
-            let mut hits = [0u32; BLOCK];
+            let mut r2s = [0.0 as Real; BLOCK];
             let mut start = s;
             while start < e {
-                let end = (start + BLOCK).min(e);
-                let mut n = 0;
-                for (k, ((x, y), z)) in px[start..end]
-                    .iter()
-                    .zip(&py[start..end])
-                    .zip(&pz[start..end])
-                    .enumerate()
-                {
-                    let (dx, dy, dz) = (qx - x, qy - y, qz - z);
-                    hits[n] = k as u32;
-                    n += (dx * dx + dy * dy + dz * dz < h2) as usize;
+                let len = (e - start).min(BLOCK);
+                let (xs, ys, zs) = (
+                    &px[start..start + len],
+                    &py[start..start + len],
+                    &pz[start..start + len],
+                );
+                for (k, r2) in r2s[..len].iter_mut().enumerate() {
+                    let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
+                    *r2 = dx * dx + dy * dy + dz * dz;
                 }
-                for &k in &hits[..n] {
-                    let j = start + k as usize;
-                    let d = [qx - px[j], qy - py[j], qz - pz[j]];
-                    f(j, d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                let mut mask = 0u64;
+                for (k, &r2) in r2s[..len].iter().enumerate() {
+                    mask |= ((r2 < h2) as u64) << k;
                 }
-                start = end;
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let j = start + k;
+                    f(j, [qx - xs[k], qy - ys[k], qz - zs[k]], r2s[k]);
+                }
+                start += len;
             }
         });
 }
@@ -416,7 +421,7 @@ pub fn force_pass<M: Model>(
                     } else if own && colour {
                         // The particle itself belongs in the Laplacian sum:
                         // without it the bulk value is not zero.
-                        let vol = pb.mass / other.density[j];
+                        let vol = pb.mass * other.inv_density[j];
                         let gfc = vol * fp.colour.grad_factor(r2);
                         normal[0] += gfc * d[0];
                         normal[1] += gfc * d[1];
