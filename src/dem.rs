@@ -19,6 +19,7 @@
 
 use crate::Real;
 use crate::config::DemCfg;
+use crate::neighbors::Run;
 use crate::particles::PhaseParticles;
 use crate::sph::{Model, Sources};
 use rayon::prelude::*;
@@ -132,6 +133,18 @@ impl Contacts {
     /// above that), from the current (sorted) arrays and cell lists.
     pub fn build(&mut self, src: &Sources, contact: &Contact, dt: Real) {
         let n_phases = src.fluid.len();
+        self.members.clear();
+        // Before the lance starts, no pair exists: nothing to look for.
+        let meet = |a: usize| {
+            !src.fluid[a].is_empty() && src.dem[a].iter().any(|&b| !src.fluid[b].is_empty())
+        };
+        if !(0..n_phases).any(meet) {
+            self.local.clear();
+            self.force.clear();
+            self.max_rel_speed = 0.0;
+            self.max_overlap = 0.0;
+            return;
+        }
         let mut vmax: Real = 0.0;
         for (a, f) in src.fluid.iter().enumerate() {
             if src.dem[a].is_empty() {
@@ -139,17 +152,20 @@ impl Contacts {
             }
             // The speed a particle can reach within the step under its SPH
             // acceleration (buoyancy lifts gas by up to 2 rho_l g / rho_g).
-            for i in 0..f.len() {
-                let (v, a) = (f.vel.get(i), f.acc[i]);
-                let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-                    + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt;
-                vmax = vmax.max(speed);
-            }
+            let top = (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .map(|i| {
+                    let (v, a) = (f.vel.get(i), f.acc[i]);
+                    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+                        + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt
+                })
+                .reduce(|| 0.0, Real::max);
+            vmax = vmax.max(top);
         }
         let list_reach = (contact.reach + 2.0 * vmax * dt).min(src.h2.sqrt());
         let list_reach2 = list_reach * list_reach;
         self.local.resize(n_phases, Vec::new());
-        self.members.clear();
         let mut lists: Vec<Vec<Vec<Found>>> = Vec::with_capacity(n_phases);
         for a in 0..n_phases {
             let me = &src.fluid[a];
@@ -170,24 +186,24 @@ impl Contacts {
                     let mut out = Vec::new();
                     for &b in &src.dem[a] {
                         let other = &src.fluid[b];
-                        src.grid.for_each_range(
-                            cell,
-                            q,
-                            list_reach,
-                            &src.cells[b].cell_start,
-                            |s, e, sh| {
-                                for j in s..e {
-                                    let d = [
-                                        q[0] - sh[0] - other.pos.x[j],
-                                        q[1] - sh[1] - other.pos.y[j],
-                                        q[2] - sh[2] - other.pos.z[j],
-                                    ];
-                                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < list_reach2 {
-                                        out.push((b, j, sh));
-                                    }
+                        let runs = src.grid.runs(cell, q, list_reach, &src.cells[b].cell_start);
+                        for &Run {
+                            start: s,
+                            end: e,
+                            shift: sh,
+                        } in runs.iter()
+                        {
+                            for j in s..e {
+                                let d = [
+                                    q[0] - sh[0] - other.pos.x[j],
+                                    q[1] - sh[1] - other.pos.y[j],
+                                    q[2] - sh[2] - other.pos.z[j],
+                                ];
+                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < list_reach2 {
+                                    out.push((b, j, sh));
                                 }
-                            },
-                        );
+                            }
+                        }
                     }
                     out
                 })
@@ -369,30 +385,35 @@ pub fn buoyancy_pass<M: Model>(
             for &b in liquids {
                 let other = &src.fluid[b];
                 let mass = src.phases[b].mass;
-                src.grid
-                    .for_each_range(cell, q, src.h, &src.cells[b].cell_start, |s, e, sh| {
-                        for j in s..e {
-                            let r = [
-                                other.pos.x[j] - (q[0] - sh[0]),
-                                other.pos.y[j] - (q[1] - sh[1]),
-                                other.pos.z[j] - (q[2] - sh[2]),
-                            ];
-                            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                            if r2 >= src.h2 {
-                                continue;
-                            }
-                            let w = mass * other.inv_density[j] * model.density_w(r2);
-                            let basis = [1.0, r[0], r[1], r[2]];
-                            for (row, bi) in m.iter_mut().zip(basis) {
-                                for (c, bj) in row.iter_mut().zip(basis) {
-                                    *c += w * bi * bj;
-                                }
-                            }
-                            for (c, bi) in rhs.iter_mut().zip(basis) {
-                                *c += w * other.pressure[j] * bi;
+                let runs = src.grid.runs(cell, q, src.h, &src.cells[b].cell_start);
+                for &Run {
+                    start: s,
+                    end: e,
+                    shift: sh,
+                } in runs.iter()
+                {
+                    for j in s..e {
+                        let r = [
+                            other.pos.x[j] - (q[0] - sh[0]),
+                            other.pos.y[j] - (q[1] - sh[1]),
+                            other.pos.z[j] - (q[2] - sh[2]),
+                        ];
+                        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                        if r2 >= src.h2 {
+                            continue;
+                        }
+                        let w = mass * other.inv_density[j] * model.density_w(r2);
+                        let basis = [1.0, r[0], r[1], r[2]];
+                        for (row, bi) in m.iter_mut().zip(basis) {
+                            for (c, bj) in row.iter_mut().zip(basis) {
+                                *c += w * bi * bj;
                             }
                         }
-                    });
+                        for (c, bi) in rhs.iter_mut().zip(basis) {
+                            *c += w * other.pressure[j] * bi;
+                        }
+                    }
+                }
             }
             let coverage = m[0][0];
             let fade = ((coverage - FADE_START) / FADE_WIDTH).clamp(0.0, 1.0);

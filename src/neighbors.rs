@@ -15,6 +15,7 @@ const X_SPLIT: usize = 4;
 pub struct Grid {
     origin: [Real; 3],
     inv_cell: [Real; 3],
+    cell_size: [Real; 3],
     dims: [usize; 3],
     periodic: [bool; 3],
     period: [Real; 3],
@@ -47,6 +48,7 @@ impl Grid {
         Self {
             origin,
             inv_cell,
+            cell_size: inv_cell.map(|v| 1.0 / v),
             dims,
             periodic,
             period,
@@ -95,20 +97,15 @@ impl Grid {
         [i % nx, (i / nx) % ny, i / (nx * ny)]
     }
 
-    /// Calls `f(start, end, shift)` for each contiguous run of particles that
-    /// can lie within `radius` (at most h) of `q`, whose cell (y and z) is
-    /// `c`; `shift` is the periodic image offset to subtract from the query
-    /// point. Each of the 9 rows of y-z cells around `c` is cut to the cells
-    /// along x that the sphere reaches through it.
+    /// The contiguous runs of particles that can lie within `radius` (at
+    /// most h) of `q`, whose cell (y and z) is `c`. Each of the 9 rows of
+    /// y-z cells around `c` is cut to the cells along x that the sphere
+    /// reaches through it. A list rather than a callback, so the caller's
+    /// pair loop (and its sums) sit in one function the compiler can keep
+    /// in registers and vectorise.
     #[inline(always)]
-    pub fn for_each_range(
-        &self,
-        c: [usize; 3],
-        q: [Real; 3],
-        radius: Real,
-        cell_start: &[u32],
-        mut f: impl FnMut(usize, usize, [Real; 3]),
-    ) {
+    pub fn runs(&self, c: [usize; 3], q: [Real; 3], radius: Real, cell_start: &[u32]) -> Runs {
+        let mut out = Runs::default();
         let [nx, ny, nz] = self.dims;
         // Rounding of the cell bounds: a tolerance that only widens the cut.
         let tol = 1e-9 * radius;
@@ -136,24 +133,24 @@ impl Grid {
                     let n = nx as i64;
                     for image in -1i64..=1 {
                         let (a, b) = (lo.max(image * n), hi.min(image * n + n - 1));
-                        if a > b {
-                            continue;
-                        }
-                        let s = cell_start[row + (a - image * n) as usize] as usize;
-                        let e = cell_start[row + (b - image * n) as usize + 1] as usize;
-                        if e > s {
-                            f(s, e, [image as Real * self.period[0], sy, sz]);
+                        if a <= b {
+                            out.push(
+                                cell_start[row + (a - image * n) as usize],
+                                cell_start[row + (b - image * n) as usize + 1],
+                                [image as Real * self.period[0], sy, sz],
+                            );
                         }
                     }
                 } else {
-                    let s = cell_start[row + self.clamped(0, lo)] as usize;
-                    let e = cell_start[row + self.clamped(0, hi) + 1] as usize;
-                    if e > s {
-                        f(s, e, [0.0, sy, sz]);
-                    }
+                    out.push(
+                        cell_start[row + self.clamped(0, lo)],
+                        cell_start[row + self.clamped(0, hi) + 1],
+                        [0.0, sy, sz],
+                    );
                 }
             }
         }
+        out
     }
 
     /// Distance along `axis` from coordinate `p` to the slab of cell `c`, less
@@ -161,7 +158,7 @@ impl Grid {
     /// clamped into them from beyond the grid: their slab is open outwards.
     #[inline(always)]
     fn gap(&self, axis: usize, c: usize, p: Real, tol: Real) -> Real {
-        let size = 1.0 / self.inv_cell[axis];
+        let size = self.cell_size[axis];
         let lo = self.origin[axis] + c as Real * size;
         let hi = lo + size;
         let open = !self.periodic[axis];
@@ -189,6 +186,42 @@ impl Grid {
         } else {
             None
         }
+    }
+}
+
+/// The most runs of one query: 9 rows, in up to 3 periodic images.
+const MAX_RUNS: usize = 27;
+
+/// Particles `start..end` of a set, and the periodic image offset to
+/// subtract from the query point for them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Run {
+    pub start: usize,
+    pub end: usize,
+    pub shift: [Real; 3],
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Runs {
+    len: usize,
+    runs: [Run; MAX_RUNS],
+}
+
+impl Runs {
+    #[inline(always)]
+    fn push(&mut self, start: u32, end: u32, shift: [Real; 3]) {
+        if end > start {
+            self.runs[self.len] = Run {
+                start: start as usize,
+                end: end as usize,
+                shift,
+            };
+            self.len += 1;
+        }
+    }
+    #[inline(always)]
+    pub fn iter(&self) -> std::slice::Iter<'_, Run> {
+        self.runs[..self.len].iter()
     }
 }
 
@@ -286,13 +319,13 @@ mod tests {
             for i in 0..sorted.len() {
                 let q = sorted.get(i);
                 let mut found = Vec::new();
-                grid.for_each_range(cells.coords(&grid, i), q, h, &cells.cell_start, |s, e, shift| {
+                for &Run { start: s, end: e, shift } in grid.runs(cells.coords(&grid, i), q, h, &cells.cell_start).iter() {
                     for j in s..e {
                         let p = sorted.get(j);
                         let d = [q[0] - shift[0] - p[0], q[1] - shift[1] - p[1], q[2] - shift[2] - p[2]];
                         if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < h * h { found.push(j); }
                     }
-                });
+                }
                 found.sort();
                 let expect = brute(&sorted, q, h, period);
                 prop_assert_eq!(found, expect);

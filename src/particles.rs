@@ -1,6 +1,7 @@
 //! Particle storage: structure of arrays, one store per phase, one for walls.
 
 use crate::Real;
+use rayon::prelude::*;
 
 /// Three coordinate arrays: the layout the neighbour loops vectorise over.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -98,6 +99,31 @@ impl PhaseParticles {
         self.pos.push(p);
         self.vel.push(v);
     }
+    /// Calls `f(i, position, velocity, acceleration)` for every particle, in
+    /// parallel; the position and velocity written back.
+    pub fn for_each_state(
+        &mut self,
+        f: impl Fn(usize, &mut [Real; 3], &mut [Real; 3], [Real; 3]) + Sync,
+    ) {
+        let (p, v) = (&mut self.pos, &mut self.vel);
+        p.x.par_iter_mut()
+            .zip(p.y.par_iter_mut())
+            .zip(p.z.par_iter_mut())
+            .zip(v.x.par_iter_mut())
+            .zip(v.y.par_iter_mut())
+            .zip(v.z.par_iter_mut())
+            .zip(self.acc.par_iter())
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(i, ((((((px, py), pz), vx), vy), vz), a))| {
+                let mut pos = [*px, *py, *pz];
+                let mut vel = [*vx, *vy, *vz];
+                f(i, &mut pos, &mut vel, *a);
+                [*px, *py, *pz] = pos;
+                [*vx, *vy, *vz] = vel;
+            });
+    }
+
     /// Sizes the derived arrays to the particle count.
     pub fn fit_derived(&mut self) {
         let n = self.len();

@@ -8,11 +8,12 @@ use crate::dem::{self, Contact, Contacts};
 use crate::diagnostics;
 use crate::geometry;
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{CellList, Grid};
+use crate::neighbors::{CellList, Grid, Run};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
 use crate::vessel::{ConverterCfg, DrumAxis, DrumCfg};
+use rayon::prelude::*;
 use std::fmt;
 use std::time::{Duration, Instant};
 
@@ -527,7 +528,12 @@ impl Simulation {
                     // A window of h, not the reach: the cell list (and its x
                     // order) is from the start of the step.
                     let h = self.case.kernel.h;
-                    grid.for_each_range(grid.coords(p), p, h, &cells[b].cell_start, |s, e, sh| {
+                    for &Run {
+                        start: s,
+                        end: e,
+                        shift: sh,
+                    } in grid.runs(grid.coords(p), p, h, &cells[b].cell_start).iter()
+                    {
                         for j in s..e.min(other.len()) {
                             let d = [
                                 p[0] - sh[0] - other.pos.x[j],
@@ -536,7 +542,7 @@ impl Simulation {
                             ];
                             hit |= d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach;
                         }
-                    });
+                    }
                     hit
                 })
             });
@@ -698,14 +704,22 @@ impl Simulation {
     }
 
     pub fn limits(&self) -> StepLimits {
+        // Maxima are exact in any order: a parallel reduction.
         let (mut vmax2, mut amax2) = (0.0 as Real, 0.0 as Real);
         for f in &self.fluid {
-            for i in 0..f.len() {
-                let v = f.vel.get(i);
-                vmax2 = vmax2.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-                let a = f.acc[i];
-                amax2 = amax2.max(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-            }
+            let (v2, a2) = (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .map(|i| {
+                    let (v, a) = (f.vel.get(i), f.acc[i]);
+                    (
+                        v[0] * v[0] + v[1] * v[1] + v[2] * v[2],
+                        a[0] * a[0] + a[1] * a[1] + a[2] * a[2],
+                    )
+                })
+                .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
+            vmax2 = vmax2.max(v2);
+            amax2 = amax2.max(a2);
         }
         let hs = self.hs;
         let c_max = self
@@ -783,13 +797,11 @@ impl Simulation {
         self.build_contacts(dt);
         let dem_time = t_dem.elapsed();
         for (a, f) in self.fluid.iter_mut().enumerate() {
-            for i in 0..f.len() {
-                if self.contacts.is_member(a, i) {
-                    continue;
+            let contacts = &self.contacts;
+            f.for_each_state(|i, p, v, acc| {
+                if contacts.is_member(a, i) {
+                    return;
                 }
-                let acc = f.acc[i];
-                let mut p = f.pos.get(i);
-                let mut v = f.vel.get(i);
                 for k in 0..3 {
                     if seed {
                         // Thesis eqs. 5.1-5.2.
@@ -799,9 +811,7 @@ impl Simulation {
                         p[k] += v[k] * dt;
                     }
                 }
-                f.pos.set(i, p);
-                f.vel.set(i, v);
-            }
+            });
         }
         let t_dem2 = Instant::now();
         self.integrate_contacts(dt, seed);
@@ -832,14 +842,11 @@ impl Simulation {
     /// v += dt/2 a, every fluid particle (the leapfrog's kicks).
     fn half_kick(&mut self, dt: Real) {
         for f in &mut self.fluid {
-            for i in 0..f.len() {
-                let a = f.acc[i];
-                let mut v = f.vel.get(i);
+            f.for_each_state(|_, _, v, a| {
                 for k in 0..3 {
                     v[k] += 0.5 * dt * a[k];
                 }
-                f.vel.set(i, v);
-            }
+            });
         }
     }
 
@@ -899,14 +906,13 @@ impl Simulation {
     fn check(&self, dt: Real, limits: &StepLimits) -> Result<(), Instability> {
         let max2 = self.max_speed * self.max_speed;
         for (a, f) in self.fluid.iter().enumerate() {
-            for i in 0..f.len() {
+            let reason = |i: usize| {
                 let p = f.pos.get(i);
                 let v = f.vel.get(i);
-                let acc = f.acc[i];
                 let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-                let finite = p.iter().chain(&v).chain(&acc).all(|x| x.is_finite())
+                let finite = p.iter().chain(&v).chain(&f.acc[i]).all(|x| x.is_finite())
                     && f.density[i].is_finite();
-                let reason = if !finite {
+                if !finite {
                     Some("non-finite position, velocity, acceleration or density".to_string())
                 } else if v2 > max2 {
                     Some(format!(
@@ -916,20 +922,25 @@ impl Simulation {
                     ))
                 } else {
                     None
-                };
-                if let Some(reason) = reason {
-                    let (stable_dt, binding) = limits.stable_dt();
-                    return Err(Instability {
-                        step: self.step,
-                        time: self.time,
-                        phase: self.props[a].name.clone(),
-                        position: p,
-                        reason,
-                        dt,
-                        stable_dt,
-                        binding,
-                    });
                 }
+            };
+            // The first offender in storage order, whatever the thread count.
+            let found = (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .find_map_first(|i| reason(i).map(|r| (i, r)));
+            if let Some((i, reason)) = found {
+                let (stable_dt, binding) = limits.stable_dt();
+                return Err(Instability {
+                    step: self.step,
+                    time: self.time,
+                    phase: self.props[a].name.clone(),
+                    position: f.pos.get(i),
+                    reason,
+                    dt,
+                    stable_dt,
+                    binding,
+                });
             }
         }
         Ok(())
@@ -971,19 +982,15 @@ impl Simulation {
             };
             let leaked = |i: usize| vessel.leaked(f.pos.get(i), depth);
             // Most steps delete nothing: look before allocating the mask.
-            if (0..f.len()).all(|i| inside(i) && !leaked(i)) {
+            if (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .all(|i| inside(i) && !leaked(i))
+            {
                 continue;
             }
             let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
             let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
-            for i in (0..f.len()).filter(|&i| leaked(i)) {
-                eprintln!(
-                    "LEAK phase {a} pos {:?} vel {:?} rho {:.3}",
-                    f.pos.get(i),
-                    f.vel.get(i),
-                    f.density[i]
-                );
-            }
             let gone = keep.iter().filter(|k| !**k).count();
             f.retain(&keep);
             self.deleted[a] += gone as u64;
@@ -1031,19 +1038,24 @@ impl Simulation {
                 let cell = self.cells[a].coords(&self.grid, i);
                 let q = f.pos.get(i);
                 let mut count = |pos: &Vec3s, cells: &CellList| {
-                    self.grid
-                        .for_each_range(cell, q, src.h, &cells.cell_start, |s, e, sh| {
-                            for j in s..e {
-                                let d = [
-                                    q[0] - sh[0] - pos.x[j],
-                                    q[1] - sh[1] - pos.y[j],
-                                    q[2] - sh[2] - pos.z[j],
-                                ];
-                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
-                                    total += 1;
-                                }
+                    let runs = self.grid.runs(cell, q, src.h, &cells.cell_start);
+                    for &Run {
+                        start: s,
+                        end: e,
+                        shift: sh,
+                    } in runs.iter()
+                    {
+                        for j in s..e {
+                            let d = [
+                                q[0] - sh[0] - pos.x[j],
+                                q[1] - sh[1] - pos.y[j],
+                                q[2] - sh[2] - pos.z[j],
+                            ];
+                            if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
+                                total += 1;
                             }
-                        })
+                        }
+                    }
                 };
                 for &b in &self.sph_sources[a] {
                     count(&self.fluid[b].pos, &self.cells[b]);

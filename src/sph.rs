@@ -6,7 +6,7 @@
 use crate::Real;
 use crate::config::{EosKind, PhaseCfg};
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{CellList, Grid};
+use crate::neighbors::{CellList, Grid, Run};
 use crate::particles::{BoundaryParticles, PhaseParticles};
 use rayon::prelude::*;
 
@@ -256,40 +256,45 @@ fn gather(
 ) {
     let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
     let h2 = src.h2;
-    src.grid
-        .for_each_range(cell, q, src.h, &cells.cell_start, |s, e, shift| {
-            let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
-            // Only about one candidate in five lies within the support, too few
-            // for the branch predictor. Distances are computed a block at a
-            // time in a loop the compiler vectorises, the hits marked in a
-            // bit mask, and only the hits visited.
-            const BLOCK: usize = 64;
-            let mut r2s = [0.0 as Real; BLOCK];
-            let mut start = s;
-            while start < e {
-                let len = (e - start).min(BLOCK);
-                let (xs, ys, zs) = (
-                    &px[start..start + len],
-                    &py[start..start + len],
-                    &pz[start..start + len],
-                );
-                for (k, r2) in r2s[..len].iter_mut().enumerate() {
-                    let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
-                    *r2 = dx * dx + dy * dy + dz * dz;
-                }
-                let mut mask = 0u64;
-                for (k, &r2) in r2s[..len].iter().enumerate() {
-                    mask |= ((r2 < h2) as u64) << k;
-                }
-                while mask != 0 {
-                    let k = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let j = start + k;
-                    f(j, [qx - xs[k], qy - ys[k], qz - zs[k]], r2s[k]);
-                }
-                start += len;
+    let runs = src.grid.runs(cell, q, src.h, &cells.cell_start);
+    for &Run {
+        start: s,
+        end: e,
+        shift,
+    } in runs.iter()
+    {
+        let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
+        // Only about one candidate in five lies within the support, too few
+        // for the branch predictor. Distances are computed a block at a
+        // time in a loop the compiler vectorises, the hits marked in a
+        // bit mask, and only the hits visited.
+        const BLOCK: usize = 64;
+        let mut r2s = [0.0 as Real; BLOCK];
+        let mut start = s;
+        while start < e {
+            let len = (e - start).min(BLOCK);
+            let (xs, ys, zs) = (
+                &px[start..start + len],
+                &py[start..start + len],
+                &pz[start..start + len],
+            );
+            for (k, r2) in r2s[..len].iter_mut().enumerate() {
+                let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
+                *r2 = dx * dx + dy * dy + dz * dz;
             }
-        });
+            let mut mask = 0u64;
+            for (k, &r2) in r2s[..len].iter().enumerate() {
+                mask |= ((r2 < h2) as u64) << k;
+            }
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let j = start + k;
+                f(j, [qx - xs[k], qy - ys[k], qz - zs[k]], r2s[k]);
+            }
+            start += len;
+        }
+    }
 }
 
 /// `gather` over the wall particles.
@@ -301,6 +306,72 @@ fn gather_walls(
     f: impl FnMut(usize, [Real; 3], Real),
 ) {
     gather(src, cell, q, &src.boundary.pos, src.boundary_cells, f);
+}
+
+/// Width of the branch-free pair loops.
+const LANES: usize = 4;
+
+/// Per-lane values of `v` for the candidates `j0..j0 + n`; lanes past `n`
+/// repeat `v[j0]` (their distance is infinite, so every term masks them).
+#[inline(always)]
+fn lanes(v: &[Real], j0: usize, n: usize) -> [Real; LANES] {
+    if n == LANES {
+        v[j0..j0 + LANES].try_into().expect("a full chunk")
+    } else {
+        let mut out = [v[j0]; LANES];
+        out[..n].copy_from_slice(&v[j0..j0 + n]);
+        out
+    }
+}
+
+/// The lanes summed in a fixed order.
+#[inline(always)]
+fn lane_sum(v: [Real; LANES]) -> Real {
+    (v[0] + v[1]) + (v[2] + v[3])
+}
+
+/// Like `gather`, but visits the candidates themselves, LANES consecutive
+/// particles at a time: `f(d, r2)` per chunk (lanes past its end get r2 =
+/// infinity), d = x_i - x_j per axis and lane. For sums of a kernel that is
+/// zero outside the support: every candidate is computed and none
+/// branched on, the loads are contiguous and the lanes vectorise. The
+/// order of the chunks, and of the terms within each lane, is fixed by the
+/// cell order.
+#[inline(always)]
+fn gather_lanes(
+    src: &Sources,
+    cell: [usize; 3],
+    q: [Real; 3],
+    pos: &crate::particles::Vec3s,
+    cells: &CellList,
+    mut f: impl FnMut([[Real; LANES]; 3], [Real; LANES]),
+) {
+    let runs = src.grid.runs(cell, q, src.h, &cells.cell_start);
+    for &Run { start, end, shift } in runs.iter() {
+        let qs = [q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]];
+        let mut j0 = start;
+        while j0 < end {
+            let n = (end - j0).min(LANES);
+            let xs = [
+                lanes(&pos.x, j0, n),
+                lanes(&pos.y, j0, n),
+                lanes(&pos.z, j0, n),
+            ];
+            let mut d = [[0.0; LANES]; 3];
+            let mut r2 = [0.0; LANES];
+            for l in 0..LANES {
+                for k in 0..3 {
+                    d[k][l] = qs[k] - xs[k][l];
+                }
+                r2[l] = d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l];
+            }
+            for r in &mut r2[n..] {
+                *r = Real::INFINITY;
+            }
+            f(d, r2);
+            j0 += n;
+        }
+    }
 }
 
 /// Density summation of phase `a` over its SPH sources and the walls.
@@ -315,31 +386,25 @@ pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut 
         .map(|(i, rho)| {
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
-            let mut pairs = 0u64;
+            let h2 = src.h2;
+            let mut pairs = [0u64; LANES];
+            let mut sum_over = |pos, cells| {
+                let mut s = [0.0; LANES];
+                gather_lanes(src, cell, q, pos, cells, |_, r2| {
+                    for l in 0..LANES {
+                        s[l] += model.density_w(r2[l]);
+                        pairs[l] += (r2[l] < h2) as u64;
+                    }
+                });
+                lane_sum(s)
+            };
             let mut sum = 0.0;
             for &b in &src.sph[a] {
-                let mut s = 0.0;
-                gather(
-                    src,
-                    cell,
-                    q,
-                    &src.fluid[b].pos,
-                    &src.cells[b],
-                    |_, _, r2| {
-                        s += model.density_w(r2);
-                        pairs += 1;
-                    },
-                );
-                sum += src.phases[b].mass * s;
+                sum += src.phases[b].mass * sum_over(&src.fluid[b].pos, &src.cells[b]);
             }
-            let mut s = 0.0;
-            gather_walls(src, cell, q, |_, _, r2| {
-                s += model.density_w(r2);
-                pairs += 1;
-            });
-            sum += props.wall_mass * s;
+            sum += props.wall_mass * sum_over(&src.boundary.pos, src.boundary_cells);
             *rho = sum * props.density_norm;
-            pairs
+            pairs.iter().sum::<u64>()
         })
         .sum()
 }
@@ -379,10 +444,6 @@ pub fn force_pass<M: Model>(
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let si = Side::of(me, props, i);
-            let mut acc_i = g;
-            let mut pairs = 0u64;
-            let mut normal = [0.0; 3];
-            let mut lap = 0.0;
             let thr = props.surface_threshold;
             // Curvature CSF: normals from the rate pass, unit where reliable.
             let unit = |n: [Real; 3]| {
@@ -399,17 +460,42 @@ pub fn force_pass<M: Model>(
             } else {
                 None
             };
+            let mut pairs = 0u64;
+            let mut acc = [0.0; 3];
+            let mut normal = [0.0; 3];
+            let mut lap = 0.0;
             let (mut div, mut moment) = (0.0, 0.0);
             for &b in &src.sph[a] {
                 let other = &src.fluid[b];
                 let pb = &src.phases[b];
                 let c = 0.5 * (c_a + pb.eos.sound_speed());
                 let own = b == a;
+                // The thesis' colour field: the particle itself belongs in
+                // the Laplacian sum (without it the bulk value is not zero).
+                let colour_sums = own && colour && !fp.curvature_csf;
                 gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
                     pairs += 1;
-                    if own && fp.curvature_csf && sigma > 0.0 {
-                        if let (Some(ni), Some(nj)) = (unit_i, unit(other.normal[j])) {
-                            let gw = pb.mass / other.density[j] * model.density_grad_factor(r2);
+                    if colour_sums {
+                        let vol = pb.mass * other.inv_density[j];
+                        let gfc = vol * fp.colour.grad_factor(r2);
+                        for k in 0..3 {
+                            normal[k] += gfc * d[k];
+                        }
+                        lap += vol * fp.colour.laplacian(r2);
+                    }
+                    if r2 == 0.0 {
+                        return;
+                    }
+                    let f = model.pair(&si, &Side::of(other, pb, j), c, d, r2);
+                    for k in 0..3 {
+                        acc[k] += f[k];
+                    }
+                });
+                if own && fp.curvature_csf && sigma > 0.0 {
+                    let Some(ni) = unit_i else { continue };
+                    gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
+                        if let Some(nj) = unit(other.normal[j]) {
+                            let gw = pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
                             // div n = sum V_j (n_j - n_i) . grad W, normalised by
                             // the first moment so a truncated kernel is not under-counted.
                             div += gw
@@ -418,25 +504,8 @@ pub fn force_pass<M: Model>(
                                     + (nj[2] - ni[2]) * d[2]);
                             moment -= gw * r2 / 3.0;
                         }
-                    } else if own && colour {
-                        // The particle itself belongs in the Laplacian sum:
-                        // without it the bulk value is not zero.
-                        let vol = pb.mass * other.inv_density[j];
-                        let gfc = vol * fp.colour.grad_factor(r2);
-                        normal[0] += gfc * d[0];
-                        normal[1] += gfc * d[1];
-                        normal[2] += gfc * d[2];
-                        lap += vol * fp.colour.laplacian(r2);
-                    }
-                    if r2 == 0.0 {
-                        return;
-                    }
-                    let sj = Side::of(other, pb, j);
-                    let f = model.pair(&si, &sj, c, d, r2);
-                    acc_i[0] += f[0];
-                    acc_i[1] += f[1];
-                    acc_i[2] += f[2];
-                });
+                    });
+                }
             }
             // Walls mirror the particle's density and pressure, the pressure
             // raised by the hydrostatic head between them, and never pull.
@@ -445,14 +514,23 @@ pub fn force_pass<M: Model>(
             // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
             // own pressure is zero, cannot sink through the floor.
             let rho_i = si.density;
-            let mut nearest2 = Real::INFINITY;
-            let (mut sw, mut swd) = (0.0, [0.0; 3]);
-            gather_walls(src, cell, q, |_, d, r2| {
-                nearest2 = nearest2.min(r2);
-                let w = model.density_w(r2);
-                sw += w;
-                swd = [swd[0] + w * d[0], swd[1] + w * d[1], swd[2] + w * d[2]];
+            let walls = &src.boundary;
+            let h2 = src.h2;
+            let (mut near, mut sw, mut swd) =
+                ([Real::INFINITY; LANES], [0.0; LANES], [[0.0; LANES]; 3]);
+            gather_lanes(src, cell, q, &walls.pos, src.boundary_cells, |d, r2| {
+                for l in 0..LANES {
+                    near[l] = near[l].min(if r2[l] < h2 { r2[l] } else { Real::INFINITY });
+                    let w = model.density_w(r2[l]);
+                    sw[l] += w;
+                    for k in 0..3 {
+                        swd[k][l] += w * d[k][l];
+                    }
+                }
             });
+            let nearest2 = near.into_iter().fold(Real::INFINITY, Real::min);
+            let (sw, swd) = (lane_sum(sw), swd.map(lane_sum));
+            let mut acc_i = g;
             // The kernel pressure of the wall layers fades as a fast gas
             // particle reaches them (the gradient vanishes at r = 0): a force along
             // the wall normal, growing with the depth inside the nominal
@@ -477,13 +555,19 @@ pub fn force_pass<M: Model>(
             } else {
                 si.pressure
             };
+            let p_i = p_own.max(0.0);
+            let i_side = Side {
+                pressure: p_i,
+                pressure_term: p_i * si.inv_density * si.inv_density,
+                ..si
+            };
+            let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
             gather_walls(src, cell, q, |j, d, r2| {
                 pairs += 1;
                 if r2 == 0.0 {
                     return;
                 }
                 let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                let wall_vel = src.boundary.vel.get(j);
                 let wall_pressure = (p_own + head).max(0.0);
                 let sj = Side {
                     mass: props.wall_mass,
@@ -491,20 +575,21 @@ pub fn force_pass<M: Model>(
                     inv_density: si.inv_density,
                     pressure_term: wall_pressure * si.inv_density * si.inv_density,
                     pressure: wall_pressure,
-                    viscosity: if fp.free_slip { 0.0 } else { props.viscosity },
-                    vel: if fp.free_slip { si.vel } else { wall_vel },
-                };
-                let p_i = p_own.max(0.0);
-                let i_side = Side {
-                    pressure: p_i,
-                    pressure_term: p_i * si.inv_density * si.inv_density,
-                    ..si
+                    viscosity: wall_viscosity,
+                    vel: if fp.free_slip {
+                        si.vel
+                    } else {
+                        src.boundary.vel.get(j)
+                    },
                 };
                 let f = model.pair(&i_side, &sj, c_a, d, r2);
-                acc_i[0] += f[0];
-                acc_i[1] += f[1];
-                acc_i[2] += f[2];
+                for k in 0..3 {
+                    acc[k] += f[k];
+                }
             });
+            for k in 0..3 {
+                acc_i[k] += acc[k];
+            }
             *surf = 0;
             if fp.curvature_csf {
                 if unit_i.is_some() {
