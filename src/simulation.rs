@@ -253,7 +253,11 @@ impl Simulation {
                         density_w,
                     ),
                     spacing: dx,
-                    wall_normal_force: p.kind == PhaseKind::Gas,
+                    wall_normal_slack: if p.kind == PhaseKind::Gas {
+                        0.25 * dx
+                    } else {
+                        0.5 * dx
+                    },
                     // Stiff against impacts (rho0 c^2) and against the
                     // deepest hydrostatic load: a column the domain's height
                     // presses into the wall by under a tenth of a spacing.

@@ -152,9 +152,11 @@ pub struct PhaseProps {
     /// the wall normal with the contact pressure over one spacing.
     pub wall_normal_distance: Real,
     pub spacing: Real,
-    /// Gas phases only: a liquid's own pressure scale already holds it, and
-    /// the extra force would disturb a resting column.
-    pub wall_normal_force: bool,
+    /// How much closer than nominal a particle comes before the normal
+    /// force acts: a quarter spacing for gas; half a spacing for liquids,
+    /// whose own pressure holds a resting column (a smaller slack disturbs
+    /// it) but not a column a jet drives onto the floor.
+    pub wall_normal_slack: Real,
     /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
     pub density_norm: Real,
 }
@@ -531,17 +533,18 @@ pub fn force_pass<M: Model>(
             let nearest2 = near.into_iter().fold(Real::INFINITY, Real::min);
             let (sw, swd) = (lane_sum(sw), swd.map(lane_sum));
             let mut acc_i = g;
-            // The kernel pressure of the wall layers fades as a fast gas
-            // particle reaches them (the gradient vanishes at r = 0): a force along
-            // the wall normal, growing with the depth inside the nominal
-            // distance to the walls' centroid (less a quarter spacing),
+            // The kernel pressure of the wall layers fades as a fast
+            // particle reaches them (the gradient vanishes at r = 0), and a
+            // particle level with the first layer is pushed sideways by it:
+            // a force along the wall normal, growing with the depth inside
+            // the nominal distance to the walls' centroid (less the slack),
             // stops it before it crosses.
-            if props.wall_normal_force && sw > 0.0 {
+            if sw > 0.0 {
                 let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
                 let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-                // A quarter spacing of slack: particles at rest against a wall
-                // (compressed, or off the calibration lattice) feel nothing.
-                let depth_n = props.wall_normal_distance - 0.25 * props.spacing - dn;
+                // The slack: particles at rest against a wall (compressed,
+                // or off the calibration lattice) feel nothing.
+                let depth_n = props.wall_normal_distance - props.wall_normal_slack - dn;
                 if depth_n > 0.0 && dn > 0.0 {
                     let k = props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
                     acc_i[0] += k * c[0];
