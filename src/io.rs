@@ -3,6 +3,7 @@
 
 use crate::Real;
 use crate::particles::{BoundaryParticles, PhaseParticles};
+use rayon::prelude::*;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -34,17 +35,51 @@ fn tmp_name(path: &Path) -> PathBuf {
 
 pub const CSV_HEADER: &str = "x,y,z,vx,vy,vz,density,pressure";
 
-/// One phase as CSV; numbers in Rust's shortest round-trip form.
+/// One phase as CSV; numbers in the shortest form that reads back to the
+/// same f64 (ryu). Rows are formatted in parallel, a bounded batch at a
+/// time, and written in order.
 pub fn write_phase_csv(path: &Path, p: &PhaseParticles) -> io::Result<()> {
+    const ROWS: usize = 8192;
+    const BATCH: usize = 16 * ROWS;
+    let format_rows = |start: usize, end: usize| {
+        let mut s = String::with_capacity((end - start) * 160);
+        let mut buf = ryu::Buffer::new();
+        for i in start..end {
+            let (x, v) = (p.pos.get(i), p.vel.get(i));
+            let row = [
+                x[0],
+                x[1],
+                x[2],
+                v[0],
+                v[1],
+                v[2],
+                p.density[i],
+                p.pressure[i],
+            ];
+            for (k, value) in row.into_iter().enumerate() {
+                if k > 0 {
+                    s.push(',');
+                }
+                s.push_str(buf.format(value));
+            }
+            s.push('\n');
+        }
+        s
+    };
     write_atomic(path, |w| {
         writeln!(w, "{CSV_HEADER}")?;
-        for i in 0..p.len() {
-            let (x, v) = (p.pos.get(i), p.vel.get(i));
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{}",
-                x[0], x[1], x[2], v[0], v[1], v[2], p.density[i], p.pressure[i]
-            )?;
+        let n = p.len();
+        for batch in (0..n).step_by(BATCH) {
+            let end = (batch + BATCH).min(n);
+            let parts: Vec<String> = (batch..end)
+                .step_by(ROWS)
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(|s| format_rows(s, (s + ROWS).min(end)))
+                .collect();
+            for part in parts {
+                w.write_all(part.as_bytes())?;
+            }
         }
         Ok(())
     })

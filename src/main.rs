@@ -56,10 +56,14 @@ enum Command {
         #[arg(long)]
         list: bool,
     },
-    /// Measure throughput on a named example or a case file.
+    /// Measure throughput on a named case (converter-steel, converter-1m,
+    /// dam-break), any example or a case file.
     Bench {
-        /// Example name or case file (default dam-break).
+        /// Bench case, example name or case file (default converter-steel).
         case: Option<String>,
+        /// Override a key, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         #[arg(long, default_value_t = 50)]
         steps: u64,
         #[arg(long)]
@@ -198,24 +202,52 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
         }
         Command::Bench {
             case,
+            set,
             steps,
             threads,
             particles,
             csv,
         } => {
             set_threads(threads)?;
-            let name = case.unwrap_or_else(|| "dam-break".into());
-            let mut c = match examples::find(&name) {
-                Some(text) => config::parse(&name, text, &[])?,
-                None => load(Path::new(&name), &[])?,
+            let name = case.unwrap_or_else(|| "converter-steel".into());
+            let named = bench::CASES.iter().find(|c| c.0 == name);
+            let (example, scale, mut overrides) = match named {
+                Some(&(_, example, scale, sets)) => (
+                    Some(example),
+                    scale,
+                    sets.iter().map(|s| s.to_string()).collect(),
+                ),
+                None => (
+                    examples::find(&name).map(|_| name.as_str()),
+                    None,
+                    Vec::new(),
+                ),
             };
-            if let Some(n) = particles {
-                bench::scale_to(&mut c, n);
+            overrides.extend(set);
+            let mut c = match example {
+                Some(e) => {
+                    let text = examples::find(e).expect("bench cases name examples");
+                    let parsed = overrides
+                        .iter()
+                        .map(|s| Override::parse(s))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    config::parse(e, text, &parsed)?
+                }
+                None => load(Path::new(&name), &overrides)?,
+            };
+            if let Some(n) = particles.or(scale) {
+                bench::scale_to(&mut c, n).map_err(Failure::BadInput)?;
             }
-            let r = bench::run(&name, c, steps).map_err(Failure::BadInput)?;
+            let scratch = std::env::temp_dir().join(format!("sphdem-bench-{}", std::process::id()));
+            let r = bench::run(&name, c, steps, &scratch).map_err(Failure::BadInput)?;
             println!(
-                "case {}  threads {}  fluid particles {}  boundary particles {}  neighbours/particle {:.1}",
-                r.case, r.threads, r.particles, r.boundary, r.neighbours
+                "case {}  threads {}  fluid particles {} ({})  boundary particles {}  neighbours/particle {:.1}",
+                r.case,
+                r.threads,
+                r.particles,
+                r.phase_list(),
+                r.boundary,
+                r.neighbours
             );
             println!(
                 "{} steps in {:.2} s: {:.2} steps/s, {:.3} M fluid-particle-steps/s, {:.1} M pair interactions/s",
@@ -230,6 +262,18 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                 "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  DEM {:.3}  integration {:.3}",
                 s[0], s[1], s[2], s[3], s[4]
             );
+            println!(
+                "one snapshot written in {:.3} s (not in the step rate)",
+                r.output_seconds
+            );
+            match (r.peak_bytes, r.bytes_per_particle()) {
+                (Some(b), Some(per)) => println!(
+                    "peak memory {:.1} MiB, {:.0} bytes per particle (fluid and boundary)",
+                    b as f64 / (1024.0 * 1024.0),
+                    per
+                ),
+                _ => println!("peak memory: not measured on this system"),
+            }
             if let Some(path) = csv {
                 let exists = path.exists();
                 let mut text = if exists {

@@ -151,7 +151,22 @@ impl Diagnostics {
 }
 
 fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Result<()> {
+    write_particles(sim, out)?;
+    diag.record(sim);
+    io::write_atomic(&out.join("diagnostics.csv"), |w| {
+        w.write_all(diag.text.as_bytes())
+    })
+}
+
+/// The particle files of one snapshot, in every configured format, under
+/// `out/csv` and `out/vtk` (created when missing).
+pub fn write_particles(sim: &Simulation, out: &Path) -> std::io::Result<()> {
     let case = &sim.case;
+    for (on, dir) in [(case.output.csv, "csv"), (case.output.vtk, "vtk")] {
+        if on {
+            std::fs::create_dir_all(out.join(dir))?;
+        }
+    }
     for (p, f) in case.phases.iter().zip(&sim.fluid) {
         if case.output.csv {
             io::write_phase_csv(
@@ -170,10 +185,7 @@ fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Re
             )?;
         }
     }
-    diag.record(sim);
-    io::write_atomic(&out.join("diagnostics.csv"), |w| {
-        w.write_all(diag.text.as_bytes())
-    })
+    Ok(())
 }
 
 /// The resolved case, every default filled in: the thesis' settings file.

@@ -565,14 +565,24 @@ impl Simulation {
     }
 
     /// Fluid particles the blocks of a case create.
-    pub fn count_block_particles(case: &Case) -> usize {
-        case.blocks
+    /// Fluid particles the case starts with: blocks, fills, CSV rows.
+    pub fn count_initial_particles(case: &Case) -> usize {
+        let spacing = |phase: &str| {
+            let a = case.phase_index(phase).expect("validated phase name");
+            case.phases[a].spacing
+        };
+        let blocks: usize = case
+            .blocks
             .iter()
-            .map(|b| {
-                let a = case.phase_index(&b.phase).expect("validated phase name");
-                geometry::lattice_count(b.min, b.max, case.phases[a].spacing)
-            })
-            .sum()
+            .map(|b| geometry::lattice_count(b.min, b.max, spacing(&b.phase)))
+            .sum();
+        let vessel = Vessel::of(case);
+        let fills: usize = case
+            .fills
+            .iter()
+            .map(|f| vessel.fill(spacing(&f.phase), f.height).len())
+            .sum();
+        blocks + fills + case.initial.iter().map(|i| i.rows.len()).sum::<usize>()
     }
 
     pub fn n_fluid(&self) -> usize {
