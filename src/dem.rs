@@ -166,7 +166,10 @@ impl Contacts {
         let list_reach = (contact.reach + 2.0 * vmax * dt).min(src.h2.sqrt());
         let list_reach2 = list_reach * list_reach;
         self.local.resize(n_phases, Vec::new());
-        let mut lists: Vec<Vec<Vec<Found>>> = Vec::with_capacity(n_phases);
+        // Per phase, (particle, partner) in a fixed order: particle, then
+        // partner phase, then cell order; and each member's run of it.
+        let mut lists: Vec<Vec<(u32, Found)>> = Vec::with_capacity(n_phases);
+        let mut runs_of: Vec<std::ops::Range<usize>> = Vec::new();
         for a in 0..n_phases {
             let me = &src.fluid[a];
             let local = &mut self.local[a];
@@ -176,11 +179,11 @@ impl Contacts {
                 lists.push(Vec::new());
                 continue;
             }
-            // Partners per particle, in a fixed order: phase, then cell order.
-            let found: Vec<Vec<Found>> = (0..me.len())
+            // Most particles have no partner: only the members allocate.
+            let found: Vec<(u32, Found)> = (0..me.len())
                 .into_par_iter()
                 .with_min_len(512)
-                .map(|i| {
+                .flat_map_iter(|i| {
                     let q = me.pos.get(i);
                     let cell = src.cells[a].coords(src.grid, i);
                     let mut out = Vec::new();
@@ -200,7 +203,7 @@ impl Contacts {
                                     q[2] - sh[2] - other.pos.z[j],
                                 ];
                                 if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < list_reach2 {
-                                    out.push((b, j, sh));
+                                    out.push((i as u32, (b, j, sh)));
                                 }
                             }
                         }
@@ -208,11 +211,13 @@ impl Contacts {
                     out
                 })
                 .collect();
-            for (i, f) in found.iter().enumerate() {
-                if !f.is_empty() {
-                    local[i] = self.members.len() as u32;
-                    self.members.push((a as u32, i as u32));
+            for (k, &(i, _)) in found.iter().enumerate() {
+                if k == 0 || found[k - 1].0 != i {
+                    local[i as usize] = self.members.len() as u32;
+                    self.members.push((a as u32, i));
+                    runs_of.push(k..k);
                 }
+                runs_of.last_mut().expect("pushed above").end = k + 1;
             }
             lists.push(found);
         }
@@ -222,7 +227,7 @@ impl Contacts {
         self.vel.clear();
         self.mass.clear();
         let (mut vrel2, mut overlap) = (0.0 as Real, 0.0 as Real);
-        for &(a, i) in &self.members {
+        for (&(a, i), run) in self.members.iter().zip(&runs_of) {
             let (a, i) = (a as usize, i as usize);
             self.start.push(self.partners.len() as u32);
             let me = &src.fluid[a];
@@ -230,7 +235,7 @@ impl Contacts {
             self.pos.push(p);
             self.vel.push(v);
             self.mass.push(src.phases[a].mass);
-            for &(b, j, shift) in &lists[a][i] {
+            for &(_, (b, j, shift)) in &lists[a][run.clone()] {
                 let q = src.fluid[b].pos.get(j);
                 let w = src.fluid[b].vel.get(j);
                 let u = [v[0] - w[0], v[1] - w[1], v[2] - w[2]];
