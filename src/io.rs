@@ -39,8 +39,10 @@ pub const CSV_HEADER: &str = "x,y,z,vx,vy,vz,density,pressure";
 /// same f64 (ryu). Rows are formatted in parallel, a bounded batch at a
 /// time, and written in order.
 pub fn write_phase_csv(path: &Path, p: &PhaseParticles) -> io::Result<()> {
-    const ROWS: usize = 8192;
-    const BATCH: usize = 16 * ROWS;
+    // A batch of about 5 MB of text: enough chunks for the threads, little
+    // memory next to the particles'.
+    const ROWS: usize = 4096;
+    const BATCH: usize = 8 * ROWS;
     let format_rows = |start: usize, end: usize| {
         let mut s = String::with_capacity((end - start) * 160);
         let mut buf = ryu::Buffer::new();
@@ -142,10 +144,18 @@ pub struct ParticleRow {
 
 /// Reads a particle CSV written by sphdem: positions, and velocities and
 /// density when the columns are present. Errors name the file and line.
+/// The file is streamed: a bath of a million particles is never held as text.
 pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = text.lines().enumerate();
-    let (_, header) = lines.next().ok_or_else(|| {
+    use std::io::BufRead;
+    let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = io::BufReader::with_capacity(1 << 20, file)
+        .lines()
+        .enumerate()
+        .map(|(ln, line)| {
+            line.map(|l| (ln, l))
+                .map_err(|e| format!("{}:{}: {e}", path.display(), ln + 1))
+        });
+    let (_, header) = lines.next().transpose()?.ok_or_else(|| {
         format!(
             "{}:1: empty file, expected a header x,y,z,...",
             path.display()
@@ -165,7 +175,8 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
     };
     let rho = col("density");
     let mut out = Vec::new();
-    for (ln, line) in lines {
+    for item in lines {
+        let (ln, line) = item?;
         if line.trim().is_empty() {
             continue;
         }

@@ -453,6 +453,11 @@ impl Simulation {
             order,
             scratch,
         };
+        // The CSV rows now live in the particle arrays: a restarted bath is
+        // not held twice.
+        for init in &mut sim.case.initial {
+            init.rows = Vec::new();
+        }
         sim.delete_outside();
         sim.initial = sim
             .fluid
