@@ -103,7 +103,10 @@ fn blow(height: f64, speed: f64) -> (f64, f64, f64, f64) {
 #[test]
 fn cavity_depth_falls_with_lance_height_and_grows_with_jet_momentum() {
     let mut depths = Vec::new();
-    for (height, speed) in [(0.12, 15.0), (0.18, 15.0), (0.24, 15.0), (0.18, 20.0)] {
+    // The momentum step is 2.8x (15 to 25 m/s): at 1.8x (20 m/s) the
+    // difference in depth lay within the scatter that a change of summation
+    // order alone produces (about 15 %), and the test failed or passed on it.
+    for (height, speed) in [(0.12, 15.0), (0.18, 15.0), (0.24, 15.0), (0.18, 25.0)] {
         let (d, m, lo, hi) = blow(height, speed);
         println!(
             "lance {height:.2} m, jet {speed} m/s: M = {m:.3} N, mean cavity depth {:.1} mm, Banks-Chandrasekhara {:.1}-{:.1} mm",
