@@ -233,6 +233,15 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                         .collect::<Result<Vec<_>, _>>()?;
                     config::parse(e, text, &parsed)?
                 }
+                None if !Path::new(&name).exists() => {
+                    let cases: Vec<_> = bench::CASES.iter().map(|c| c.0).collect();
+                    let names: Vec<_> = examples::EXAMPLES.iter().map(|e| e.0).collect();
+                    return Err(Failure::BadInput(format!(
+                        "`{name}` is no bench case ({}), example ({}) or case file",
+                        cases.join(", "),
+                        names.join(", ")
+                    )));
+                }
                 None => load(Path::new(&name), &overrides)?,
             };
             if let Some(n) = particles.or(scale) {

@@ -353,3 +353,40 @@ fn check_reports_the_interface_and_the_jet() {
         assert!(list.contains(name), "{list}");
     }
 }
+
+#[test]
+fn bench_names_its_cases_when_given_an_unknown_one() {
+    let dir = tempdir("bench-unknown");
+    let o = sphdem(&["bench", "no-such-case", "--steps", "1"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("no-such-case") && e.contains("converter-1m") && e.contains("droplet"),
+        "{e}"
+    );
+    // A case restarted from CSV rows cannot be rescaled.
+    let csv = dir.join("bath.csv");
+    std::fs::write(&csv, "x,y,z\n0.1,0.01,0.05\n").unwrap();
+    let text = sphdem::examples::find("dam-break").unwrap();
+    let block = &text[text.find("[[block]]").unwrap()..];
+    let end = block[1..].find("\n[").map_or(block.len(), |k| k + 1);
+    let case = text.replacen(
+        &block[..end],
+        "[[initial]]\nphase = \"water\"\nfile = \"bath.csv\"\n",
+        1,
+    );
+    std::fs::write(dir.join("restart.toml"), case).unwrap();
+    let o = sphdem(
+        &[
+            "bench",
+            "restart.toml",
+            "--particles",
+            "1000",
+            "--steps",
+            "1",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot be rescaled"), "{}", stderr(&o));
+}
