@@ -19,7 +19,6 @@
 
 use crate::Real;
 use crate::config::DemCfg;
-use crate::neighbors::Run;
 use crate::particles::PhaseParticles;
 use crate::sph::{Model, Sources};
 use rayon::prelude::*;
@@ -164,7 +163,6 @@ impl Contacts {
             vmax = vmax.max(top);
         }
         let list_reach = (contact.reach + 2.0 * vmax * dt).min(src.h2.sqrt());
-        let list_reach2 = list_reach * list_reach;
         self.local.resize(n_phases, Vec::new());
         // Per phase, (particle, partner) in a fixed order: particle, then
         // partner phase, then cell order; and each member's run of it.
@@ -188,25 +186,11 @@ impl Contacts {
                     let cell = src.cells[a].coords(src.grid, i);
                     let mut out = Vec::new();
                     for &b in &src.dem[a] {
-                        let other = &src.fluid[b];
-                        let runs = src.grid.runs(cell, q, list_reach, &src.cells[b].cell_start);
-                        for &Run {
-                            start: s,
-                            end: e,
-                            shift: sh,
-                        } in runs.iter()
-                        {
-                            for j in s..e {
-                                let d = [
-                                    q[0] - sh[0] - other.pos.x[j],
-                                    q[1] - sh[1] - other.pos.y[j],
-                                    q[2] - sh[2] - other.pos.z[j],
-                                ];
-                                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < list_reach2 {
-                                    out.push((i as u32, (b, j, sh)));
-                                }
-                            }
-                        }
+                        let (pos, start) = (&src.fluid[b].pos, &src.cells[b].cell_start);
+                        src.grid
+                            .for_each_within(cell, q, list_reach, start, pos, |j, _, _, sh| {
+                                out.push((i as u32, (b, j, sh)));
+                            });
                     }
                     out
                 })
@@ -390,25 +374,12 @@ pub fn buoyancy_pass<M: Model>(
             for &b in liquids {
                 let other = &src.fluid[b];
                 let mass = src.phases[b].mass;
-                let runs = src.grid.runs(cell, q, src.h, &src.cells[b].cell_start);
-                for &Run {
-                    start: s,
-                    end: e,
-                    shift: sh,
-                } in runs.iter()
-                {
-                    for j in s..e {
-                        let r = [
-                            other.pos.x[j] - (q[0] - sh[0]),
-                            other.pos.y[j] - (q[1] - sh[1]),
-                            other.pos.z[j] - (q[2] - sh[2]),
-                        ];
-                        let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                        if r2 >= src.h2 {
-                            continue;
-                        }
+                let start = &src.cells[b].cell_start;
+                src.grid
+                    .for_each_within(cell, q, src.h, start, &other.pos, |j, d, r2, _| {
                         let w = mass * other.inv_density[j] * model.density_w(r2);
-                        let basis = [1.0, r[0], r[1], r[2]];
+                        // Offsets from the particle to its neighbour: x_j - x_i = -d.
+                        let basis = [1.0, -d[0], -d[1], -d[2]];
                         for (row, bi) in m.iter_mut().zip(basis) {
                             for (c, bj) in row.iter_mut().zip(basis) {
                                 *c += w * bi * bj;
@@ -417,8 +388,7 @@ pub fn buoyancy_pass<M: Model>(
                         for (c, bi) in rhs.iter_mut().zip(basis) {
                             *c += w * other.pressure[j] * bi;
                         }
-                    }
-                }
+                    });
             }
             let coverage = m[0][0];
             let fade = ((coverage - FADE_START) / FADE_WIDTH).clamp(0.0, 1.0);

@@ -153,6 +153,60 @@ impl Grid {
         out
     }
 
+    /// Calls `f(j, d, r2, shift)` for every particle j of a set (positions
+    /// `pos`, sorted into `cell_start`) closer than `radius` (at most h) to
+    /// `q`, whose cell is `c`, in storage order: d = (q - shift) - x_j,
+    /// r2 = |d|^2. Only about one candidate in three lies within the
+    /// radius, too few for the branch predictor: distances are computed a
+    /// block at a time in a loop the compiler vectorises, the hits marked in
+    /// a bit mask, and only the hits visited.
+    #[inline(always)]
+    pub fn for_each_within(
+        &self,
+        c: [usize; 3],
+        q: [Real; 3],
+        radius: Real,
+        cell_start: &[u32],
+        pos: &Vec3s,
+        mut f: impl FnMut(usize, [Real; 3], Real, [Real; 3]),
+    ) {
+        let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
+        let r2max = radius * radius;
+        for &Run { start, end, shift } in self.runs(c, q, radius, cell_start).iter() {
+            let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
+            const BLOCK: usize = 64;
+            let mut r2s = [0.0 as Real; BLOCK];
+            let mut first = start;
+            while first < end {
+                let len = (end - first).min(BLOCK);
+                let (xs, ys, zs) = (
+                    &px[first..first + len],
+                    &py[first..first + len],
+                    &pz[first..first + len],
+                );
+                for (k, r2) in r2s[..len].iter_mut().enumerate() {
+                    let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
+                    *r2 = dx * dx + dy * dy + dz * dz;
+                }
+                let mut mask = 0u64;
+                for (k, &r2) in r2s[..len].iter().enumerate() {
+                    mask |= ((r2 < r2max) as u64) << k;
+                }
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    f(
+                        first + k,
+                        [qx - xs[k], qy - ys[k], qz - zs[k]],
+                        r2s[k],
+                        shift,
+                    );
+                }
+                first += len;
+            }
+        }
+    }
+
     /// Distance along `axis` from coordinate `p` to the slab of cell `c`, less
     /// `tol`. The end cells of a non-periodic axis also hold the particles
     /// clamped into them from beyond the grid: their slab is open outwards.

@@ -1057,24 +1057,9 @@ impl Simulation {
                 let cell = self.cells[a].coords(&self.grid, i);
                 let q = f.pos.get(i);
                 let mut count = |pos: &Vec3s, cells: &CellList| {
-                    let runs = self.grid.runs(cell, q, src.h, &cells.cell_start);
-                    for &Run {
-                        start: s,
-                        end: e,
-                        shift: sh,
-                    } in runs.iter()
-                    {
-                        for j in s..e {
-                            let d = [
-                                q[0] - sh[0] - pos.x[j],
-                                q[1] - sh[1] - pos.y[j],
-                                q[2] - sh[2] - pos.z[j],
-                            ];
-                            if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < src.h2 {
-                                total += 1;
-                            }
-                        }
-                    }
+                    let start = &cells.cell_start;
+                    self.grid
+                        .for_each_within(cell, q, src.h, start, pos, |_, _, _, _| total += 1);
                 };
                 for &b in &self.sph_sources[a] {
                     count(&self.fluid[b].pos, &self.cells[b]);

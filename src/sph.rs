@@ -256,47 +256,10 @@ fn gather(
     cells: &CellList,
     mut f: impl FnMut(usize, [Real; 3], Real),
 ) {
-    let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
-    let h2 = src.h2;
-    let runs = src.grid.runs(cell, q, src.h, &cells.cell_start);
-    for &Run {
-        start: s,
-        end: e,
-        shift,
-    } in runs.iter()
-    {
-        let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
-        // Only about one candidate in five lies within the support, too few
-        // for the branch predictor. Distances are computed a block at a
-        // time in a loop the compiler vectorises, the hits marked in a
-        // bit mask, and only the hits visited.
-        const BLOCK: usize = 64;
-        let mut r2s = [0.0 as Real; BLOCK];
-        let mut start = s;
-        while start < e {
-            let len = (e - start).min(BLOCK);
-            let (xs, ys, zs) = (
-                &px[start..start + len],
-                &py[start..start + len],
-                &pz[start..start + len],
-            );
-            for (k, r2) in r2s[..len].iter_mut().enumerate() {
-                let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
-                *r2 = dx * dx + dy * dy + dz * dz;
-            }
-            let mut mask = 0u64;
-            for (k, &r2) in r2s[..len].iter().enumerate() {
-                mask |= ((r2 < h2) as u64) << k;
-            }
-            while mask != 0 {
-                let k = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let j = start + k;
-                f(j, [qx - xs[k], qy - ys[k], qz - zs[k]], r2s[k]);
-            }
-            start += len;
-        }
-    }
+    src.grid
+        .for_each_within(cell, q, src.h, &cells.cell_start, pos, |j, d, r2, _| {
+            f(j, d, r2)
+        });
 }
 
 /// `gather` over the wall particles.
