@@ -8,7 +8,7 @@ use crate::dem::{self, Contact, Contacts};
 use crate::diagnostics;
 use crate::geometry;
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{CellList, Grid, Run};
+use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
@@ -532,26 +532,20 @@ impl Simulation {
             let (grid, cells, fluid) = (&self.grid, &self.cells, &self.fluid);
             batch.retain(|&(p, _)| {
                 !self.dem_partners[*a].iter().any(|&b| {
-                    let other = &fluid[b];
                     let mut hit = false;
-                    // A window of h, not the reach: the cell list (and its x
-                    // order) is from the start of the step.
-                    let h = self.case.kernel.h;
-                    for &Run {
-                        start: s,
-                        end: e,
-                        shift: sh,
-                    } in grid.runs(grid.coords(p), p, h, &cells[b].cell_start).iter()
-                    {
-                        for j in s..e.min(other.len()) {
-                            let d = [
-                                p[0] - sh[0] - other.pos.x[j],
-                                p[1] - sh[1] - other.pos.y[j],
-                                p[2] - sh[2] - other.pos.z[j],
-                            ];
-                            hit |= d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < reach * reach;
-                        }
-                    }
+                    // Searched over h, not just the reach: the cell list is
+                    // from the start of the step, and particles have moved.
+                    let (h, start) = (self.case.kernel.h, &cells[b].cell_start);
+                    grid.for_each_within(
+                        grid.coords(p),
+                        p,
+                        h,
+                        start,
+                        &fluid[b].pos,
+                        |_, _, r2, _| {
+                            hit |= r2 < reach * reach;
+                        },
+                    );
                     hit
                 })
             });
