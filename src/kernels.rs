@@ -4,6 +4,7 @@
 
 use crate::Real;
 use std::f64::consts::PI;
+use wide::f64x4;
 
 /// Mueller et al. (2003) poly6, used by the seed scheme for density and by both
 /// schemes for the colour field (surface tension).
@@ -30,6 +31,24 @@ impl Poly6 {
         } else {
             0.0
         }
+    }
+    /// `grad_factor` and `laplacian` of four r^2 < h^2, without the branch
+    /// (pair lanes).
+    #[inline(always)]
+    pub fn grad_and_laplacian_inside4(&self, r2: f64x4) -> (f64x4, f64x4) {
+        let d = f64x4::splat(self.h2) - r2;
+        let gd = f64x4::splat(self.grad_coef) * d;
+        (
+            gd * d,
+            gd * (f64x4::splat(3.0 * self.h2) - f64x4::splat(7.0) * r2),
+        )
+    }
+    /// `w` of four r^2 at once.
+    #[inline(always)]
+    pub fn w4(&self, r2: f64x4) -> f64x4 {
+        let d = f64x4::splat(self.h2) - r2;
+        let w = f64x4::splat(self.w_coef) * d * d * d;
+        w & d.simd_gt(f64x4::ZERO)
     }
     /// grad W = factor * r_vec.
     #[inline(always)]
@@ -81,6 +100,12 @@ impl Spiky {
             0.0
         }
     }
+    /// `grad_factor` of four 0 < r <= h, without the branch (pair lanes).
+    #[inline(always)]
+    pub fn grad_factor_inside4(&self, r: f64x4) -> f64x4 {
+        let d = f64x4::splat(self.h) - r;
+        f64x4::splat(self.grad_coef) * d * d / r
+    }
 }
 
 /// Mueller's viscosity kernel (thesis eq. 2.3), used through its Laplacian.
@@ -115,6 +140,11 @@ impl ViscosityKernel {
             0.0
         }
     }
+    /// `laplacian` of four r <= h, without the branch (pair lanes).
+    #[inline(always)]
+    pub fn laplacian_inside4(&self, r: f64x4) -> f64x4 {
+        f64x4::splat(self.lap_coef) * (f64x4::splat(self.h) - r)
+    }
 }
 
 /// Wendland C2 in 3D with support radius h: W = 21/(2 pi h^3) (1-q)^4 (1+4q), q = r/h.
@@ -145,6 +175,15 @@ impl WendlandC2 {
             0.0
         }
     }
+    /// `w_r` of four r at once.
+    #[inline(always)]
+    pub fn w_r4(&self, r: f64x4) -> f64x4 {
+        let q = r * f64x4::splat(self.inv_h);
+        let t = f64x4::ONE - q;
+        let t2 = t * t;
+        let w = f64x4::splat(self.w_coef) * t2 * t2 * (f64x4::ONE + f64x4::splat(4.0) * q);
+        w & q.simd_lt(f64x4::ONE)
+    }
     /// grad W = factor * r_vec.
     #[inline(always)]
     pub fn grad_factor_r(&self, r: Real) -> Real {
@@ -155,6 +194,12 @@ impl WendlandC2 {
         } else {
             0.0
         }
+    }
+    /// `grad_factor_r` of four r <= h, without the branch (pair lanes).
+    #[inline(always)]
+    pub fn grad_factor_inside4(&self, r: f64x4) -> f64x4 {
+        let t = f64x4::ONE - r * f64x4::splat(self.inv_h);
+        f64x4::splat(self.grad_coef) * t * t * t
     }
 }
 

@@ -7,6 +7,7 @@
 
 use crate::Real;
 use crate::particles::Vec3s;
+use wide::f64x4;
 
 /// Cells per h along x.
 const X_SPLIT: usize = 4;
@@ -98,14 +99,20 @@ impl Grid {
     }
 
     /// The contiguous runs of particles that can lie within `radius` (at
-    /// most h) of `q`, whose cell (y and z) is `c`. Each of the 9 rows of
-    /// y-z cells around `c` is cut to the cells along x that the sphere
-    /// reaches through it. A list rather than a callback, so the caller's
-    /// pair loop (and its sums) sit in one function the compiler can keep
-    /// in registers and vectorise.
+    /// most h) of `q`, whose cell is `c`: `rows(c, q, radius).runs(cell_start)`.
     #[inline(always)]
     pub fn runs(&self, c: [usize; 3], q: [Real; 3], radius: Real, cell_start: &[u32]) -> Runs {
-        let mut out = Runs::default();
+        self.rows(c, q, radius).runs(cell_start)
+    }
+
+    /// The cells that can hold particles within `radius` (at most h) of
+    /// `q`, whose cell (y and z) is `c`: each of the 9 rows of y-z cells
+    /// around `c`, cut to the cells along x that the sphere reaches through
+    /// it. The same for every particle set, so a query computes it once and
+    /// maps it onto each set's `cell_start`.
+    #[inline(always)]
+    pub fn rows(&self, c: [usize; 3], q: [Real; 3], radius: Real) -> Rows {
+        let mut out = Rows::default();
         let [nx, ny, nz] = self.dims;
         // Rounding of the cell bounds: a tolerance that only widens the cut.
         let tol = 1e-9 * radius;
@@ -135,16 +142,16 @@ impl Grid {
                         let (a, b) = (lo.max(image * n), hi.min(image * n + n - 1));
                         if a <= b {
                             out.push(
-                                cell_start[row + (a - image * n) as usize],
-                                cell_start[row + (b - image * n) as usize + 1],
+                                row + (a - image * n) as usize,
+                                row + (b - image * n) as usize + 1,
                                 [image as Real * self.period[0], sy, sz],
                             );
                         }
                     }
                 } else {
                     out.push(
-                        cell_start[row + self.clamped(0, lo)],
-                        cell_start[row + self.clamped(0, hi) + 1],
+                        row + self.clamped(0, lo),
+                        row + self.clamped(0, hi) + 1,
                         [0.0, sy, sz],
                     );
                 }
@@ -279,6 +286,197 @@ impl Runs {
     }
 }
 
+/// The row cuts of one query: cells `first..end` of each, and the
+/// periodic image offset to subtract from the query point for them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rows {
+    len: usize,
+    cells: [(usize, usize); MAX_RUNS],
+    shift: [[Real; 3]; MAX_RUNS],
+}
+
+impl Rows {
+    #[inline(always)]
+    fn push(&mut self, first: usize, end: usize, shift: [Real; 3]) {
+        self.cells[self.len] = (first, end);
+        self.shift[self.len] = shift;
+        self.len += 1;
+    }
+
+    /// The particle runs of one set (its `cell_start`) in these cells.
+    #[inline(always)]
+    pub fn runs(&self, cell_start: &[u32]) -> Runs {
+        let mut out = Runs::default();
+        for (&(first, end), &shift) in self.cells[..self.len].iter().zip(&self.shift) {
+            out.push(cell_start[first], cell_start[end], shift);
+        }
+        out
+    }
+}
+
+/// Width of the lanes hits are read in.
+pub const HIT_LANES: usize = 4;
+
+/// PAST_END[n]: 0 for the first n lanes, infinity for the rest (added to
+/// r^2, it masks the lanes past the end of a run without a branch).
+pub(crate) const PAST_END: [[Real; HIT_LANES]; HIT_LANES + 1] = {
+    let mut t = [[0.0; HIT_LANES]; HIT_LANES + 1];
+    let mut n = 0;
+    while n <= HIT_LANES {
+        let mut l = n;
+        while l < HIT_LANES {
+            t[n][l] = Real::INFINITY;
+            l += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+/// VALID[n]: 1 for the first n lanes, 0 for the rest.
+const VALID: [[Real; HIT_LANES]; HIT_LANES + 1] = {
+    let mut t = [[0.0; HIT_LANES]; HIT_LANES + 1];
+    let mut n = 0;
+    while n <= HIT_LANES {
+        let mut l = 0;
+        while l < n {
+            t[n][l] = 1.0;
+            l += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
+/// d = q - x_j and r^2 of the particles j0..j0 + 4 of a set. Lanes past
+/// the end of a run read the particles after it (for the caller to
+/// mask); only at the very end of the array are they copies of j0.
+#[inline(always)]
+pub(crate) fn chunk_distances(q: [f64x4; 3], pos: &Vec3s, j0: usize) -> ([f64x4; 3], f64x4) {
+    let lanes = |v: &[Real]| {
+        f64x4::new(match v[j0..].first_chunk::<HIT_LANES>() {
+            Some(&chunk) => chunk,
+            None => std::array::from_fn(|l| v.get(j0 + l).copied().unwrap_or(v[j0])),
+        })
+    };
+    let d = [
+        q[0] - lanes(&pos.x),
+        q[1] - lanes(&pos.y),
+        q[2] - lanes(&pos.z),
+    ];
+    (d, d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+}
+
+/// The particles of one set within the support of a query: index,
+/// d = x_i - x_j and r^2, stored by component so lanes load contiguously.
+/// Entries past `len`, up to the next multiple of HIT_LANES, repeat the
+/// first hit; `chunks` masks them. The buffers grow to the most hits seen
+/// and are reused, so a worker allocates only while they grow.
+#[derive(Default)]
+pub struct Hits {
+    len: usize,
+    j: Vec<usize>,
+    d: [Vec<Real>; 3],
+    r2: Vec<Real>,
+}
+
+/// One lane chunk of hits.
+pub struct HitLanes {
+    pub j: [usize; HIT_LANES],
+    pub d: [f64x4; 3],
+    pub r2: f64x4,
+    /// 1 for a hit, 0 for a padding lane.
+    pub valid: f64x4,
+    /// r^2, infinite in the padding lanes.
+    pub masked_r2: f64x4,
+}
+
+impl Hits {
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Replaces the hits by those of `runs` (over positions `pos`) within
+    /// `radius` of `q`, in storage order. Distances are computed four
+    /// candidates at a time, and only the hits stored.
+    #[inline(always)]
+    pub fn collect(&mut self, runs: &Runs, q: [Real; 3], radius: Real, pos: &Vec3s) {
+        let r2max = f64x4::splat(radius * radius);
+        let mut n = 0;
+        for &Run { start, end, shift } in runs.iter() {
+            let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
+            self.reserve(n + (end - start));
+            let mut j0 = start;
+            while j0 < end {
+                let (d, r2) = chunk_distances(qs, pos, j0);
+                let in_run = (1u32 << (end - j0).min(HIT_LANES)) - 1;
+                let mut mask = r2.simd_lt(r2max).to_bitmask() & in_run;
+                if mask != 0 {
+                    let (d, r2) = (d.map(|v| v.to_array()), r2.to_array());
+                    while mask != 0 {
+                        let k = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        self.j[n] = j0 + k;
+                        self.d[0][n] = d[0][k];
+                        self.d[1][n] = d[1][k];
+                        self.d[2][n] = d[2][k];
+                        self.r2[n] = r2[k];
+                        n += 1;
+                    }
+                }
+                j0 += HIT_LANES;
+            }
+        }
+        self.len = n;
+        if n > 0 {
+            let padded = n.div_ceil(HIT_LANES) * HIT_LANES;
+            for k in n..padded {
+                self.j[k] = self.j[0];
+                self.r2[k] = self.r2[0];
+                for a in 0..3 {
+                    self.d[a][k] = self.d[a][0];
+                }
+            }
+        }
+    }
+
+    /// Room for `n` entries and padding to whole lanes.
+    #[inline(always)]
+    fn reserve(&mut self, n: usize) {
+        if self.j.len() < n + HIT_LANES {
+            let size = (2 * self.j.len()).max(n + HIT_LANES).max(512);
+            self.j.resize(size, 0);
+            self.r2.resize(size, 0.0);
+            for d in &mut self.d {
+                d.resize(size, 0.0);
+            }
+        }
+    }
+
+    /// The hits as lane chunks, in storage order.
+    #[inline(always)]
+    pub fn chunks(&self) -> impl Iterator<Item = HitLanes> + '_ {
+        (0..self.len).step_by(HIT_LANES).map(move |o| {
+            let lane = |v: &[Real]| -> f64x4 {
+                f64x4::new(*v[o..].first_chunk().expect("padded to whole lanes"))
+            };
+            let n = (self.len - o).min(HIT_LANES);
+            let r2 = lane(&self.r2);
+            HitLanes {
+                j: *self.j[o..].first_chunk().expect("padded to whole lanes"),
+                d: [lane(&self.d[0]), lane(&self.d[1]), lane(&self.d[2])],
+                r2,
+                valid: f64x4::new(VALID[n]),
+                masked_r2: r2 + f64x4::new(PAST_END[n]),
+            }
+        })
+    }
+}
+
 /// The cell structure of one particle set, after sorting.
 #[derive(Debug, Clone, Default)]
 pub struct CellList {
@@ -382,7 +580,28 @@ mod tests {
                 }
                 found.sort();
                 let expect = brute(&sorted, q, h, period);
-                prop_assert_eq!(found, expect);
+                prop_assert_eq!(&found, &expect);
+                // The hit lists the force pass uses: the same particles,
+                // with d and r^2 of the nearest image, in whole lanes.
+                let mut hits = Hits::default();
+                hits.collect(&grid.runs(cells.coords(&grid, i), q, h, &cells.cell_start), q, h, &sorted);
+                let mut listed = Vec::new();
+                let mut valid_lanes = 0.0;
+                for lanes in hits.chunks() {
+                    let (d, r2, valid) = (lanes.d.map(|v| v.to_array()), lanes.r2.to_array(), lanes.valid.to_array());
+                    for l in 0..HIT_LANES {
+                        valid_lanes += valid[l];
+                        if valid[l] > 0.0 {
+                            let j = lanes.j[l];
+                            prop_assert!((d[0][l].powi(2) + d[1][l].powi(2) + d[2][l].powi(2) - r2[l]).abs() < 1e-12);
+                            prop_assert!(r2[l] < h * h);
+                            listed.push(j);
+                        }
+                    }
+                }
+                prop_assert_eq!(valid_lanes as usize, hits.len());
+                listed.sort();
+                prop_assert_eq!(listed, expect);
             }
         }
     }

@@ -6,14 +6,20 @@
 use crate::Real;
 use crate::config::{EosKind, PhaseCfg};
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{CellList, Grid, Run};
+use crate::neighbors::{
+    CellList, Grid, HIT_LANES, HitLanes, Hits, PAST_END, Run, Runs, chunk_distances,
+};
 use crate::particles::{BoundaryParticles, PhaseParticles};
 use rayon::prelude::*;
+use std::cell::RefCell;
+use wide::f64x4;
 
-/// What a pair term needs to know about one side of the pair.
+/// Width of the pair lanes.
+const LANES: usize = HIT_LANES;
+
+/// What a pair term needs to know about particle i.
 #[derive(Clone, Copy, Debug)]
 pub struct Side {
-    pub mass: Real,
     pub density: Real,
     /// 1 / density and pressure / density^2, precomputed per particle so
     /// the pair loops do not divide.
@@ -28,7 +34,6 @@ impl Side {
     #[inline(always)]
     pub fn of(p: &PhaseParticles, props: &PhaseProps, i: usize) -> Self {
         Side {
-            mass: props.mass,
             density: p.density[i],
             inv_density: p.inv_density[i],
             pressure_term: p.pressure_term[i],
@@ -39,13 +44,52 @@ impl Side {
     }
 }
 
+/// The same for one lane chunk of neighbours j, all of one set (a phase,
+/// or the walls).
+pub struct Neighbours {
+    pub mass: Real,
+    pub viscosity: Real,
+    pub inv_density: f64x4,
+    pub pressure_term: f64x4,
+    pub pressure: f64x4,
+    pub vel: [f64x4; 3],
+}
+
+impl Neighbours {
+    #[inline(always)]
+    fn of(p: &PhaseParticles, props: &PhaseProps, j: [usize; LANES]) -> Self {
+        let lanes = |v: &[Real]| f64x4::new(j.map(|j| v[j]));
+        Neighbours {
+            mass: props.mass,
+            viscosity: props.viscosity,
+            inv_density: lanes(&p.inv_density),
+            pressure_term: lanes(&p.pressure_term),
+            pressure: lanes(&p.pressure),
+            vel: [lanes(&p.vel.x), lanes(&p.vel.y), lanes(&p.vel.z)],
+        }
+    }
+}
+
 pub trait Model: Sync {
     /// Kernel of the density summation, of r^2.
     fn density_w(&self, r2: Real) -> Real;
+    /// `density_w` of four r^2 at once.
+    fn density_w4(&self, r2: f64x4) -> f64x4;
     /// Its gradient as a factor of r_vec.
     fn density_grad_factor(&self, r2: Real) -> Real;
-    /// Acceleration of i due to j; `d` = x_i - x_j, `r2` = |d|^2 > 0.
-    fn pair(&self, i: &Side, j: &Side, sound_speed: Real, d: [Real; 3], r2: Real) -> [Real; 3];
+    /// Accelerations of i due to a lane chunk of neighbours j within the
+    /// support: `d` = x_i - x_j, `r2` = |d|^2 and `r` = |d| kept above
+    /// zero, so every lane is finite (the caller masks r = 0). No branches:
+    /// the lanes are vectors.
+    fn pair(
+        &self,
+        i: &Side,
+        j: &Neighbours,
+        sound_speed: Real,
+        d: [f64x4; 3],
+        r2: f64x4,
+        r: f64x4,
+    ) -> [f64x4; 3];
 }
 
 /// The thesis as written: poly6 density, spiky pressure gradient with the
@@ -63,23 +107,34 @@ impl Model for SeedModel {
         self.poly6.w(r2)
     }
     #[inline(always)]
+    fn density_w4(&self, r2: f64x4) -> f64x4 {
+        self.poly6.w4(r2)
+    }
+    #[inline(always)]
     fn density_grad_factor(&self, r2: Real) -> Real {
         self.poly6.grad_factor(r2)
     }
     #[inline(always)]
-    fn pair(&self, i: &Side, j: &Side, _c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
-        let r = r2.sqrt();
+    fn pair(
+        &self,
+        i: &Side,
+        j: &Neighbours,
+        _c: Real,
+        d: [f64x4; 3],
+        _r2: f64x4,
+        r: f64x4,
+    ) -> [f64x4; 3] {
+        let splat = f64x4::splat;
         // The thesis prints eq. 2.13 without the minus of -grad p; pressure must push apart.
-        let fp =
-            -j.mass * (i.pressure + j.pressure) * 0.5 * j.inv_density * self.spiky.grad_factor(r);
-        let fv =
-            j.mass * 0.5 * (i.viscosity + j.viscosity) * j.inv_density * self.visc.laplacian(r);
-        let inv = i.inv_density;
-        [
-            (fp * d[0] + fv * (j.vel[0] - i.vel[0])) * inv,
-            (fp * d[1] + fv * (j.vel[1] - i.vel[1])) * inv,
-            (fp * d[2] + fv * (j.vel[2] - i.vel[2])) * inv,
-        ]
+        let fp = splat(-j.mass)
+            * (splat(i.pressure) + j.pressure)
+            * splat(0.5)
+            * j.inv_density
+            * self.spiky.grad_factor_inside4(r);
+        let fv = splat(j.mass * 0.5 * (i.viscosity + j.viscosity))
+            * j.inv_density
+            * self.visc.laplacian_inside4(r);
+        [0, 1, 2].map(|k| (fp * d[k] + fv * (j.vel[k] - splat(i.vel[k]))) * splat(i.inv_density))
     }
 }
 
@@ -101,33 +156,43 @@ impl Model for WcsphModel {
         self.wendland.w_r(r2.sqrt())
     }
     #[inline(always)]
+    fn density_w4(&self, r2: f64x4) -> f64x4 {
+        self.wendland.w_r4(r2.sqrt())
+    }
+    #[inline(always)]
     fn density_grad_factor(&self, r2: Real) -> Real {
         self.wendland.grad_factor_r(r2.sqrt())
     }
     #[inline(always)]
-    fn pair(&self, i: &Side, j: &Side, c: Real, d: [Real; 3], r2: Real) -> [Real; 3] {
-        let gf = self.wendland.grad_factor_r(r2.sqrt());
-        let vij = [
-            i.vel[0] - j.vel[0],
-            i.vel[1] - j.vel[1],
-            i.vel[2] - j.vel[2],
-        ];
+    fn pair(
+        &self,
+        i: &Side,
+        j: &Neighbours,
+        c: Real,
+        d: [f64x4; 3],
+        r2: f64x4,
+        r: f64x4,
+    ) -> [f64x4; 3] {
+        let splat = f64x4::splat;
+        let gf = self.wendland.grad_factor_inside4(r);
+        let vij = [0, 1, 2].map(|k| splat(i.vel[k]) - j.vel[k]);
         let vr = vij[0] * d[0] + vij[1] * d[1] + vij[2] * d[2];
-        let denom = 1.0 / (r2 + self.eta2);
-        let mut fp = -j.mass * (i.pressure_term + j.pressure_term);
-        if vr < 0.0 {
-            let mu = self.hs * vr * denom;
-            // Pi_ij = -alpha c mu / rho_mean, the term -m_j Pi_ij grad W; the
-            // mean of 1/rho stands in for 1/mean(rho) (equal to 1e-4 here).
-            fp += j.mass * self.alpha * c * mu * 0.5 * (i.inv_density + j.inv_density);
-        }
-        let fv =
-            j.mass * (i.viscosity + j.viscosity) * i.inv_density * j.inv_density * r2 * gf * denom;
-        [
-            fp * gf * d[0] + fv * vij[0],
-            fp * gf * d[1] + fv * vij[1],
-            fp * gf * d[2] + fv * vij[2],
-        ]
+        let denom = f64x4::ONE / (r2 + splat(self.eta2));
+        // Pi_ij = -alpha c mu / rho_mean on approach only, the term
+        // -m_j Pi_ij grad W; the mean of 1/rho stands in for
+        // 1/mean(rho) (equal to 1e-4 here).
+        let mu = splat(self.hs) * vr.fast_min(f64x4::ZERO) * denom;
+        let fp = splat(-j.mass) * (splat(i.pressure_term) + j.pressure_term)
+            + splat(j.mass * self.alpha * c)
+                * mu
+                * splat(0.5)
+                * (splat(i.inv_density) + j.inv_density);
+        let fv = splat(j.mass * (i.viscosity + j.viscosity) * i.inv_density)
+            * j.inv_density
+            * r2
+            * gf
+            * denom;
+        [0, 1, 2].map(|k| fp * gf * d[k] + fv * vij[k])
     }
 }
 
@@ -262,6 +327,17 @@ fn gather(
         });
 }
 
+/// A worker's hit buffers, reused for every particle.
+#[derive(Default)]
+struct Scratch {
+    fluid: Hits,
+    walls: Hits,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
 /// `gather` over the wall particles.
 #[inline(always)]
 fn gather_walls(
@@ -273,67 +349,33 @@ fn gather_walls(
     gather(src, cell, q, &src.boundary.pos, src.boundary_cells, f);
 }
 
-/// Width of the branch-free pair loops.
-const LANES: usize = 4;
-
-/// Per-lane values of `v` for the candidates `j0..j0 + n`; lanes past `n`
-/// repeat `v[j0]` (their distance is infinite, so every term masks them).
-#[inline(always)]
-fn lanes(v: &[Real], j0: usize, n: usize) -> [Real; LANES] {
-    if n == LANES {
-        v[j0..j0 + LANES].try_into().expect("a full chunk")
-    } else {
-        let mut out = [v[j0]; LANES];
-        out[..n].copy_from_slice(&v[j0..j0 + n]);
-        out
-    }
-}
-
 /// The lanes summed in a fixed order.
 #[inline(always)]
 fn lane_sum(v: [Real; LANES]) -> Real {
     (v[0] + v[1]) + (v[2] + v[3])
 }
 
-/// Like `gather`, but visits the candidates themselves, LANES consecutive
-/// particles at a time: `f(d, r2)` per chunk (lanes past its end get r2 =
-/// infinity), d = x_i - x_j per axis and lane. For sums of a kernel that is
-/// zero outside the support: every candidate is computed and none
-/// branched on, the loads are contiguous and the lanes vectorise. The
-/// order of the chunks, and of the terms within each lane, is fixed by the
-/// cell order.
+/// Visits the candidates of `runs` themselves (over positions `pos`), four
+/// consecutive particles at a time: `f(d, r2)` per chunk, d = x_i - x_j
+/// per axis, lanes past the end of the run masked by r2 = infinity. For
+/// sums of a kernel that is zero outside the support: every candidate is
+/// computed and none branched on, the loads are contiguous and the lanes
+/// are vectors. The order of the chunks, and of the terms within each
+/// lane, is fixed by the cell order.
 #[inline(always)]
 fn gather_lanes(
-    src: &Sources,
-    cell: [usize; 3],
+    runs: &Runs,
     q: [Real; 3],
     pos: &crate::particles::Vec3s,
-    cells: &CellList,
-    mut f: impl FnMut([[Real; LANES]; 3], [Real; LANES]),
+    mut f: impl FnMut([f64x4; 3], f64x4),
 ) {
-    let runs = src.grid.runs(cell, q, src.h, &cells.cell_start);
     for &Run { start, end, shift } in runs.iter() {
-        let qs = [q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]];
+        let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
         let mut j0 = start;
         while j0 < end {
             let n = (end - j0).min(LANES);
-            let xs = [
-                lanes(&pos.x, j0, n),
-                lanes(&pos.y, j0, n),
-                lanes(&pos.z, j0, n),
-            ];
-            let mut d = [[0.0; LANES]; 3];
-            let mut r2 = [0.0; LANES];
-            for l in 0..LANES {
-                for k in 0..3 {
-                    d[k][l] = qs[k] - xs[k][l];
-                }
-                r2[l] = d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l];
-            }
-            for r in &mut r2[n..] {
-                *r = Real::INFINITY;
-            }
-            f(d, r2);
+            let (d, r2) = chunk_distances(qs, pos, j0);
+            f(d, r2 + f64x4::new(PAST_END[n]));
             j0 += n;
         }
     }
@@ -351,17 +393,18 @@ pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut 
         .map(|(i, rho)| {
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
-            let h2 = src.h2;
-            let mut pairs = [0u64; LANES];
-            let mut sum_over = |pos, cells| {
-                let mut s = [0.0; LANES];
-                gather_lanes(src, cell, q, pos, cells, |_, r2| {
-                    for l in 0..LANES {
-                        s[l] += model.density_w(r2[l]);
-                        pairs[l] += (r2[l] < h2) as u64;
-                    }
+            let h2 = f64x4::splat(src.h2);
+            // Counted in floating point, which vectorises (exact far beyond
+            // any neighbour count).
+            let mut pairs = f64x4::ZERO;
+            let rows = src.grid.rows(cell, q, src.h);
+            let mut sum_over = |pos, cells: &CellList| {
+                let mut s = f64x4::ZERO;
+                gather_lanes(&rows.runs(&cells.cell_start), q, pos, |_, r2| {
+                    s += model.density_w4(r2);
+                    pairs += f64x4::ONE & r2.simd_lt(h2);
                 });
-                lane_sum(s)
+                lane_sum(s.to_array())
             };
             let mut sum = 0.0;
             for &b in &src.sph[a] {
@@ -369,7 +412,7 @@ pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut 
             }
             sum += props.wall_mass * sum_over(&src.boundary.pos, src.boundary_cells);
             *rho = sum * props.density_norm;
-            pairs.iter().sum::<u64>()
+            lane_sum(pairs.to_array()) as u64
         })
         .sum()
 }
@@ -383,6 +426,16 @@ pub struct ForceParams {
     /// (wcsph), instead of the thesis' -lap(c)/|n| (seed).
     pub curvature_csf: bool,
     pub free_slip: bool,
+}
+
+/// Adds the pair accelerations `f` of the hits in `lanes` to `acc`; padding
+/// lanes and r = 0 (the particle itself) add nothing.
+#[inline(always)]
+fn add_pairs(acc: &mut [f64x4; 3], f: [f64x4; 3], lanes: &HitLanes) {
+    let w = lanes.valid & lanes.r2.simd_gt(f64x4::ZERO);
+    for k in 0..3 {
+        acc[k] += w * f[k];
+    }
 }
 
 /// Accelerations of phase `a`: SPH pair terms with its sources and the walls,
@@ -406,185 +459,199 @@ pub fn force_pass<M: Model>(
         .enumerate()
         .with_min_len(128)
         .map(|(i, (out, surf))| {
-            let q = me.pos.get(i);
-            let cell = src.cells[a].coords(src.grid, i);
-            let si = Side::of(me, props, i);
-            let thr = props.surface_threshold;
-            // Curvature CSF: normals from the rate pass, unit where reliable.
-            let unit = |n: [Real; 3]| {
-                let m2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                if m2 > thr * thr {
-                    let inv = 1.0 / m2.sqrt();
-                    Some([n[0] * inv, n[1] * inv, n[2] * inv])
+            SCRATCH.with_borrow_mut(|scratch| {
+                let q = me.pos.get(i);
+                let cell = src.cells[a].coords(src.grid, i);
+                let si = Side::of(me, props, i);
+                let thr = props.surface_threshold;
+                // Curvature CSF: normals from the rate pass, unit where reliable.
+                let unit = |n: [Real; 3]| {
+                    let m2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                    if m2 > thr * thr {
+                        let inv = 1.0 / m2.sqrt();
+                        Some([n[0] * inv, n[1] * inv, n[2] * inv])
+                    } else {
+                        None
+                    }
+                };
+                let unit_i = if fp.curvature_csf {
+                    unit(me.normal[i])
                 } else {
                     None
-                }
-            };
-            let unit_i = if fp.curvature_csf {
-                unit(me.normal[i])
-            } else {
-                None
-            };
-            let mut pairs = 0u64;
-            let mut acc = [0.0; 3];
-            let mut normal = [0.0; 3];
-            let mut lap = 0.0;
-            let (mut div, mut moment) = (0.0, 0.0);
-            for &b in &src.sph[a] {
-                let other = &src.fluid[b];
-                let pb = &src.phases[b];
-                let c = 0.5 * (c_a + pb.eos.sound_speed());
-                let own = b == a;
-                // The thesis' colour field: the particle itself belongs in
-                // the Laplacian sum (without it the bulk value is not zero).
-                let colour_sums = own && colour && !fp.curvature_csf;
-                gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
-                    pairs += 1;
-                    if colour_sums {
-                        let vol = pb.mass * other.inv_density[j];
-                        let gfc = vol * fp.colour.grad_factor(r2);
-                        for k in 0..3 {
-                            normal[k] += gfc * d[k];
-                        }
-                        lap += vol * fp.colour.laplacian(r2);
-                    }
-                    if r2 == 0.0 {
-                        return;
-                    }
-                    let f = model.pair(&si, &Side::of(other, pb, j), c, d, r2);
-                    for k in 0..3 {
-                        acc[k] += f[k];
-                    }
-                });
-                if own && fp.curvature_csf && sigma > 0.0 {
-                    let Some(ni) = unit_i else { continue };
-                    gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
-                        if let Some(nj) = unit(other.normal[j]) {
-                            let gw = pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
-                            // div n = sum V_j (n_j - n_i) . grad W, normalised by
-                            // the first moment so a truncated kernel is not under-counted.
-                            div += gw
-                                * ((nj[0] - ni[0]) * d[0]
-                                    + (nj[1] - ni[1]) * d[1]
-                                    + (nj[2] - ni[2]) * d[2]);
-                            moment -= gw * r2 / 3.0;
-                        }
-                    });
-                }
-            }
-            // Walls mirror the particle's density and pressure, the pressure
-            // raised by the hydrostatic head between them, and never pull.
-            // A particle closer to a wall particle than the nominal distance
-            // (half its spacing plus half the wall's) also feels a contact
-            // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
-            // own pressure is zero, cannot sink through the floor.
-            let rho_i = si.density;
-            let walls = &src.boundary;
-            let h2 = src.h2;
-            let (mut near, mut sw, mut swd) =
-                ([Real::INFINITY; LANES], [0.0; LANES], [[0.0; LANES]; 3]);
-            gather_lanes(src, cell, q, &walls.pos, src.boundary_cells, |d, r2| {
-                for l in 0..LANES {
-                    near[l] = near[l].min(if r2[l] < h2 { r2[l] } else { Real::INFINITY });
-                    let w = model.density_w(r2[l]);
-                    sw[l] += w;
-                    for k in 0..3 {
-                        swd[k][l] += w * d[k][l];
-                    }
-                }
-            });
-            let nearest2 = near.into_iter().fold(Real::INFINITY, Real::min);
-            let (sw, swd) = (lane_sum(sw), swd.map(lane_sum));
-            let mut acc_i = g;
-            // The kernel pressure of the wall layers fades as a fast
-            // particle reaches them (the gradient vanishes at r = 0), and a
-            // particle level with the first layer is pushed sideways by it:
-            // a force along the wall normal, growing with the depth inside
-            // the nominal distance to the walls' centroid (less the slack),
-            // stops it before it crosses.
-            if sw > 0.0 {
-                let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
-                let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-                // The slack: particles at rest against a wall (compressed,
-                // or off the calibration lattice) feel nothing.
-                let depth_n = props.wall_normal_distance - props.wall_normal_slack - dn;
-                if depth_n > 0.0 && dn > 0.0 {
-                    let k = props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
-                    acc_i[0] += k * c[0];
-                    acc_i[1] += k * c[1];
-                    acc_i[2] += k * c[2];
-                }
-            }
-            let depth = props.wall_contact_distance - nearest2.sqrt();
-            let p_own = if depth > 0.0 {
-                si.pressure.max(props.wall_contact_stiffness * depth)
-            } else {
-                si.pressure
-            };
-            let p_i = p_own.max(0.0);
-            let i_side = Side {
-                pressure: p_i,
-                pressure_term: p_i * si.inv_density * si.inv_density,
-                ..si
-            };
-            let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
-            gather_walls(src, cell, q, |j, d, r2| {
-                pairs += 1;
-                if r2 == 0.0 {
-                    return;
-                }
-                let head = -rho_i * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]);
-                let wall_pressure = (p_own + head).max(0.0);
-                let sj = Side {
-                    mass: props.wall_mass,
-                    density: rho_i,
-                    inv_density: si.inv_density,
-                    pressure_term: wall_pressure * si.inv_density * si.inv_density,
-                    pressure: wall_pressure,
-                    viscosity: wall_viscosity,
-                    vel: if fp.free_slip {
-                        si.vel
-                    } else {
-                        src.boundary.vel.get(j)
-                    },
                 };
-                let f = model.pair(&i_side, &sj, c_a, d, r2);
+                let rows = src.grid.rows(cell, q, src.h);
+                let mut pairs = 0u64;
+                let mut acc = [f64x4::ZERO; 3];
+                let mut normal = [f64x4::ZERO; 3];
+                let mut lap = f64x4::ZERO;
+                let (mut div, mut moment) = (0.0, 0.0);
+                // Keeps r above zero in the lanes: the r = 0 terms are masked.
+                let tiny = f64x4::splat(1e-24 * src.h2);
+                for &b in &src.sph[a] {
+                    let other = &src.fluid[b];
+                    let pb = &src.phases[b];
+                    let c = 0.5 * (c_a + pb.eos.sound_speed());
+                    let own = b == a;
+                    // The thesis' colour field: the particle itself belongs in
+                    // the Laplacian sum (without it the bulk value is not zero).
+                    let colour_sums = own && colour && !fp.curvature_csf;
+                    let hits = &mut scratch.fluid;
+                    hits.collect(&rows.runs(&src.cells[b].cell_start), q, src.h, &other.pos);
+                    pairs += hits.len() as u64;
+                    for lanes in hits.chunks() {
+                        let nb = Neighbours::of(other, pb, lanes.j);
+                        if colour_sums {
+                            let vol = lanes.valid * f64x4::splat(pb.mass) * nb.inv_density;
+                            let (gf, lp) = fp.colour.grad_and_laplacian_inside4(lanes.r2);
+                            let gfc = vol * gf;
+                            for k in 0..3 {
+                                normal[k] += gfc * lanes.d[k];
+                            }
+                            lap += vol * lp;
+                        }
+                        let r = lanes.r2.fast_max(tiny).sqrt();
+                        let f = model.pair(&si, &nb, c, lanes.d, lanes.r2, r);
+                        add_pairs(&mut acc, f, &lanes);
+                    }
+                    if own && fp.curvature_csf && sigma > 0.0 {
+                        let Some(ni) = unit_i else { continue };
+                        gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
+                            if let Some(nj) = unit(other.normal[j]) {
+                                let gw =
+                                    pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
+                                // div n = sum V_j (n_j - n_i) . grad W, normalised by
+                                // the first moment so a truncated kernel is not under-counted.
+                                div += gw
+                                    * ((nj[0] - ni[0]) * d[0]
+                                        + (nj[1] - ni[1]) * d[1]
+                                        + (nj[2] - ni[2]) * d[2]);
+                                moment -= gw * r2 / 3.0;
+                            }
+                        });
+                    }
+                }
+                // Walls mirror the particle's density and pressure, the pressure
+                // raised by the hydrostatic head between them, and never pull.
+                // A particle closer to a wall particle than the nominal distance
+                // (half its spacing plus half the wall's) also feels a contact
+                // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
+                // own pressure is zero, cannot sink through the floor.
+                let rho_i = si.density;
+                let walls = &src.boundary;
+                let (mut near, mut sw, mut swd) =
+                    (f64x4::splat(Real::INFINITY), f64x4::ZERO, [f64x4::ZERO; 3]);
+                let wall_hits = &mut scratch.walls;
+                wall_hits.collect(
+                    &rows.runs(&src.boundary_cells.cell_start),
+                    q,
+                    src.h,
+                    &walls.pos,
+                );
+                pairs += wall_hits.len() as u64;
+                for lanes in wall_hits.chunks() {
+                    near = near.fast_min(lanes.masked_r2);
+                    let w = model.density_w4(lanes.masked_r2);
+                    sw += w;
+                    for k in 0..3 {
+                        swd[k] += w * lanes.d[k];
+                    }
+                }
+                let nearest2 = near.to_array().into_iter().fold(Real::INFINITY, Real::min);
+                let (sw, swd) = (lane_sum(sw.to_array()), swd.map(|v| lane_sum(v.to_array())));
+                let mut acc_i = g;
+                // The kernel pressure of the wall layers fades as a fast
+                // particle reaches them (the gradient vanishes at r = 0), and a
+                // particle level with the first layer is pushed sideways by it:
+                // a force along the wall normal, growing with the depth inside
+                // the nominal distance to the walls' centroid (less the slack),
+                // stops it before it crosses.
+                if sw > 0.0 {
+                    let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
+                    let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+                    // The slack: particles at rest against a wall (compressed,
+                    // or off the calibration lattice) feel nothing.
+                    let depth_n = props.wall_normal_distance - props.wall_normal_slack - dn;
+                    if depth_n > 0.0 && dn > 0.0 {
+                        let k =
+                            props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
+                        acc_i[0] += k * c[0];
+                        acc_i[1] += k * c[1];
+                        acc_i[2] += k * c[2];
+                    }
+                }
+                let depth = props.wall_contact_distance - nearest2.sqrt();
+                let p_own = if depth > 0.0 {
+                    si.pressure.max(props.wall_contact_stiffness * depth)
+                } else {
+                    si.pressure
+                };
+                let p_i = p_own.max(0.0);
+                let i_side = Side {
+                    pressure: p_i,
+                    pressure_term: p_i * si.inv_density * si.inv_density,
+                    ..si
+                };
+                let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
+                let wall_mass = props.wall_mass;
+                let splat = f64x4::splat;
+                for lanes in wall_hits.chunks() {
+                    let d = lanes.d;
+                    let head = splat(-rho_i)
+                        * (splat(g[0]) * d[0] + splat(g[1]) * d[1] + splat(g[2]) * d[2]);
+                    let wall_pressure = (splat(p_own) + head).fast_max(f64x4::ZERO);
+                    let vel = if fp.free_slip {
+                        si.vel.map(splat)
+                    } else {
+                        let lane = |v: &[Real]| f64x4::new(lanes.j.map(|j| v[j]));
+                        [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)]
+                    };
+                    let wall = Neighbours {
+                        mass: wall_mass,
+                        viscosity: wall_viscosity,
+                        inv_density: splat(si.inv_density),
+                        pressure_term: wall_pressure * splat(si.inv_density * si.inv_density),
+                        pressure: wall_pressure,
+                        vel,
+                    };
+                    let r = lanes.r2.fast_max(tiny).sqrt();
+                    let f = model.pair(&i_side, &wall, c_a, d, lanes.r2, r);
+                    add_pairs(&mut acc, f, &lanes);
+                }
                 for k in 0..3 {
-                    acc[k] += f[k];
+                    acc_i[k] += lane_sum(acc[k].to_array());
                 }
-            });
-            for k in 0..3 {
-                acc_i[k] += acc[k];
-            }
-            *surf = 0;
-            if fp.curvature_csf {
-                if unit_i.is_some() {
-                    *surf = 1;
-                    if sigma > 0.0 && moment > 0.0 {
-                        // Brackbill CSF per unit volume: sigma kappa n, kappa = -div n_hat.
-                        let kappa = -div / moment;
-                        let n = me.normal[i];
-                        let k = sigma * kappa / rho_i;
-                        acc_i[0] += k * n[0];
-                        acc_i[1] += k * n[1];
-                        acc_i[2] += k * n[2];
+                let normal = normal.map(|v| lane_sum(v.to_array()));
+                let lap = lane_sum(lap.to_array());
+                *surf = 0;
+                if fp.curvature_csf {
+                    if unit_i.is_some() {
+                        *surf = 1;
+                        if sigma > 0.0 && moment > 0.0 {
+                            // Brackbill CSF per unit volume: sigma kappa n, kappa = -div n_hat.
+                            let kappa = -div / moment;
+                            let n = me.normal[i];
+                            let k = sigma * kappa / rho_i;
+                            acc_i[0] += k * n[0];
+                            acc_i[1] += k * n[1];
+                            acc_i[2] += k * n[2];
+                        }
+                    }
+                } else if colour {
+                    let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
+                    if n2 > thr * thr {
+                        *surf = 1;
+                        if sigma > 0.0 {
+                            // Thesis eq. 2.20, a force per unit volume: -sigma lap(c) n / |n|.
+                            let k = -sigma * lap / (n2.sqrt() * rho_i);
+                            acc_i[0] += k * normal[0];
+                            acc_i[1] += k * normal[1];
+                            acc_i[2] += k * normal[2];
+                        }
                     }
                 }
-            } else if colour {
-                let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
-                if n2 > thr * thr {
-                    *surf = 1;
-                    if sigma > 0.0 {
-                        // Thesis eq. 2.20, a force per unit volume: -sigma lap(c) n / |n|.
-                        let k = -sigma * lap / (n2.sqrt() * rho_i);
-                        acc_i[0] += k * normal[0];
-                        acc_i[1] += k * normal[1];
-                        acc_i[2] += k * normal[2];
-                    }
-                }
-            }
-            *out = acc_i;
-            pairs
+                *out = acc_i;
+                pairs
+            })
         })
         .sum()
 }
