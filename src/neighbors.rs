@@ -409,9 +409,9 @@ impl Hits {
         let mut n = 0;
         for &Run { start, end, shift } in runs.iter() {
             let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
-            self.reserve(n + (end - start));
             let mut j0 = start;
             while j0 < end {
+                self.reserve(n + HIT_LANES);
                 let (d, r2) = chunk_distances(qs, pos, j0);
                 let in_run = (1u32 << (end - j0).min(HIT_LANES)) - 1;
                 let mut mask = r2.simd_lt(r2max).to_bitmask() & in_run;
