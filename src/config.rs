@@ -349,22 +349,113 @@ impl Default for BoundaryCfg {
     }
 }
 
+/// A snapshot file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// XML VTK unstructured grid with a `.pvd` time series per phase.
+    Vtu,
+    Csv,
+    /// Legacy VTK 3.0 binary polydata.
+    Vtk,
+}
+
+/// A per-particle field of the snapshots (positions are always written).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Field {
+    Velocity,
+    Acceleration,
+    Density,
+    Pressure,
+    Surface,
+}
+
+impl Field {
+    pub const ALL: [Field; 5] = [
+        Field::Velocity,
+        Field::Acceleration,
+        Field::Density,
+        Field::Pressure,
+        Field::Surface,
+    ];
+    /// The array name in VTU and VTK files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Velocity => "velocity",
+            Field::Acceleration => "acceleration",
+            Field::Density => "density",
+            Field::Pressure => "pressure",
+            Field::Surface => "surface",
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputCfg {
-    #[serde(default = "default_true")]
-    pub csv: bool,
-    #[serde(default = "default_true")]
-    pub vtk: bool,
+    #[serde(default = "default_formats")]
+    pub format: Vec<Format>,
+    /// Phase names (and "boundary") to write; None: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<Vec<String>>,
+    #[serde(default = "default_fields")]
+    pub fields: Vec<Field>,
+    /// Older cases' switches, kept working: `true` adds the format to
+    /// `format`, `false` removes it. `parse` folds them in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub csv: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtk: Option<bool>,
 }
 
 impl Default for OutputCfg {
     fn default() -> Self {
         Self {
-            csv: true,
-            vtk: true,
+            format: default_formats(),
+            phases: None,
+            fields: default_fields(),
+            csv: None,
+            vtk: None,
         }
     }
+}
+
+impl OutputCfg {
+    pub fn has(&self, f: Format) -> bool {
+        self.format.contains(&f)
+    }
+    /// Whether the phase (or "boundary") is written.
+    pub fn writes(&self, phase: &str) -> bool {
+        self.phases
+            .as_ref()
+            .is_none_or(|names| names.iter().any(|n| n == phase))
+    }
+    /// Folds the old `csv`/`vtk` switches into `format`, which becomes
+    /// duplicate-free in the order vtu, csv, vtk.
+    fn resolve(&mut self) {
+        let (csv, vtk) = (self.csv.take(), self.vtk.take());
+        let on = |f: Format| {
+            let switch = match f {
+                Format::Csv => csv,
+                Format::Vtk => vtk,
+                Format::Vtu => None,
+            };
+            switch.unwrap_or(self.format.contains(&f))
+        };
+        let format = [Format::Vtu, Format::Csv, Format::Vtk]
+            .into_iter()
+            .filter(|&f| on(f))
+            .collect();
+        self.format = format;
+    }
+}
+
+fn default_formats() -> Vec<Format> {
+    vec![Format::Vtu, Format::Csv]
+}
+fn default_fields() -> Vec<Field> {
+    Field::ALL.to_vec()
 }
 
 fn default_scheme() -> Scheme {
@@ -555,6 +646,7 @@ pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, Con
         });
     }
     let mut case = case;
+    case.output.resolve();
     read_initial(&mut case, name, text)?;
     Ok(case)
 }
@@ -1097,6 +1189,14 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                     format!("must exceed boundary.min on every axis (axis {a})"),
                 ));
             }
+        }
+    }
+    for name in c.output.phases.iter().flatten() {
+        if !known(name) && name != "boundary" {
+            return Err((
+                key(&["output", "phases"]),
+                format!("unknown phase `{name}` (phases: {}, boundary)", names()),
+            ));
         }
     }
     Ok(())

@@ -1,8 +1,9 @@
-//! Output files: CSV snapshots, legacy VTK, diagnostics. Every file is
+//! Output files: CSV snapshots, VTU and its .pvd series, legacy VTK. Every file is
 //! written to a temporary name and renamed, so a reader never sees half a file.
 
 use crate::Real;
-use crate::particles::{BoundaryParticles, PhaseParticles};
+use crate::config::Field;
+use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use rayon::prelude::*;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -33,43 +34,60 @@ fn tmp_name(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
-pub const CSV_HEADER: &str = "x,y,z,vx,vy,vz,density,pressure";
+/// The CSV header: x,y,z and the selected among velocity, density and
+/// pressure (the columns a restart reads, and the pressure).
+pub fn csv_header(fields: &[Field]) -> String {
+    let mut h = String::from("x,y,z");
+    for (f, cols) in [
+        (Field::Velocity, ",vx,vy,vz"),
+        (Field::Density, ",density"),
+        (Field::Pressure, ",pressure"),
+    ] {
+        if fields.contains(&f) {
+            h.push_str(cols);
+        }
+    }
+    h
+}
 
-/// One phase as CSV; numbers in the shortest form that reads back to the
-/// same f64 (ryu). Rows are formatted in parallel, a bounded batch at a
-/// time, and written in order.
-pub fn write_phase_csv(path: &Path, p: &PhaseParticles) -> io::Result<()> {
+/// One phase as CSV (columns: `csv_header`); numbers in the shortest form
+/// that reads back to the same f64 (ryu). Rows are formatted in parallel,
+/// a bounded batch at a time, and written in order.
+pub fn write_phase_csv(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io::Result<()> {
     // A batch of about 5 MB of text: enough chunks for the threads, little
     // memory next to the particles'.
     const ROWS: usize = 4096;
     const BATCH: usize = 8 * ROWS;
+    let [vel, rho, pressure] =
+        [Field::Velocity, Field::Density, Field::Pressure].map(|f| fields.contains(&f));
     let format_rows = |start: usize, end: usize| {
         let mut s = String::with_capacity((end - start) * 160);
         let mut buf = ryu::Buffer::new();
+        let mut row = Vec::with_capacity(8);
         for i in start..end {
-            let (x, v) = (p.pos.get(i), p.vel.get(i));
-            let row = [
-                x[0],
-                x[1],
-                x[2],
-                v[0],
-                v[1],
-                v[2],
-                p.density[i],
-                p.pressure[i],
-            ];
-            for (k, value) in row.into_iter().enumerate() {
+            row.clear();
+            row.extend(p.pos.get(i));
+            if vel {
+                row.extend(p.vel.get(i));
+            }
+            if rho {
+                row.push(p.density[i]);
+            }
+            if pressure {
+                row.push(p.pressure[i]);
+            }
+            for (k, value) in row.iter().enumerate() {
                 if k > 0 {
                     s.push(',');
                 }
-                s.push_str(buf.format(value));
+                s.push_str(buf.format(*value));
             }
             s.push('\n');
         }
         s
     };
     write_atomic(path, |w| {
-        writeln!(w, "{CSV_HEADER}")?;
+        writeln!(w, "{}", csv_header(fields))?;
         let n = p.len();
         for batch in (0..n).step_by(BATCH) {
             let end = (batch + BATCH).min(n);
@@ -99,8 +117,14 @@ pub fn write_boundary_csv(path: &Path, b: &BoundaryParticles) -> io::Result<()> 
 }
 
 /// Legacy VTK (3.0) binary polydata: one vertex per particle, big-endian
-/// float32 fields velocity, acceleration, density, pressure, surface.
-pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Result<()> {
+/// float32 fields, the selected among velocity, acceleration, density,
+/// pressure, surface.
+pub fn write_phase_vtk(
+    path: &Path,
+    title: &str,
+    p: &PhaseParticles,
+    fields: &[Field],
+) -> io::Result<()> {
     let n = p.len();
     write_atomic(path, |w| {
         write!(
@@ -120,16 +144,176 @@ pub fn write_phase_vtk(path: &Path, title: &str, p: &PhaseParticles) -> io::Resu
             w.write_all(&1i32.to_be_bytes())?;
             w.write_all(&(i as i32).to_be_bytes())?;
         }
-        write!(w, "\nPOINT_DATA {n}\nVECTORS velocity float\n")?;
-        f32s(w, &mut (0..n).flat_map(|i| p.vel.get(i)))?;
-        writeln!(w, "VECTORS acceleration float")?;
-        f32s(w, &mut (0..n).flat_map(|i| p.acc[i]))?;
-        writeln!(w, "SCALARS density float 1\nLOOKUP_TABLE default")?;
-        f32s(w, &mut p.density.iter().copied())?;
-        writeln!(w, "SCALARS pressure float 1\nLOOKUP_TABLE default")?;
-        f32s(w, &mut p.pressure.iter().copied())?;
-        writeln!(w, "SCALARS surface float 1\nLOOKUP_TABLE default")?;
-        f32s(w, &mut p.surface.iter().map(|&s| s as Real))
+        write!(w, "\nPOINT_DATA {n}\n")?;
+        for f in Field::ALL.into_iter().filter(|f| fields.contains(f)) {
+            match f {
+                Field::Velocity => {
+                    writeln!(w, "VECTORS velocity float")?;
+                    f32s(w, &mut (0..n).flat_map(|i| p.vel.get(i)))?;
+                }
+                Field::Acceleration => {
+                    writeln!(w, "VECTORS acceleration float")?;
+                    f32s(w, &mut (0..n).flat_map(|i| p.acc[i]))?;
+                }
+                Field::Density | Field::Pressure | Field::Surface => {
+                    writeln!(w, "SCALARS {} float 1\nLOOKUP_TABLE default", f.name())?;
+                    match f {
+                        Field::Density => f32s(w, &mut p.density.iter().copied())?,
+                        Field::Pressure => f32s(w, &mut p.pressure.iter().copied())?,
+                        _ => f32s(w, &mut p.surface.iter().map(|&s| s as Real))?,
+                    }
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The source of one array of a VTU file.
+enum Data<'a> {
+    Vec3s(&'a Vec3s),
+    Rows(&'a [[Real; 3]]),
+    Reals(&'a [Real]),
+    Bytes(&'a [u8]),
+    /// Vertex cells of n points: connectivity 0..n, offsets 1..=n, types 1.
+    Connectivity(usize),
+    Offsets(usize),
+    VertexTypes(usize),
+}
+
+impl Data<'_> {
+    fn vtk_type(&self) -> &'static str {
+        match self {
+            Data::Vec3s(_) | Data::Rows(_) | Data::Reals(_) => "Float64",
+            Data::Connectivity(_) | Data::Offsets(_) => "Int64",
+            Data::Bytes(_) | Data::VertexTypes(_) => "UInt8",
+        }
+    }
+    fn components(&self) -> usize {
+        match self {
+            Data::Vec3s(_) | Data::Rows(_) => 3,
+            _ => 1,
+        }
+    }
+    fn byte_len(&self) -> usize {
+        match self {
+            Data::Vec3s(v) => 24 * v.len(),
+            Data::Rows(r) => 24 * r.len(),
+            Data::Reals(r) => 8 * r.len(),
+            Data::Bytes(b) => b.len(),
+            Data::Connectivity(n) | Data::Offsets(n) => 8 * n,
+            Data::VertexTypes(n) => *n,
+        }
+    }
+    fn write(&self, w: &mut impl Write) -> io::Result<()> {
+        match self {
+            Data::Vec3s(v) => (0..v.len())
+                .flat_map(|i| v.get(i))
+                .try_for_each(|x| w.write_all(&x.to_le_bytes())),
+            Data::Rows(r) => r
+                .iter()
+                .flatten()
+                .try_for_each(|x| w.write_all(&x.to_le_bytes())),
+            Data::Reals(r) => r.iter().try_for_each(|x| w.write_all(&x.to_le_bytes())),
+            Data::Bytes(b) => w.write_all(b),
+            Data::Connectivity(n) => (0..*n as i64).try_for_each(|i| w.write_all(&i.to_le_bytes())),
+            Data::Offsets(n) => (1..=*n as i64).try_for_each(|i| w.write_all(&i.to_le_bytes())),
+            Data::VertexTypes(n) => (0..*n).try_for_each(|_| w.write_all(&[1])),
+        }
+    }
+}
+
+/// XML VTK unstructured grid of vertex cells, every array raw little-endian
+/// in the appended block, each behind its UInt64 byte count. Reals are
+/// Float64: the file holds the state bit for bit.
+fn write_vtu(path: &Path, points: &Vec3s, point_data: &[(&str, Data)]) -> io::Result<()> {
+    let n = points.len();
+    let cells = [
+        ("connectivity", Data::Connectivity(n)),
+        ("offsets", Data::Offsets(n)),
+        ("types", Data::VertexTypes(n)),
+    ];
+    let points = [("Points", Data::Vec3s(points))];
+    let mut offset = 0;
+    let mut header = String::new();
+    let mut section = |tag: &str, arrays: &[(&str, Data)]| {
+        header.push_str(&format!("      <{tag}>\n"));
+        for (name, data) in arrays {
+            let comps = match data.components() {
+                1 => String::new(),
+                c => format!(" NumberOfComponents=\"{c}\""),
+            };
+            header.push_str(&format!(
+                "        <DataArray type=\"{}\" Name=\"{name}\"{comps} format=\"appended\" offset=\"{offset}\"/>\n",
+                data.vtk_type()
+            ));
+            offset += 8 + data.byte_len();
+        }
+        header.push_str(&format!("      </{tag}>\n"));
+    };
+    section("PointData", point_data);
+    section("Points", &points);
+    section("Cells", &cells);
+    write_atomic(path, |w| {
+        write!(
+            w,
+            "<?xml version=\"1.0\"?>\n\
+             <VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n\
+             \x20 <UnstructuredGrid>\n\
+             \x20   <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n\
+             {header}\
+             \x20   </Piece>\n\
+             \x20 </UnstructuredGrid>\n\
+             \x20 <AppendedData encoding=\"raw\">\n_"
+        )?;
+        for (_, data) in point_data.iter().chain(&points).chain(&cells) {
+            w.write_all(&(data.byte_len() as u64).to_le_bytes())?;
+            data.write(w)?;
+        }
+        w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
+    })
+}
+
+/// One phase as VTU: the selected fields as point data.
+pub fn write_phase_vtu(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io::Result<()> {
+    let arrays: Vec<(&str, Data)> = Field::ALL
+        .into_iter()
+        .filter(|f| fields.contains(f))
+        .map(|f| {
+            let data = match f {
+                Field::Velocity => Data::Vec3s(&p.vel),
+                Field::Acceleration => Data::Rows(&p.acc),
+                Field::Density => Data::Reals(&p.density),
+                Field::Pressure => Data::Reals(&p.pressure),
+                Field::Surface => Data::Bytes(&p.surface),
+            };
+            (f.name(), data)
+        })
+        .collect();
+    write_vtu(path, &p.pos, &arrays)
+}
+
+/// The wall particles as VTU: positions only.
+pub fn write_boundary_vtu(path: &Path, b: &BoundaryParticles) -> io::Result<()> {
+    write_vtu(path, &b.pos, &[])
+}
+
+/// A ParaView collection: one `DataSet` per (time, file), files relative
+/// to the collection's folder.
+pub fn write_pvd(path: &Path, datasets: &[(Real, String)]) -> io::Result<()> {
+    write_atomic(path, |w| {
+        w.write_all(
+            b"<?xml version=\"1.0\"?>\n\
+              <VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n\
+              \x20 <Collection>\n",
+        )?;
+        for (time, file) in datasets {
+            writeln!(
+                w,
+                "    <DataSet timestep=\"{time}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+            )?;
+        }
+        w.write_all(b"  </Collection>\n</VTKFile>\n")
     })
 }
 

@@ -1,7 +1,7 @@
 //! A whole run: output folder, snapshots at the output interval, diagnostics,
 //! progress, and the stop on instability.
 
-use crate::config::Case;
+use crate::config::{Case, Format};
 use crate::simulation::{Instability, Simulation};
 use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -61,20 +61,34 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
         }
         // Old snapshots would mix with the new run's: remove what sphdem
         // writes, nothing else.
-        for dir in ["csv", "vtk"] {
+        for dir in FORMAT_DIRS.map(|(_, d)| d) {
             let _ = std::fs::remove_dir_all(out.join(dir));
         }
         for file in ["settings.toml", "diagnostics.csv", "diagnosis.txt"] {
             let _ = std::fs::remove_file(out.join(file));
         }
     }
-    for sub in ["", "csv", "vtk"] {
-        std::fs::create_dir_all(out.join(sub)).map_err(|e| {
-            RunError::Output(format!(
-                "{}: cannot create the output folder: {e}",
-                out.join(sub).display()
-            ))
-        })?;
+    std::fs::create_dir_all(out).map_err(|e| {
+        RunError::Output(format!(
+            "{}: cannot create the output folder: {e}",
+            out.display()
+        ))
+    })
+}
+
+/// Each snapshot format's folder under the output folder.
+const FORMAT_DIRS: [(Format, &str); 3] = [
+    (Format::Vtu, "vtu"),
+    (Format::Csv, "csv"),
+    (Format::Vtk, "vtk"),
+];
+
+/// Creates the folders of the configured formats.
+fn create_format_dirs(case: &Case, out: &Path) -> std::io::Result<()> {
+    for (f, dir) in FORMAT_DIRS {
+        if case.output.has(f) {
+            std::fs::create_dir_all(out.join(dir))?;
+        }
     }
     Ok(())
 }
@@ -150,8 +164,14 @@ impl Diagnostics {
     }
 }
 
-fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Result<()> {
+fn snapshot(
+    sim: &Simulation,
+    out: &Path,
+    diag: &mut Diagnostics,
+    series: &mut Vec<(f64, u64)>,
+) -> std::io::Result<()> {
     write_particles(sim, out)?;
+    write_series(sim, out, series)?;
     diag.record(sim);
     io::write_atomic(&out.join("diagnostics.csv"), |w| {
         w.write_all(diag.text.as_bytes())
@@ -159,31 +179,65 @@ fn snapshot(sim: &Simulation, out: &Path, diag: &mut Diagnostics) -> std::io::Re
 }
 
 /// The particle files of one snapshot, in every configured format, under
-/// `out/csv` and `out/vtk` (created when missing).
+/// `out/vtu`, `out/csv` and `out/vtk` (created when missing).
 pub fn write_particles(sim: &Simulation, out: &Path) -> std::io::Result<()> {
     let case = &sim.case;
-    for (on, dir) in [(case.output.csv, "csv"), (case.output.vtk, "vtk")] {
-        if on {
-            std::fs::create_dir_all(out.join(dir))?;
-        }
-    }
+    let o = &case.output;
+    create_format_dirs(case, out)?;
     for (p, f) in case.phases.iter().zip(&sim.fluid) {
-        if case.output.csv {
-            io::write_phase_csv(
-                &out.join("csv")
-                    .join(format!("{}_{:06}.csv", p.name, sim.step)),
-                f,
-            )?;
+        if !o.writes(&p.name) {
+            continue;
         }
-        if case.output.vtk {
+        let stem = format!("{}_{:06}", p.name, sim.step);
+        if o.has(Format::Vtu) {
+            io::write_phase_vtu(&out.join("vtu").join(format!("{stem}.vtu")), f, &o.fields)?;
+        }
+        if o.has(Format::Csv) {
+            io::write_phase_csv(&out.join("csv").join(format!("{stem}.csv")), f, &o.fields)?;
+        }
+        if o.has(Format::Vtk) {
             let title = format!("sphdem {} step {} time {}", p.name, sim.step, sim.time);
             io::write_phase_vtk(
-                &out.join("vtk")
-                    .join(format!("{}_{:06}.vtk", p.name, sim.step)),
+                &out.join("vtk").join(format!("{stem}.vtk")),
                 &title,
                 f,
+                &o.fields,
             )?;
         }
+    }
+    Ok(())
+}
+
+/// Adds the snapshot just written to `series` (time, step) and rewrites each
+/// phase's `vtu/<phase>.pvd`: it only ever lists files already complete.
+fn write_series(sim: &Simulation, out: &Path, series: &mut Vec<(f64, u64)>) -> std::io::Result<()> {
+    let o = &sim.case.output;
+    if !o.has(Format::Vtu) {
+        return Ok(());
+    }
+    series.push((sim.time, sim.step));
+    for p in sim.case.phases.iter().filter(|p| o.writes(&p.name)) {
+        let datasets: Vec<(f64, String)> = series
+            .iter()
+            .map(|&(t, step)| (t, format!("{}_{step:06}.vtu", p.name)))
+            .collect();
+        io::write_pvd(&out.join("vtu").join(format!("{}.pvd", p.name)), &datasets)?;
+    }
+    Ok(())
+}
+
+/// The wall particles, once, in the configured formats that carry them.
+fn write_boundary(sim: &Simulation, out: &Path) -> std::io::Result<()> {
+    let o = &sim.case.output;
+    if !o.writes("boundary") {
+        return Ok(());
+    }
+    create_format_dirs(&sim.case, out)?;
+    if o.has(Format::Vtu) {
+        io::write_boundary_vtu(&out.join("vtu").join("boundary.vtu"), &sim.boundary)?;
+    }
+    if o.has(Format::Csv) {
+        io::write_boundary_csv(&out.join("csv").join("boundary.csv"), &sim.boundary)?;
     }
     Ok(())
 }
@@ -255,10 +309,9 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     io::write_atomic(&out.join("settings.toml"), |w| {
         w.write_all(resolved_settings(&sim).as_bytes())
     })?;
-    if sim.case.output.csv {
-        io::write_boundary_csv(&out.join("csv").join("boundary.csv"), &sim.boundary)?;
-    }
+    write_boundary(&sim, out)?;
     let mut diag = Diagnostics::new(&sim);
+    let mut series = Vec::new();
     let bar = if opts.progress {
         let b = ProgressBar::new(1000);
         b.set_style(
@@ -278,7 +331,7 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     let due = |sim: &Simulation, next: f64| sim.time >= next - 1e-9 * interval;
     loop {
         if due(&sim, next_output) {
-            snapshot(&sim, out, &mut diag)?;
+            snapshot(&sim, out, &mut diag, &mut series)?;
             snapshots += 1;
             last_written = Some(sim.step);
             next_output = (sim.time / interval).floor() * interval + interval;
@@ -319,7 +372,7 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         }
     }
     if last_written != Some(sim.step) {
-        snapshot(&sim, out, &mut diag)?;
+        snapshot(&sim, out, &mut diag, &mut series)?;
         snapshots += 1;
     }
     if let Some(b) = &bar {

@@ -1,5 +1,8 @@
 //! The command line: bad input, outputs, formats.
 
+mod common;
+
+use common::vtu::{read_pvd, read_vtu};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -75,6 +78,24 @@ fn bad_input_is_exit_2_with_file_line_and_key_and_writes_nothing() {
             "block.0.phase",
             "phase = \"steel\"",
         ),
+        (
+            "format = [\"vtu\", \"csv\"]",
+            "format = [\"vtu\", \"xml\"]",
+            "output.format",
+            "format = [\"vtu\", \"xml\"]",
+        ),
+        (
+            "[output]",
+            "[output]\nphases = [\"steel\"]",
+            "output.phases",
+            "phases = [\"steel\"]",
+        ),
+        (
+            "[output]",
+            "[output]\nfields = [\"temperature\"]",
+            "output.fields",
+            "fields = [\"temperature\"]",
+        ),
     ];
     for (from, to, key, line_text) in cases {
         let path = write_case(&dir, from, to);
@@ -137,6 +158,8 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
         "simulation.end_time=0.002",
         "--set",
         "simulation.output_interval=0.001",
+        "--set",
+        "output.format=[\"vtu\", \"csv\", \"vtk\"]",
         "--quiet",
     ];
     let o = sphdem(&args, &dir);
@@ -168,13 +191,37 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
         [0.0028575 / 2.0, 0.0028575 / 2.0, 0.0028575 / 2.0]
     );
     check_vtk(&out.join("vtk/water_000000.vtk"), 6400);
-    assert!(
-        !dir.read_dir().unwrap().any(|e| e
-            .unwrap()
-            .file_name()
-            .to_string_lossy()
-            .ends_with(".tmp"))
-    );
+    // The VTU of every snapshot holds what its CSV holds, bit for bit.
+    let series = read_pvd(&out.join("vtu/water.pvd"));
+    assert_eq!(series.len(), 3);
+    for (_, file) in &series {
+        let vtu = read_vtu(&out.join("vtu").join(file));
+        let csv =
+            sphdem::io::read_particle_csv(&out.join("csv").join(file.replace(".vtu", ".csv")))
+                .unwrap();
+        let points = vtu.get("Points").f64s();
+        let vel = vtu.get("velocity").f64s();
+        let rho = vtu.get("density").f64s();
+        assert_eq!(vtu.n_points, csv.len());
+        for (i, row) in csv.iter().enumerate() {
+            assert_eq!(row.pos[..], points[3 * i..3 * i + 3]);
+            assert_eq!(row.vel[..], vel[3 * i..3 * i + 3]);
+            assert_eq!(row.density, Some(rho[i]));
+        }
+    }
+    let walls = read_vtu(&out.join("vtu/boundary.vtu"));
+    let walls_csv = std::fs::read_to_string(out.join("csv/boundary.csv")).unwrap();
+    assert_eq!(walls.n_points + 1, walls_csv.lines().count());
+    for sub in ["", "csv", "vtu", "vtk"] {
+        assert!(
+            !out.join(sub).read_dir().unwrap().any(|e| e
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".tmp")),
+            "no temporary file left in {sub}"
+        );
+    }
     // A second run into the same folder is refused without --force.
     let o = sphdem(&args, &dir);
     assert_eq!(o.status.code(), Some(2));
@@ -277,6 +324,19 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
         dir.join("runs/dam-break/csv/water_000000.csv").exists(),
         "earlier snapshots are kept"
     );
+    // The series lists exactly the snapshots written before the stop.
+    let vtu = dir.join("runs/dam-break/vtu");
+    let series = read_pvd(&vtu.join("water.pvd"));
+    let mut listed: Vec<String> = series.into_iter().map(|(_, f)| f).collect();
+    let mut present: Vec<String> = std::fs::read_dir(&vtu)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("water_"))
+        .collect();
+    listed.sort();
+    present.sort();
+    assert!(!listed.is_empty());
+    assert_eq!(listed, present);
 }
 
 #[test]

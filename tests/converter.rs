@@ -141,7 +141,7 @@ fn a_run_started_from_a_saved_csv_matches_the_state_it_was_saved_from() {
         a.step().unwrap();
     }
     let path = dir.join("water.csv");
-    sphdem::io::write_phase_csv(&path, &a.fluid[0]).unwrap();
+    sphdem::io::write_phase_csv(&path, &a.fluid[0], &sphdem::config::Field::ALL).unwrap();
     let restart = text.replace(
         "[[fill]]\nphase = \"water\"\nheight = 0.12",
         "[[initial]]\nphase = \"water\"\nfile = \"water.csv\"",

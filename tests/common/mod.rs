@@ -1,4 +1,5 @@
 #![allow(dead_code)]
+pub mod vtu;
 use sphdem::config::{self, Case, Override};
 
 /// A built-in example with overrides applied.
