@@ -536,11 +536,31 @@ impl fmt::Display for ConfigError {
             None => write!(f, "{}: ", self.source)?,
         }
         if self.key.is_empty() {
-            write!(f, "{}", self.message)
+            write!(f, "{}", escaped(&self.message))
         } else {
-            write!(f, "key `{}`: {}", self.key, self.message)
+            write!(
+                f,
+                "key `{}`: {}",
+                escaped(&self.key),
+                escaped(&self.message)
+            )
         }
     }
+}
+
+/// A key or a value quoted from a hostile file may hold control characters
+/// (terminal escapes) or bidirectional overrides: those are shown escaped.
+fn escaped(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            let bidi = matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
+            if (c.is_control() && c != '\n') || bidi {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 impl std::error::Error for ConfigError {}
@@ -570,14 +590,15 @@ impl Override {
     fn origin(&self) -> String {
         format!("--set {}={}", self.key, self.raw)
     }
-    /// The value as TOML (number, bool, array, quoted string); a bare word is a string.
+    /// The value as TOML (number, bool, array, quoted string); a bare word,
+    /// or text that is more than one value (`1\n[kernel]`), is a string.
     fn value(&self) -> toml::Value {
         let doc = format!("v = {}", self.raw);
         match toml::from_str::<toml::Table>(&doc) {
-            Ok(mut t) => t
+            Ok(mut t) if t.len() == 1 => t
                 .remove("v")
                 .unwrap_or(toml::Value::String(self.raw.clone())),
-            Err(_) => toml::Value::String(self.raw.clone()),
+            _ => toml::Value::String(self.raw.clone()),
         }
     }
 }
@@ -712,12 +733,22 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
     }
     match cur {
         toml::Value::Table(t) => {
-            if matches!(
-                t.get(last),
-                Some(toml::Value::Table(_)) | Some(toml::Value::Array(_))
-            ) && !matches!(o.value(), toml::Value::Array(_))
-            {
-                return Err(err("only scalar keys (and plain arrays) can be set".into()));
+            if !matches!(o.value(), toml::Value::Array(_)) {
+                match t.get(last) {
+                    Some(toml::Value::Table(_)) => {
+                        return Err(err(format!(
+                            "is a table: set its keys one by one, e.g. {}.KEY=VALUE",
+                            o.key
+                        )));
+                    }
+                    Some(toml::Value::Array(_)) => {
+                        return Err(err(format!(
+                            "holds an array: give a whole one in TOML syntax, e.g. [\"vtu\", \"csv\"] or [0.0, 0.0, -9.81], or one entry by index, {}.0=VALUE",
+                            o.key
+                        )));
+                    }
+                    _ => {}
+                }
             }
             t.insert(last.clone(), o.value());
         }
@@ -738,8 +769,11 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
 }
 
 fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> ConfigError {
-    let line = e.span().map(|s| line_of(text, s.start));
-    let key = e.span().map(|s| key_at(text, s.start)).unwrap_or_default();
+    // A missing top-level table is reported at the empty span 0..0: the
+    // whole file, no line or key (line 1 may be a comment).
+    let span = e.span().filter(|s| *s != (0..0));
+    let line = span.clone().map(|s| line_of(text, s.start));
+    let key = span.map(|s| key_at(text, s.start)).unwrap_or_default();
     ConfigError {
         source: name.to_string(),
         line,

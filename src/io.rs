@@ -326,14 +326,49 @@ pub struct ParticleRow {
     pub density: Option<Real>,
 }
 
+/// The longest CSV line read: a file without newlines (binary, or a device
+/// such as /dev/zero) is refused, not read whole into memory.
+const MAX_LINE: usize = 1 << 16;
+
+/// `BufRead::lines` with lines of at most `MAX_LINE` bytes.
+fn bounded_lines(mut r: impl io::BufRead) -> impl Iterator<Item = io::Result<String>> {
+    let mut buf = Vec::new();
+    std::iter::from_fn(move || {
+        use std::io::{BufRead, Read};
+        buf.clear();
+        let invalid = |m: String| Some(Err(io::Error::new(io::ErrorKind::InvalidData, m)));
+        match r
+            .by_ref()
+            .take(MAX_LINE as u64 + 1)
+            .read_until(b'\n', &mut buf)
+        {
+            Ok(0) => return None,
+            Err(e) => return Some(Err(e)),
+            Ok(_) => {}
+        }
+        if buf.last() == Some(&b'\n') {
+            buf.pop();
+            if buf.last() == Some(&b'\r') {
+                buf.pop();
+            }
+        } else if buf.len() > MAX_LINE {
+            return invalid(format!(
+                "a line longer than {MAX_LINE} bytes: not a particle CSV"
+            ));
+        }
+        match String::from_utf8(std::mem::take(&mut buf)) {
+            Ok(line) => Some(Ok(line)),
+            Err(_) => invalid("not valid UTF-8".into()),
+        }
+    })
+}
+
 /// Reads a particle CSV written by sphdem: positions, and velocities and
 /// density when the columns are present. Errors name the file and line.
 /// The file is streamed: a bath of a million particles is never held as text.
 pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
-    use std::io::BufRead;
     let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = io::BufReader::with_capacity(1 << 20, file)
-        .lines()
+    let mut lines = bounded_lines(io::BufReader::with_capacity(1 << 20, file))
         .enumerate()
         .map(|(ln, line)| {
             line.map(|l| (ln, l))
@@ -345,6 +380,8 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
             path.display()
         )
     })?;
+    // Spreadsheets may start the file with a byte-order mark.
+    let header = header.strip_prefix('\u{feff}').unwrap_or(&header);
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |name: &str| cols.iter().position(|c| *c == name);
     let (Some(ix), Some(iy), Some(iz)) = (col("x"), col("y"), col("z")) else {
