@@ -349,22 +349,113 @@ impl Default for BoundaryCfg {
     }
 }
 
+/// A snapshot file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// XML VTK unstructured grid with a `.pvd` time series per phase.
+    Vtu,
+    Csv,
+    /// Legacy VTK 3.0 binary polydata.
+    Vtk,
+}
+
+/// A per-particle field of the snapshots (positions are always written).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Field {
+    Velocity,
+    Acceleration,
+    Density,
+    Pressure,
+    Surface,
+}
+
+impl Field {
+    pub const ALL: [Field; 5] = [
+        Field::Velocity,
+        Field::Acceleration,
+        Field::Density,
+        Field::Pressure,
+        Field::Surface,
+    ];
+    /// The array name in VTU and VTK files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Velocity => "velocity",
+            Field::Acceleration => "acceleration",
+            Field::Density => "density",
+            Field::Pressure => "pressure",
+            Field::Surface => "surface",
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputCfg {
-    #[serde(default = "default_true")]
-    pub csv: bool,
-    #[serde(default = "default_true")]
-    pub vtk: bool,
+    #[serde(default = "default_formats")]
+    pub format: Vec<Format>,
+    /// Phase names (and "boundary") to write; None: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<Vec<String>>,
+    #[serde(default = "default_fields")]
+    pub fields: Vec<Field>,
+    /// Older cases' switches, kept working: `true` adds the format to
+    /// `format`, `false` removes it. `parse` folds them in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub csv: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vtk: Option<bool>,
 }
 
 impl Default for OutputCfg {
     fn default() -> Self {
         Self {
-            csv: true,
-            vtk: true,
+            format: default_formats(),
+            phases: None,
+            fields: default_fields(),
+            csv: None,
+            vtk: None,
         }
     }
+}
+
+impl OutputCfg {
+    pub fn has(&self, f: Format) -> bool {
+        self.format.contains(&f)
+    }
+    /// Whether the phase (or "boundary") is written.
+    pub fn writes(&self, phase: &str) -> bool {
+        self.phases
+            .as_ref()
+            .is_none_or(|names| names.iter().any(|n| n == phase))
+    }
+    /// Folds the old `csv`/`vtk` switches into `format`, which becomes
+    /// duplicate-free in the order vtu, csv, vtk.
+    fn resolve(&mut self) {
+        let (csv, vtk) = (self.csv.take(), self.vtk.take());
+        let on = |f: Format| {
+            let switch = match f {
+                Format::Csv => csv,
+                Format::Vtk => vtk,
+                Format::Vtu => None,
+            };
+            switch.unwrap_or(self.format.contains(&f))
+        };
+        let format = [Format::Vtu, Format::Csv, Format::Vtk]
+            .into_iter()
+            .filter(|&f| on(f))
+            .collect();
+        self.format = format;
+    }
+}
+
+fn default_formats() -> Vec<Format> {
+    vec![Format::Vtu, Format::Csv]
+}
+fn default_fields() -> Vec<Field> {
+    Field::ALL.to_vec()
 }
 
 fn default_scheme() -> Scheme {
@@ -445,11 +536,31 @@ impl fmt::Display for ConfigError {
             None => write!(f, "{}: ", self.source)?,
         }
         if self.key.is_empty() {
-            write!(f, "{}", self.message)
+            write!(f, "{}", escaped(&self.message))
         } else {
-            write!(f, "key `{}`: {}", self.key, self.message)
+            write!(
+                f,
+                "key `{}`: {}",
+                escaped(&self.key),
+                escaped(&self.message)
+            )
         }
     }
+}
+
+/// A key or a value quoted from a hostile file may hold control characters
+/// (terminal escapes) or bidirectional overrides: those are shown escaped.
+fn escaped(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            let bidi = matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
+            if (c.is_control() && c != '\n') || bidi {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 impl std::error::Error for ConfigError {}
@@ -479,14 +590,15 @@ impl Override {
     fn origin(&self) -> String {
         format!("--set {}={}", self.key, self.raw)
     }
-    /// The value as TOML (number, bool, array, quoted string); a bare word is a string.
+    /// The value as TOML (number, bool, array, quoted string); a bare word,
+    /// or text that is more than one value (`1\n[kernel]`), is a string.
     fn value(&self) -> toml::Value {
         let doc = format!("v = {}", self.raw);
         match toml::from_str::<toml::Table>(&doc) {
-            Ok(mut t) => t
+            Ok(mut t) if t.len() == 1 => t
                 .remove("v")
                 .unwrap_or(toml::Value::String(self.raw.clone())),
-            Err(_) => toml::Value::String(self.raw.clone()),
+            _ => toml::Value::String(self.raw.clone()),
         }
     }
 }
@@ -555,6 +667,7 @@ pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, Con
         });
     }
     let mut case = case;
+    case.output.resolve();
     read_initial(&mut case, name, text)?;
     Ok(case)
 }
@@ -620,12 +733,22 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
     }
     match cur {
         toml::Value::Table(t) => {
-            if matches!(
-                t.get(last),
-                Some(toml::Value::Table(_)) | Some(toml::Value::Array(_))
-            ) && !matches!(o.value(), toml::Value::Array(_))
-            {
-                return Err(err("only scalar keys (and plain arrays) can be set".into()));
+            if !matches!(o.value(), toml::Value::Array(_)) {
+                match t.get(last) {
+                    Some(toml::Value::Table(_)) => {
+                        return Err(err(format!(
+                            "is a table: set its keys one by one, e.g. {}.KEY=VALUE",
+                            o.key
+                        )));
+                    }
+                    Some(toml::Value::Array(_)) => {
+                        return Err(err(format!(
+                            "holds an array: give a whole one in TOML syntax, e.g. [\"vtu\", \"csv\"] or [0.0, 0.0, -9.81], or one entry by index, {}.0=VALUE",
+                            o.key
+                        )));
+                    }
+                    _ => {}
+                }
             }
             t.insert(last.clone(), o.value());
         }
@@ -646,8 +769,11 @@ fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigErro
 }
 
 fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> ConfigError {
-    let line = e.span().map(|s| line_of(text, s.start));
-    let key = e.span().map(|s| key_at(text, s.start)).unwrap_or_default();
+    // A missing top-level table is reported at the empty span 0..0: the
+    // whole file, no line or key (line 1 may be a comment).
+    let span = e.span().filter(|s| *s != (0..0));
+    let line = span.clone().map(|s| line_of(text, s.start));
+    let key = span.map(|s| key_at(text, s.start)).unwrap_or_default();
     ConfigError {
         source: name.to_string(),
         line,
@@ -1097,6 +1223,14 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
                     format!("must exceed boundary.min on every axis (axis {a})"),
                 ));
             }
+        }
+    }
+    for name in c.output.phases.iter().flatten() {
+        if !known(name) && name != "boundary" {
+            return Err((
+                key(&["output", "phases"]),
+                format!("unknown phase `{name}` (phases: {}, boundary)", names()),
+            ));
         }
     }
     Ok(())
