@@ -402,33 +402,46 @@ impl Hits {
 
     /// Replaces the hits by those of `runs` (over positions `pos`) within
     /// `radius` of `q`, in storage order. Distances are computed four
-    /// candidates at a time, and only the hits stored.
+    /// candidates at a time into the free slots, the hits of up to 64
+    /// candidates marked in one bit mask (one loop exit to mispredict per
+    /// block, not per chunk), and the hits moved down over the slots.
     #[inline(always)]
     pub fn collect(&mut self, runs: &Runs, q: [Real; 3], radius: Real, pos: &Vec3s) {
+        const BLOCK: usize = 64;
         let r2max = f64x4::splat(radius * radius);
+        let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
         let mut n = 0;
         for &Run { start, end, shift } in runs.iter() {
             let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
-            let mut j0 = start;
-            while j0 < end {
-                self.reserve(n + HIT_LANES);
-                let (d, r2) = chunk_distances(qs, pos, j0);
-                let in_run = (1u32 << (end - j0).min(HIT_LANES)) - 1;
-                let mut mask = r2.simd_lt(r2max).to_bitmask() & in_run;
-                if mask != 0 {
-                    let (d, r2) = (d.map(|v| v.to_array()), r2.to_array());
-                    while mask != 0 {
-                        let k = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        self.j[n] = j0 + k;
-                        self.d[0][n] = d[0][k];
-                        self.d[1][n] = d[1][k];
-                        self.d[2][n] = d[2][k];
-                        self.r2[n] = r2[k];
-                        n += 1;
-                    }
+            let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
+            let mut first = start;
+            while first < end {
+                let len = (end - first).min(BLOCK);
+                self.reserve(n + len + HIT_LANES);
+                let mut mask = 0u64;
+                for o in (0..len).step_by(HIT_LANES) {
+                    let (_, r2) = chunk_distances(qs, pos, first + o);
+                    let bits = r2.simd_lt(r2max).to_bitmask() as u64;
+                    self.r2[n + o..n + o + HIT_LANES].copy_from_slice(&r2.to_array());
+                    mask |= bits << o;
                 }
-                j0 += HIT_LANES;
+                if len < BLOCK {
+                    mask &= (1u64 << len) - 1;
+                }
+                // A hit never overtakes its read: n <= n0 + k.
+                let n0 = n;
+                while mask != 0 {
+                    let k = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let j = first + k;
+                    self.j[n] = j;
+                    self.d[0][n] = qx - px[j];
+                    self.d[1][n] = qy - py[j];
+                    self.d[2][n] = qz - pz[j];
+                    self.r2[n] = self.r2[n0 + k];
+                    n += 1;
+                }
+                first += len;
             }
         }
         self.len = n;
