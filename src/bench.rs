@@ -1,7 +1,7 @@
 //! `sphdem bench`: steps a case without output and reports throughput,
 //! the time of each stage, the time to write one snapshot and peak memory.
 
-use crate::config::Case;
+use crate::config::{Case, Format};
 use crate::simulation::Simulation;
 use std::path::Path;
 use std::time::Instant;
@@ -42,6 +42,8 @@ pub struct BenchResult {
     pub stage_seconds: [f64; 5],
     /// Writing one snapshot (every configured format), outside the step rate.
     pub output_seconds: f64,
+    /// The same per format, each written on its own.
+    pub output_by_format: Vec<(Format, f64)>,
     /// Peak resident memory of the process (Linux), bytes.
     pub peak_bytes: Option<u64>,
 }
@@ -93,7 +95,12 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
         done += 1;
     }
     let seconds = start.elapsed().as_secs_f64();
-    let output_seconds = time_snapshot(&sim, scratch).map_err(|e| e.to_string())?;
+    let mut output_by_format = Vec::new();
+    for &f in &sim.case.output.format {
+        let seconds = time_snapshot(&sim, scratch, &[f]).map_err(|e| e.to_string())?;
+        output_by_format.push((f, seconds));
+    }
+    let output_seconds = output_by_format.iter().map(|&(_, s)| s).sum();
     let t = &sim.timers;
     Ok(BenchResult {
         case: name.to_string(),
@@ -116,13 +123,14 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
         stage_seconds: [t.neighbours, t.density, t.forces, t.dem, t.integration]
             .map(|d| d.as_secs_f64()),
         output_seconds,
+        output_by_format,
         peak_bytes: peak_resident_bytes(),
     })
 }
 
-fn time_snapshot(sim: &Simulation, scratch: &Path) -> std::io::Result<f64> {
+fn time_snapshot(sim: &Simulation, scratch: &Path, formats: &[Format]) -> std::io::Result<f64> {
     let start = Instant::now();
-    let result = crate::run::write_particles(sim, scratch);
+    let result = crate::run::write_particles_as(sim, scratch, formats);
     let seconds = start.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(scratch);
     result.map(|_| seconds)

@@ -360,6 +360,17 @@ pub enum Format {
     Vtk,
 }
 
+impl Format {
+    /// The name in `output.format`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Vtu => "vtu",
+            Format::Csv => "csv",
+            Format::Vtk => "vtk",
+        }
+    }
+}
+
 /// A per-particle field of the snapshots (positions are always written).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

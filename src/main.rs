@@ -271,9 +271,15 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                 "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  DEM {:.3}  integration {:.3}",
                 s[0], s[1], s[2], s[3], s[4]
             );
+            let formats: Vec<String> = r
+                .output_by_format
+                .iter()
+                .map(|(f, s)| format!("{} {s:.3} s", f.name()))
+                .collect();
             println!(
-                "one snapshot written in {:.3} s (not in the step rate)",
-                r.output_seconds
+                "one snapshot written in {:.3} s: {} (not in the step rate)",
+                r.output_seconds,
+                formats.join(", ")
             );
             match (r.peak_bytes, r.bytes_per_particle()) {
                 (Some(b), Some(per)) => println!(

@@ -181,6 +181,11 @@ fn snapshot(
 /// The particle files of one snapshot, in every configured format, under
 /// `out/vtu`, `out/csv` and `out/vtk` (created when missing).
 pub fn write_particles(sim: &Simulation, out: &Path) -> std::io::Result<()> {
+    write_particles_as(sim, out, &sim.case.output.format)
+}
+
+/// `write_particles` in the given formats only (the bench times each).
+pub fn write_particles_as(sim: &Simulation, out: &Path, formats: &[Format]) -> std::io::Result<()> {
     let case = &sim.case;
     let o = &case.output;
     create_format_dirs(case, out)?;
@@ -189,13 +194,13 @@ pub fn write_particles(sim: &Simulation, out: &Path) -> std::io::Result<()> {
             continue;
         }
         let stem = format!("{}_{:06}", p.name, sim.step);
-        if o.has(Format::Vtu) {
+        if formats.contains(&Format::Vtu) {
             io::write_phase_vtu(&out.join("vtu").join(format!("{stem}.vtu")), f, &o.fields)?;
         }
-        if o.has(Format::Csv) {
+        if formats.contains(&Format::Csv) {
             io::write_phase_csv(&out.join("csv").join(format!("{stem}.csv")), f, &o.fields)?;
         }
-        if o.has(Format::Vtk) {
+        if formats.contains(&Format::Vtk) {
             let title = format!("sphdem {} step {} time {}", p.name, sim.step, sim.time);
             io::write_phase_vtk(
                 &out.join("vtk").join(format!("{stem}.vtk")),
