@@ -472,20 +472,37 @@ impl Hits {
 
     /// The hits as lane chunks, in storage order.
     #[inline(always)]
-    pub fn chunks(&self) -> impl Iterator<Item = HitLanes> + '_ {
-        (0..self.len).step_by(HIT_LANES).map(move |o| {
-            let lane = |v: &[Real]| -> f64x4 {
-                f64x4::new(*v[o..].first_chunk().expect("padded to whole lanes"))
-            };
-            let n = (self.len - o).min(HIT_LANES);
-            let r2 = lane(&self.r2);
-            HitLanes {
-                j: *self.j[o..].first_chunk().expect("padded to whole lanes"),
-                d: [lane(&self.d[0]), lane(&self.d[1]), lane(&self.d[2])],
-                r2,
-                valid: f64x4::new(VALID[n]),
-                masked_r2: r2 + f64x4::new(PAST_END[n]),
-            }
+    pub fn chunks(&self) -> HitChunks<'_> {
+        HitChunks { hits: self, at: 0 }
+    }
+}
+
+/// Iterator over the lane chunks of `Hits` (a struct, so its `next` is
+/// inlined into the pair loops).
+pub struct HitChunks<'a> {
+    hits: &'a Hits,
+    at: usize,
+}
+
+impl Iterator for HitChunks<'_> {
+    type Item = HitLanes;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<HitLanes> {
+        let (h, o) = (self.hits, self.at);
+        if o >= h.len {
+            return None;
+        }
+        self.at += HIT_LANES;
+        let lane = |v: &[Real]| f64x4::new(*v[o..].first_chunk().expect("padded to whole lanes"));
+        let n = (h.len - o).min(HIT_LANES);
+        let r2 = lane(&h.r2);
+        Some(HitLanes {
+            j: *h.j[o..].first_chunk().expect("padded to whole lanes"),
+            d: [lane(&h.d[0]), lane(&h.d[1]), lane(&h.d[2])],
+            r2,
+            valid: f64x4::new(VALID[n]),
+            masked_r2: r2 + f64x4::new(PAST_END[n]),
         })
     }
 }
