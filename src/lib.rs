@@ -15,6 +15,7 @@ pub mod run;
 pub mod simulation;
 pub mod sources;
 pub mod sph;
+pub mod validate;
 pub mod vessel;
 
 /// Floating-point type of the particle state.

@@ -75,10 +75,30 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
+    /// Run the reference cases and write DIR/report.md with a PNG per case.
+    Validate {
+        /// The reduced set meant for CI (a few minutes on 2 cores).
+        #[arg(long)]
+        quick: bool,
+        /// Report folder (default runs/validate); report.md and the PNGs
+        /// there are replaced.
+        #[arg(long, default_value = "runs/validate")]
+        out: PathBuf,
+        /// Exit with code 4 when any check misses its tolerance.
+        #[arg(long)]
+        strict: bool,
+        /// Run only this case (repeatable; see the list in README.md).
+        #[arg(long = "case", value_name = "NAME")]
+        cases: Vec<String>,
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 enum Failure {
     BadInput(String),
+    /// `validate --strict`: the report is written, a check failed (exit 4).
+    ChecksFailed(String),
     Unstable(String),
     Other(String),
 }
@@ -100,6 +120,10 @@ fn main() -> ExitCode {
         Err(Failure::Unstable(m)) => {
             eprintln!("error: {m}");
             ExitCode::from(3)
+        }
+        Err(Failure::ChecksFailed(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(4)
         }
         Err(Failure::Other(m)) => {
             eprintln!("error: {m}");
@@ -176,6 +200,16 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Check { case, set } => check(&case, &set),
+        Command::Validate {
+            quick,
+            out,
+            strict,
+            cases,
+            threads,
+        } => {
+            set_threads(threads)?;
+            validate(quick, &out, strict, &cases)
+        }
         Command::Init { example, dir, list } => {
             if list || example.is_none() {
                 for (name, about, _) in examples::EXAMPLES {
@@ -298,6 +332,46 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+fn validate(quick: bool, out: &Path, strict: bool, only: &[String]) -> Result<(), Failure> {
+    use sphdem::validate::{self, Set, Status};
+    let names = validate::case_names();
+    if let Some(bad) = only.iter().find(|c| !names.contains(&c.as_str())) {
+        return Err(Failure::BadInput(format!(
+            "unknown validation case `{bad}` (cases: {})",
+            names.join(", ")
+        )));
+    }
+    let set = if quick { Set::Quick } else { Set::Full };
+    let start = std::time::Instant::now();
+    let reports = validate::run_cases(set, only, |name| eprintln!("validate: {name} ..."));
+    let seconds = start.elapsed().as_secs_f64();
+    let path = validate::write_report(&reports, set, seconds, out).map_err(Failure::Other)?;
+    let checks = || reports.iter().flat_map(|r| &r.checks);
+    let failed = checks().filter(|c| c.status == Status::Fail).count();
+    let passed = checks().filter(|c| c.status == Status::Pass).count();
+    for r in &reports {
+        for c in &r.checks {
+            if c.status == Status::Fail {
+                eprintln!(
+                    "FAIL {}: {}: {} (tolerance {})",
+                    r.name, c.metric, c.result, c.tolerance
+                );
+            }
+        }
+    }
+    eprintln!(
+        "validate: {passed} checks passed, {failed} failed in {seconds:.0} s; report {}",
+        path.display()
+    );
+    if strict && failed > 0 {
+        return Err(Failure::ChecksFailed(format!(
+            "{failed} validation checks missed their tolerance (see {})",
+            path.display()
+        )));
+    }
+    Ok(())
 }
 
 fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
