@@ -450,3 +450,36 @@ fn bench_names_its_cases_when_given_an_unknown_one() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("cannot be rescaled"), "{}", stderr(&o));
 }
+
+/// `sphdem validate` on a cheap case: the report and its figure land in
+/// --out, --strict passes when every check does, and an unknown case is
+/// bad input. (The whole quick set runs as tests in tests/validate.rs.)
+#[test]
+fn validate_writes_the_report_and_a_figure_per_case() {
+    let dir = tempdir("validate");
+    let o = sphdem(
+        &[
+            "validate", "--quick", "--strict", "--case", "dem-pair", "--out", "report",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("checks passed, 0 failed"),
+        "{}",
+        stderr(&o)
+    );
+    let md = std::fs::read_to_string(dir.join("report/report.md")).unwrap();
+    assert!(md.contains("| dem-pair | momentum drift"), "{md}");
+    assert!(md.contains("(dem-pair.png)"));
+    let png = std::fs::read(dir.join("report/dem-pair.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+    let o = sphdem(&["validate", "--case", "no-such-case"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("dam-break"),
+        "names the cases: {}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
