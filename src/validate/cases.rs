@@ -163,12 +163,22 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
     let base = example("dam-break", &[]);
     let f = 20.0 / across as f64;
     let dx = base.phases[0].spacing * f;
-    let sets = vec![
+    let mut sets = vec![];
+    // A coarser slab keeps 8 particles across its periodic width, which
+    // must span 3 h; at 20 across and finer the example's geometry stands.
+    let width = base.domain.max[1] - base.domain.min[1];
+    if 3.0 * base.kernel.h * f > width {
+        let w = 8.0 * dx;
+        sets.push(format!("domain.max=[0.4, {w}, 0.2]"));
+        sets.push(format!("boundary.max=[0.4, {w}, 0.2]"));
+        sets.push(format!("block.0.max=[{DAM_A}, {w}, {}]", 2.0 * DAM_A));
+    }
+    sets.extend([
         "simulation.end_time=0.17".to_string(),
         format!("simulation.scheme=\"{scheme}\""),
         format!("phase.0.spacing={dx}"),
         format!("kernel.h={}", base.kernel.h * f),
-    ];
+    ]);
     let case = example("dam-break", &sets);
     let a = DAM_A;
     let scale = (2.0 * 9.81 / a).sqrt();
