@@ -324,6 +324,7 @@ pub struct ParticleRow {
     /// Zero when the file has no vx, vy, vz columns.
     pub vel: [Real; 3],
     pub density: Option<Real>,
+    pub pressure: Option<Real>,
 }
 
 /// The longest CSV line read: a file without newlines (binary, or a device
@@ -395,6 +396,7 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
         _ => None,
     };
     let rho = col("density");
+    let pressure = col("pressure");
     let mut out = Vec::new();
     for item in lines {
         let (ln, line) = item?;
@@ -443,6 +445,7 @@ pub fn read_particle_csv(path: &Path) -> Result<Vec<ParticleRow>, String> {
             pos: p,
             vel: v,
             density,
+            pressure: pressure.map(num).transpose()?,
         });
     }
     Ok(out)

@@ -11,6 +11,7 @@ pub mod io;
 pub mod kernels;
 pub mod neighbors;
 pub mod particles;
+pub mod render;
 pub mod run;
 pub mod simulation;
 pub mod sources;

@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use sphdem::config::{self, ConfigError, Override, TimeStep};
 use sphdem::run::{self, RunError, RunOptions};
 use sphdem::simulation::Simulation;
-use sphdem::{bench, examples};
+use sphdem::{bench, examples, render};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,7 +40,31 @@ enum Command {
         /// Overwrite a non-empty output folder.
         #[arg(long)]
         force: bool,
+        /// Do not draw OUT/preview.png (a cut through the vessel axis) of the
+        /// last snapshot.
+        #[arg(long)]
+        no_preview: bool,
     },
+    /// Draw the CSV snapshots of a run as PNG frames in RUN_DIR/render/.
+    Render {
+        run_dir: PathBuf,
+        #[arg(long, value_enum, default_value = "cut")]
+        view: render::View,
+        #[arg(long = "color", value_enum, default_value = "phase")]
+        colour: render::Colour,
+        /// Only this step (default: every snapshot).
+        #[arg(long)]
+        step: Option<u64>,
+        /// Also write RUN_DIR/render/movie.gif of every snapshot.
+        #[arg(long)]
+        movie: bool,
+        /// Frame width in pixels.
+        #[arg(long, default_value_t = 900)]
+        width: u32,
+    },
+    /// Draw the diagnostics time series (particle counts, kinetic energy,
+    /// cavity) of a run as PNGs in RUN_DIR.
+    Plot { run_dir: PathBuf },
     /// Validate a case and print particle counts, neighbours and time-step limits.
     Check {
         case: PathBuf,
@@ -132,6 +156,18 @@ fn main() -> ExitCode {
     }
 }
 
+/// OUT/preview.png: the last snapshot, cut through the vessel axis, by phase.
+fn preview(out: &std::path::Path) -> Result<(), String> {
+    let files = render::scan(out)?;
+    let last = files.snapshots.last().ok_or("no snapshots")?;
+    render::render_png(
+        &files,
+        last,
+        &render::Options::default(),
+        &out.join("preview.png"),
+    )
+}
+
 fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
     if let Some(n) = threads {
         if n == 0 {
@@ -162,6 +198,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             threads,
             quiet,
             force,
+            no_preview,
         } => {
             set_threads(threads)?;
             let c = load(&case, &set)?;
@@ -197,9 +234,62 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                     summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
                 );
             }
+            if !no_preview {
+                // A picture is a convenience: failing to draw one does not fail the run.
+                if let Err(m) = preview(&out) {
+                    eprintln!("warning: no preview: {m}");
+                }
+            }
             Ok(())
         }
         Command::Check { case, set } => check(&case, &set),
+        Command::Render {
+            run_dir,
+            view,
+            colour,
+            step,
+            movie,
+            width,
+        } => {
+            let files = render::scan(&run_dir).map_err(Failure::BadInput)?;
+            let opts = render::Options {
+                view,
+                colour,
+                width,
+            };
+            let dir = run_dir.join("render");
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| Failure::Other(format!("{}: {e}", dir.display())))?;
+            let chosen: Vec<&render::Snapshot> = files
+                .snapshots
+                .iter()
+                .filter(|s| step.is_none_or(|n| n == s.step))
+                .collect();
+            if chosen.is_empty() {
+                return Err(Failure::BadInput(format!(
+                    "{}: no snapshot at step {}",
+                    run_dir.display(),
+                    step.unwrap_or_default()
+                )));
+            }
+            for snap in &chosen {
+                let path = dir.join(format!("frame_{:06}.png", snap.step));
+                render::render_png(&files, snap, &opts, &path).map_err(Failure::Other)?;
+                println!("{}", path.display());
+            }
+            if movie {
+                let path = dir.join("movie.gif");
+                render::render_gif(&files, &opts, 150, &path).map_err(Failure::Other)?;
+                println!("{}", path.display());
+            }
+            Ok(())
+        }
+        Command::Plot { run_dir } => {
+            for path in render::plot_diagnostics(&run_dir).map_err(Failure::BadInput)? {
+                println!("{}", path.display());
+            }
+            Ok(())
+        }
         Command::Validate {
             quick,
             out,

@@ -1,0 +1,523 @@
+//! Pictures of a run without scripts: `sphdem render` draws snapshot frames
+//! (and an animated GIF) from the CSV snapshots, `sphdem plot` draws the
+//! diagnostics time series, and `run` leaves a preview of its last snapshot.
+
+use crate::Real;
+use crate::io::{ParticleRow, read_particle_csv};
+use crate::validate::plot::{self, FAMILY, Figure, Legend, Series, Style};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Which projection a frame shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum View {
+    /// Every particle, seen along y (x across, z up).
+    Side,
+    /// Every particle, seen from above (x across, y up).
+    Top,
+    /// A slab through the vessel axis (|y - y_axis| below one spacing), seen
+    /// along y: bath, cavity and jet without the particles in front.
+    Cut,
+}
+
+/// What the particle colour shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Colour {
+    Phase,
+    Speed,
+    Pressure,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    pub view: View,
+    pub colour: Colour,
+    /// Width of a frame in pixels (the height follows the domain).
+    pub width: u32,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            view: View::Cut,
+            colour: Colour::Phase,
+            width: 900,
+        }
+    }
+}
+
+/// One snapshot: its step and every phase's file, in the case's phase order.
+pub struct Snapshot {
+    pub step: u64,
+    pub files: Vec<(String, PathBuf)>,
+}
+
+/// What a run folder holds for pictures: the phase names (case order), the
+/// largest particle spacing (the cut's half-width), the time of each step,
+/// the snapshots and the walls.
+pub struct RunFiles {
+    pub phases: Vec<String>,
+    pub spacing: Real,
+    /// Simulated time of each step, from diagnostics.csv.
+    pub times: BTreeMap<u64, f64>,
+    pub snapshots: Vec<Snapshot>,
+    pub walls: Option<PathBuf>,
+}
+
+/// Finds the CSV snapshots of a run folder (written with `output.format`
+/// containing "csv").
+pub fn scan(run: &Path) -> Result<RunFiles, String> {
+    let settings = run.join("settings.toml");
+    let case = crate::config::load(&settings, &[]).map_err(|e| e.to_string())?;
+    let phases: Vec<String> = case.phases.iter().map(|p| p.name.clone()).collect();
+    let spacing = case.phases.iter().map(|p| p.spacing).fold(0.0, Real::max);
+    let csv = run.join("csv");
+    let entries = std::fs::read_dir(&csv).map_err(|e| {
+        format!(
+            "{}: {e} (pictures are drawn from the CSV snapshots: add \"csv\" to output.format)",
+            csv.display()
+        )
+    })?;
+    let mut by_step: BTreeMap<u64, Vec<(String, PathBuf)>> = BTreeMap::new();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else {
+            continue;
+        };
+        let Some((phase, step)) = stem.rsplit_once('_') else {
+            continue;
+        };
+        if path.extension().is_none_or(|e| e != "csv") || !phases.iter().any(|p| p == phase) {
+            continue;
+        }
+        if let Ok(step) = step.parse::<u64>() {
+            by_step
+                .entry(step)
+                .or_default()
+                .push((phase.to_string(), path));
+        }
+    }
+    let order = |name: &str| phases.iter().position(|p| p == name).unwrap_or(usize::MAX);
+    let snapshots = by_step
+        .into_iter()
+        .map(|(step, mut files)| {
+            files.sort_by_key(|(p, _)| order(p));
+            Snapshot { step, files }
+        })
+        .collect::<Vec<_>>();
+    if snapshots.is_empty() {
+        return Err(format!("{}: no snapshots found", csv.display()));
+    }
+    let walls = Some(csv.join("boundary.csv")).filter(|p| p.exists());
+    let mut times = BTreeMap::new();
+    if let Ok(text) = std::fs::read_to_string(run.join("diagnostics.csv")) {
+        for line in text.lines().skip(1) {
+            let mut f = line.split(',');
+            if let (Some(Ok(step)), Some(Ok(t))) =
+                (f.next().map(str::parse), f.next().map(str::parse))
+            {
+                times.insert(step, t);
+            }
+        }
+    }
+    Ok(RunFiles {
+        phases,
+        spacing,
+        times,
+        snapshots,
+        walls,
+    })
+}
+
+/// Particles of one frame, projected: (phase index or usize::MAX for walls,
+/// 2-D point, the coloured quantity).
+struct Frame {
+    points: Vec<(usize, (f64, f64), f64)>,
+    range: ((f64, f64), (f64, f64)),
+}
+
+fn project(
+    files: &RunFiles,
+    snap: &Snapshot,
+    walls: &[ParticleRow],
+    opts: &Options,
+) -> Result<Frame, String> {
+    let mut rows: Vec<(usize, ParticleRow)> = Vec::new();
+    for (phase, path) in &snap.files {
+        let index = files.phases.iter().position(|p| p == phase).unwrap_or(0);
+        rows.extend(read_particle_csv(path)?.into_iter().map(|r| (index, r)));
+    }
+    rows.extend(walls.iter().map(|r| (usize::MAX, r.clone())));
+    // The vessel axis: the middle of the walls in y (of everything without walls).
+    let (y_lo, y_hi) = rows
+        .iter()
+        .filter(|(i, _)| walls.is_empty() || *i == usize::MAX)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (_, r)| {
+            (a.min(r.pos[1]), b.max(r.pos[1]))
+        });
+    let y_axis = 0.5 * (y_lo + y_hi);
+    let half = files.spacing.max(1e-12);
+    let mut points = Vec::with_capacity(rows.len());
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (index, r) in &rows {
+        let p = match opts.view {
+            View::Top => (r.pos[0], r.pos[1]),
+            View::Side | View::Cut => (r.pos[0], r.pos[2]),
+        };
+        for (k, v) in [p.0, p.1].into_iter().enumerate() {
+            lo[k] = lo[k].min(v);
+            hi[k] = hi[k].max(v);
+        }
+        if opts.view == View::Cut && (r.pos[1] - y_axis).abs() > half {
+            continue;
+        }
+        let value = match opts.colour {
+            Colour::Phase => 0.0,
+            Colour::Speed => (r.vel[0].powi(2) + r.vel[1].powi(2) + r.vel[2].powi(2)).sqrt(),
+            Colour::Pressure => r.pressure.unwrap_or(0.0),
+        };
+        points.push((*index, p, value));
+    }
+    if !lo[0].is_finite() {
+        return Err(format!("step {}: no particles to draw", snap.step));
+    }
+    let pad = 0.03 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+    Ok(Frame {
+        points,
+        range: ((lo[0] - pad, hi[0] + pad), (lo[1] - pad, hi[1] + pad)),
+    })
+}
+
+/// A colour map from dark blue through green to yellow (after viridis).
+fn ramp(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } * (STOPS.len() - 1) as f64;
+    let k = (t.floor() as usize).min(STOPS.len() - 2);
+    let f = t - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |x: f64, y: f64| (x + f * (y - x)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+const WALL: RGBColor = RGBColor(170, 170, 170);
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    files: &RunFiles,
+    snap: &Snapshot,
+    frame: &Frame,
+    opts: &Options,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let (chart_area, bar_area) = if opts.colour == Colour::Phase {
+        (root.clone(), None)
+    } else {
+        let (a, b) = root.split_horizontally(root.dim_in_pixel().0 - 110);
+        (a, Some(b))
+    };
+    let ((x0, x1), (y0, y1)) = frame.range;
+    let time = files.times.get(&snap.step);
+    let view = match opts.view {
+        View::Side => "side",
+        View::Top => "top",
+        View::Cut => "cut through the axis",
+    };
+    let caption = match time {
+        Some(t) => format!("step {}, t = {t:.4} s ({view})", snap.step),
+        None => format!("step {} ({view})", snap.step),
+    };
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(caption, (FAMILY, 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|x| e(&x))?;
+    let y_name = if opts.view == View::Top {
+        "y (m)"
+    } else {
+        "z (m)"
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc(y_name)
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .draw()
+        .map_err(|x| e(&x))?;
+    // Pixel radius of one spacing, at least a pixel.
+    let px = chart_area.dim_in_pixel().0 as f64 / (x1 - x0);
+    let radius = ((0.5 * files.spacing * px).round() as i32).clamp(1, 6);
+    let max = frame
+        .points
+        .iter()
+        .filter(|p| p.0 != usize::MAX)
+        .map(|p| p.2)
+        .fold(0.0, f64::max);
+    let min = frame
+        .points
+        .iter()
+        .filter(|p| p.0 != usize::MAX)
+        .map(|p| p.2)
+        .fold(max, f64::min);
+    let scale = |v: f64| {
+        if max > min {
+            (v - min) / (max - min)
+        } else {
+            0.0
+        }
+    };
+    let walls = frame.points.iter().filter(|p| p.0 == usize::MAX);
+    chart
+        .draw_series(walls.map(|p| Circle::new(p.1, radius, WALL.filled())))
+        .map_err(|x| e(&x))?
+        .label("walls")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, WALL.filled()));
+    for (index, name) in files.phases.iter().enumerate() {
+        let colour = plot::color(index + 1);
+        let mine = frame.points.iter().filter(|p| p.0 == index);
+        let series = chart
+            .draw_series(mine.map(|p| {
+                let c = match opts.colour {
+                    Colour::Phase => colour,
+                    _ => ramp(scale(p.2)),
+                };
+                Circle::new(p.1, radius, c.filled())
+            }))
+            .map_err(|x| e(&x))?;
+        if opts.colour == Colour::Phase {
+            series
+                .label(name.as_str())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((FAMILY, 15))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|x| e(&x))?;
+    if let Some(bar) = bar_area {
+        let (unit, name) = match opts.colour {
+            Colour::Speed => ("m/s", "speed"),
+            _ => ("Pa", "pressure"),
+        };
+        let (w, h) = bar.dim_in_pixel();
+        let (top, bottom) = (60, h as i32 - 60);
+        for y in top..bottom {
+            let t = (bottom - y) as f64 / (bottom - top) as f64;
+            bar.draw(&Rectangle::new([(15, y), (40, y + 1)], ramp(t).filled()))
+                .map_err(|x| e(&x))?;
+        }
+        let label = |v: f64| {
+            if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-2) {
+                format!("{v:.2e}")
+            } else {
+                format!("{v:.3}")
+            }
+        };
+        let style = (FAMILY, 14).into_font();
+        bar.draw(&Text::new(
+            format!("{name} ({unit})"),
+            (5, 30),
+            style.clone(),
+        ))
+        .map_err(|x| e(&x))?;
+        bar.draw(&Text::new(label(max), (44, top - 6), style.clone()))
+            .map_err(|x| e(&x))?;
+        bar.draw(&Text::new(label(min), (44, bottom - 6), style))
+            .map_err(|x| e(&x))?;
+        let _ = w;
+    }
+    Ok(())
+}
+
+/// Frame size for a domain range: `width` across, the height to match (within limits).
+fn frame_size(range: ((f64, f64), (f64, f64)), opts: &Options) -> (u32, u32) {
+    let ((x0, x1), (y0, y1)) = range;
+    let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.3, 2.5);
+    let extra = if opts.colour == Colour::Phase { 0 } else { 110 };
+    let plot_w = opts.width.saturating_sub(extra).max(200);
+    (plot_w + extra, ((plot_w - 80) as f64 * aspect) as u32 + 100)
+}
+
+/// Draws one snapshot to `out` (PNG).
+pub fn render_png(
+    files: &RunFiles,
+    snap: &Snapshot,
+    opts: &Options,
+    out: &Path,
+) -> Result<(), String> {
+    plot::register()?;
+    let walls = match &files.walls {
+        Some(p) => read_particle_csv(p)?,
+        None => Vec::new(),
+    };
+    let frame = project(files, snap, &walls, opts)?;
+    let size = frame_size(frame.range, opts);
+    let tmp = out.with_extension("png.tmp.png");
+    let result = (|| {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        draw(&root, files, snap, &frame, opts)?;
+        root.present().map_err(|x| x.to_string())?;
+        drop(root);
+        std::fs::rename(&tmp, out).map_err(|x| x.to_string())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|m| format!("{}: {m}", out.display()))
+}
+
+/// Draws every snapshot into one animated GIF at `out` (`delay_ms` per frame).
+pub fn render_gif(
+    files: &RunFiles,
+    opts: &Options,
+    delay_ms: u32,
+    out: &Path,
+) -> Result<(), String> {
+    plot::register()?;
+    let walls = match &files.walls {
+        Some(p) => read_particle_csv(p)?,
+        None => Vec::new(),
+    };
+    let first = project(files, &files.snapshots[0], &walls, opts)?;
+    let size = frame_size(first.range, opts);
+    let tmp = out.with_extension("gif.tmp.gif");
+    let result = (|| {
+        let root = BitMapBackend::gif(&tmp, size, delay_ms)
+            .map_err(|x| x.to_string())?
+            .into_drawing_area();
+        for snap in &files.snapshots {
+            let mut frame = project(files, snap, &walls, opts)?;
+            // One frame of reference for the whole film: the first frame's.
+            frame.range = first.range;
+            draw(&root, files, snap, &frame, opts)?;
+            root.present().map_err(|x| x.to_string())?;
+        }
+        drop(root);
+        std::fs::rename(&tmp, out).map_err(|x| x.to_string())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|m| format!("{}: {m}", out.display()))
+}
+
+/// The diagnostics time series of a run, as PNGs next to diagnostics.csv:
+/// particle counts, kinetic energy and (with a lance) the cavity. Returns
+/// the files written.
+pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
+    let path = run.join("diagnostics.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| format!("{}:1: empty file", path.display()))?
+        .split(',')
+        .collect();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+    for (ln, line) in lines.enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() != header.len() {
+            return Err(format!(
+                "{}:{}: {} fields, the header has {}",
+                path.display(),
+                ln + 2,
+                fields.len(),
+                header.len()
+            ));
+        }
+        for (c, f) in columns.iter_mut().zip(fields) {
+            c.push(f.trim().parse().unwrap_or(f64::NAN));
+        }
+    }
+    let col = |name: &str| header.iter().position(|h| *h == name).map(|i| &columns[i]);
+    let time = col("time").ok_or_else(|| format!("{}:1: no `time` column", path.display()))?;
+    let series = |names: &[&str]| -> Vec<Series> {
+        names
+            .iter()
+            .enumerate()
+            .filter_map(|(k, name)| {
+                col(name).map(|v| {
+                    Series::new(
+                        *name,
+                        Style::Line,
+                        k + 1,
+                        time.iter().copied().zip(v.iter().copied()).collect(),
+                    )
+                })
+            })
+            .collect()
+    };
+    let mut written = Vec::new();
+    let mut figure = |file: &str, title: &str, y: &str, names: Vec<&str>| -> Result<(), String> {
+        let s = series(&names);
+        if s.is_empty() {
+            return Ok(());
+        }
+        let mut fig = Figure::new(title, "time (s)", y);
+        fig.series = s;
+        fig.legend = Legend::UpperRight;
+        let out = run.join(file);
+        plot::render(&fig, &out)?;
+        written.push(out);
+        Ok(())
+    };
+    let counts: Vec<&str> = header
+        .iter()
+        .copied()
+        .filter(|h| {
+            h.starts_with("n_")
+                && !h.starts_with("n_deleted")
+                && !h.starts_with("n_seeded")
+                && !h.starts_with("n_leaked")
+        })
+        .collect();
+    figure(
+        "plot_particles.png",
+        "Particles per phase",
+        "particles",
+        counts,
+    )?;
+    let energy: Vec<&str> = header
+        .iter()
+        .copied()
+        .filter(|h| h.starts_with("kinetic_energy"))
+        .collect();
+    figure(
+        "plot_kinetic_energy.png",
+        "Kinetic energy",
+        "kinetic energy (J)",
+        energy,
+    )?;
+    if col("cavity_depth").is_some() {
+        figure(
+            "plot_cavity.png",
+            "Cavity under the lance",
+            "length (m)",
+            vec!["cavity_depth", "cavity_radius", "splash"],
+        )?;
+    }
+    Ok(written)
+}

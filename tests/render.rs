@@ -1,0 +1,122 @@
+//! Pictures: the preview `run` leaves, `render` frames and films, `plot`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sphdem(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sphdem"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphdem-render-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Pixels of exactly this colour.
+fn count(path: &Path, rgb: [u8; 3]) -> usize {
+    let img = image::open(path).unwrap().to_rgb8();
+    img.pixels().filter(|p| p.0 == rgb).count()
+}
+
+/// A short dam break: 6,400 water particles in a box, three snapshots.
+fn short_run(dir: &Path, extra: &[&str]) -> PathBuf {
+    assert!(sphdem(&["init", "dam-break", "."], dir).status.success());
+    let mut args = vec![
+        "run",
+        "dam-break.toml",
+        "--set",
+        "simulation.end_time=0.002",
+        "--set",
+        "simulation.output_interval=0.001",
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    let o = sphdem(&args, dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    dir.join("runs/dam-break")
+}
+
+const WATER: [u8; 3] = [31, 119, 180];
+const WALL: [u8; 3] = [170, 170, 170];
+
+#[test]
+fn run_leaves_a_preview_of_the_water_column_and_render_draws_every_snapshot() {
+    let dir = tempdir("frames");
+    let out = short_run(&dir, &[]);
+    let preview = out.join("preview.png");
+    // The cut through the tank shows the water column and the walls.
+    let water = count(&preview, WATER);
+    assert!(water > 5_000, "water pixels in the preview: {water}");
+    assert!(count(&preview, WALL) > 1_000);
+
+    let o = sphdem(
+        &[
+            "render",
+            "runs/dam-break",
+            "--view",
+            "side",
+            "--color",
+            "speed",
+            "--movie",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let frames: Vec<_> = std::fs::read_dir(out.join("render"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    assert_eq!(frames.len(), 3, "one frame per snapshot: {frames:?}");
+    // Coloured by speed, the frames use the ramp, not the phase colour.
+    // At t = 0 the column is at rest: all of it at the bottom of the ramp.
+    let first = frames.iter().min().unwrap();
+    assert_eq!(count(first, WATER), 0);
+    let dark = count(first, [68, 1, 84]);
+    assert!(
+        dark > 5_000,
+        "water at rest: {dark} pixels at the bottom of the ramp"
+    );
+    // Once it falls, the speeds spread over the ramp.
+    let last = image::open(frames.iter().max().unwrap()).unwrap().to_rgb8();
+    let shades: std::collections::BTreeSet<[u8; 3]> = last
+        .pixels()
+        .map(|p| p.0)
+        .filter(|c| c[0] != c[1] || c[1] != c[2])
+        .collect();
+    assert!(
+        shades.len() > 20,
+        "{} colours in the falling column",
+        shades.len()
+    );
+    let gif = std::fs::read(out.join("render/movie.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+
+    let o = sphdem(&["plot", "runs/dam-break"], &dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["plot_particles.png", "plot_kinetic_energy.png"] {
+        let img = image::open(out.join(name)).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (960, 640));
+    }
+}
+
+#[test]
+fn render_without_csv_snapshots_says_what_to_turn_on() {
+    let dir = tempdir("nocsv");
+    let out = short_run(&dir, &["--set", "output.format=[\"vtu\"]", "--no-preview"]);
+    assert!(!out.join("preview.png").exists());
+    let o = sphdem(&["render", "runs/dam-break"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("csv") && err.contains("output.format"),
+        "{err}"
+    );
+}
