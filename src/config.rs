@@ -418,6 +418,24 @@ pub struct OutputCfg {
     pub csv: Option<bool>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vtk: Option<bool>,
+    /// Simulated time between checkpoints (`checkpoint.bin`), or "off";
+    /// None: with every snapshot (`simulation.output_interval`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<CheckpointInterval>,
+}
+
+/// `output.checkpoint_interval`: seconds of simulated time, or "off".
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum CheckpointInterval {
+    Every(f64),
+    Off(OffTag),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OffTag {
+    Off,
 }
 
 impl Default for OutputCfg {
@@ -428,6 +446,19 @@ impl Default for OutputCfg {
             fields: default_fields(),
             csv: None,
             vtk: None,
+            checkpoint_interval: None,
+        }
+    }
+}
+
+impl Case {
+    /// The simulated time between periodic checkpoints; None: off. By
+    /// default a checkpoint follows every snapshot.
+    pub fn checkpoint_interval(&self) -> Option<f64> {
+        match self.output.checkpoint_interval {
+            None => Some(self.simulation.output_interval),
+            Some(CheckpointInterval::Every(t)) => Some(t),
+            Some(CheckpointInterval::Off(_)) => None,
         }
     }
 }
@@ -632,6 +663,14 @@ pub fn load(path: &Path, overrides: &[Override]) -> Result<Case, ConfigError> {
 }
 
 pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, ConfigError> {
+    let mut case = parse_settings(name, text, overrides)?;
+    read_initial(&mut case, name, text)?;
+    Ok(case)
+}
+
+/// `parse` without reading the `[[initial]]` particle files: the case of a
+/// run being resumed, whose particles come from its checkpoint.
+pub fn parse_settings(name: &str, text: &str, overrides: &[Override]) -> Result<Case, ConfigError> {
     // First pass on the text itself, so type and unknown-key errors carry lines.
     let case: Case = toml::from_str(text).map_err(|e| toml_error(name, text, &e))?;
     let case = if overrides.is_empty() {
@@ -679,7 +718,6 @@ pub fn parse(name: &str, text: &str, overrides: &[Override]) -> Result<Case, Con
     }
     let mut case = case;
     case.output.resolve();
-    read_initial(&mut case, name, text)?;
     Ok(case)
 }
 
@@ -886,6 +924,14 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         return bad(
             &["simulation", "cfl"],
             format!("must lie in (0, 1], got {}", s.cfl),
+        );
+    }
+    if let Some(CheckpointInterval::Every(t)) = c.output.checkpoint_interval
+        && !(t > 0.0 && t.is_finite())
+    {
+        return bad(
+            &["output", "checkpoint_interval"],
+            format!("must be \"off\" or a positive number of seconds, got {t}"),
         );
     }
     if let TimeStep::Fixed(dt) = s.dt

@@ -2,6 +2,7 @@
 //! ratios (the basic oxygen converter), after Young (2016).
 
 pub mod bench;
+pub mod checkpoint;
 pub mod config;
 pub mod dem;
 pub mod diagnostics;

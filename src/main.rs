@@ -41,6 +41,20 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Continue a run from its checkpoint.bin (after Ctrl-C, a crash or an
+    /// instability); the outputs are those of an uninterrupted run.
+    Resume {
+        /// The run folder.
+        dir: PathBuf,
+        /// Change simulation.end_time, simulation.dt, simulation.cfl,
+        /// simulation.max_speed or output.checkpoint_interval.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Validate a case and print particle counts, neighbours and time-step limits.
     Check {
         case: PathBuf,
@@ -81,6 +95,8 @@ enum Failure {
     BadInput(String),
     Unstable(String),
     Other(String),
+    /// Stopped by SIGINT or SIGTERM with a checkpoint (exit 130).
+    Interrupted(String),
 }
 
 impl From<ConfigError> for Failure {
@@ -105,7 +121,52 @@ fn main() -> ExitCode {
             eprintln!("error: {m}");
             ExitCode::from(1)
         }
+        Err(Failure::Interrupted(m)) => {
+            eprintln!("{m}");
+            ExitCode::from(130)
+        }
     }
+}
+
+/// SIGINT and SIGTERM stop a run at the end of the current step with a
+/// checkpoint; a second one exits at once (130).
+fn catch_signals() -> Result<(), Failure> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, &run::STOP)
+            .and_then(|_| signal_hook::flag::register(sig, &run::STOP))
+            .map_err(|e| Failure::Other(format!("cannot handle signals: {e}")))?;
+    }
+    Ok(())
+}
+
+fn run_failure(e: RunError, out: &Path) -> Failure {
+    match e {
+        RunError::Output(m) => Failure::BadInput(m),
+        RunError::Io(e) => Failure::Other(e.to_string()),
+        RunError::Unstable(i, note) => Failure::Unstable(format!(
+            "{i}\n{note}\n  diagnosis written to {}",
+            out.join("diagnosis.txt").display()
+        )),
+        e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
+            "{e}\n  continue with: sphdem resume {}",
+            out.display()
+        )),
+    }
+}
+
+fn print_summary(summary: &run::Summary, out: &Path) {
+    if let Some((step, time)) = summary.resumed_from {
+        eprintln!("resumed at step {step} (t = {time:.6} s)");
+    }
+    eprintln!(
+        "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
+        summary.steps_taken,
+        summary.snapshots,
+        out.display(),
+        summary.wall_seconds,
+        summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
+    );
 }
 
 fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
@@ -147,6 +208,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                 .unwrap_or_else(|| "case".into());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
             let progress = !quiet && std::io::stderr().is_terminal();
+            catch_signals()?;
             let summary = run::run(
                 c,
                 &RunOptions {
@@ -155,23 +217,29 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                     progress,
                 },
             )
-            .map_err(|e| match e {
-                RunError::Output(m) => Failure::BadInput(m),
-                RunError::Io(e) => Failure::Other(e.to_string()),
-                RunError::Unstable(i) => Failure::Unstable(format!(
-                    "{i}\n  diagnosis written to {}",
-                    out.join("diagnosis.txt").display()
-                )),
-            })?;
+            .map_err(|e| run_failure(e, &out))?;
             if !quiet {
-                eprintln!(
-                    "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
-                    summary.steps,
-                    summary.snapshots,
-                    out.display(),
-                    summary.wall_seconds,
-                    summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
-                );
+                print_summary(&summary, &out);
+            }
+            Ok(())
+        }
+        Command::Resume {
+            dir,
+            set,
+            threads,
+            quiet,
+        } => {
+            set_threads(threads)?;
+            let overrides = set
+                .iter()
+                .map(|s| Override::parse(s))
+                .collect::<Result<Vec<_>, _>>()?;
+            let progress = !quiet && std::io::stderr().is_terminal();
+            catch_signals()?;
+            let summary =
+                run::resume(&dir, &overrides, progress).map_err(|e| run_failure(e, &dir))?;
+            if !quiet {
+                print_summary(&summary, &dir);
             }
             Ok(())
         }

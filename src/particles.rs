@@ -2,9 +2,10 @@
 
 use crate::Real;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Three coordinate arrays: the layout the neighbour loops vectorise over.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vec3s {
     pub x: Vec<Real>,
     pub y: Vec<Real>,
@@ -70,7 +71,7 @@ pub fn retain<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
 
 /// The moving state of one fluid phase: positions, velocities and (wcsph)
 /// density are integrated; the rest is recomputed every step.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhaseParticles {
     pub pos: Vec3s,
     pub vel: Vec3s,
@@ -162,7 +163,7 @@ impl PhaseParticles {
 }
 
 /// Wall particles: fixed unless moved, they enter density sums and pressure.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BoundaryParticles {
     pub pos: Vec3s,
     pub vel: Vec3s,

@@ -1,21 +1,37 @@
 //! A whole run: output folder, snapshots at the output interval, diagnostics,
-//! progress, and the stop on instability.
+//! progress, checkpoints and resume, and the stop on instability or on a signal.
 
-use crate::config::{Case, Format};
+use crate::checkpoint::{self, Checkpoint};
+use crate::config::Case;
+use crate::config::{CheckpointInterval, Format, Override};
 use crate::simulation::{Instability, Simulation};
 use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Set (by the binary's SIGINT/SIGTERM handler) to stop a run at the end of
+/// the current step with a checkpoint.
+pub static STOP: AtomicBool = AtomicBool::new(false);
 
 #[derive(Debug)]
 pub enum RunError {
-    /// The output folder cannot be used, or the case cannot be set up (exit 2).
+    /// The output folder cannot be used, the case cannot be set up, or
+    /// there is no usable checkpoint to resume (exit 2).
     Output(String),
     Io(std::io::Error),
-    Unstable(Instability),
+    /// The instability, and where the last good state was kept.
+    Unstable(Instability, String),
+    /// Stopped by a signal after writing a checkpoint (exit 130).
+    Interrupted {
+        step: u64,
+        time: f64,
+        checkpoint: PathBuf,
+    },
 }
 
 impl std::fmt::Display for RunError {
@@ -23,7 +39,16 @@ impl std::fmt::Display for RunError {
         match self {
             RunError::Output(m) => write!(f, "{m}"),
             RunError::Io(e) => write!(f, "{e}"),
-            RunError::Unstable(i) => write!(f, "{i}"),
+            RunError::Unstable(i, note) => write!(f, "{i}\n{note}"),
+            RunError::Interrupted {
+                step,
+                time,
+                checkpoint,
+            } => write!(
+                f,
+                "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
+                checkpoint.display()
+            ),
         }
     }
 }
@@ -41,11 +66,24 @@ pub struct RunOptions {
 }
 
 pub struct Summary {
+    /// The step reached (counted from t = 0, across resumes).
     pub steps: u64,
+    /// Steps and snapshots of this invocation.
+    pub steps_taken: u64,
     pub snapshots: usize,
     pub wall_seconds: f64,
     pub fluid_particle_steps: f64,
+    /// The step and time a resumed run started from.
+    pub resumed_from: Option<(u64, f64)>,
 }
+
+/// Files sphdem writes at the top of a run folder.
+const RUN_FILES: [&str; 4] = [
+    "settings.toml",
+    "diagnostics.csv",
+    "diagnosis.txt",
+    checkpoint::FILE,
+];
 
 /// Refuses a non-empty existing folder unless `force`; creates the layout.
 pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
@@ -64,7 +102,7 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
         for dir in FORMAT_DIRS.map(|(_, d)| d) {
             let _ = std::fs::remove_dir_all(out.join(dir));
         }
-        for file in ["settings.toml", "diagnostics.csv", "diagnosis.txt"] {
+        for file in RUN_FILES {
             let _ = std::fs::remove_file(out.join(file));
         }
     }
@@ -74,6 +112,22 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
             out.display()
         ))
     })
+}
+
+/// Fails, naming the folder, when a file cannot be created in `dir` (a
+/// read-only folder or file system), before a run removes or writes anything.
+pub fn check_writable(dir: &Path) -> Result<(), RunError> {
+    let probe = dir.join(format!(".sphdem-write-test-{}", std::process::id()));
+    match std::fs::File::create(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(RunError::Output(format!(
+            "{}: cannot write to the output folder ({e}); nothing in it was changed",
+            dir.display()
+        ))),
+    }
 }
 
 /// Each snapshot format's folder under the output folder.
@@ -93,7 +147,9 @@ fn create_format_dirs(case: &Case, out: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
-struct Diagnostics {
+/// `diagnostics.csv` as written so far.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Diagnostics {
     text: String,
     /// The cavity columns: under the first lance, in the bath phase.
     cavity: Option<(usize, [f64; 2])>,
@@ -164,18 +220,30 @@ impl Diagnostics {
     }
 }
 
-fn snapshot(
-    sim: &Simulation,
-    out: &Path,
-    diag: &mut Diagnostics,
-    series: &mut Vec<(f64, u64)>,
-) -> std::io::Result<()> {
+/// Where the run loop stands: what has been written and what is due next.
+/// A checkpoint keeps it with the state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunProgress {
+    pub diagnostics: Diagnostics,
+    /// (time, step) of every snapshot, for the `.pvd` series.
+    pub series: Vec<(f64, u64)>,
+    pub next_output: f64,
+    pub next_checkpoint: Option<f64>,
+    pub last_written: Option<u64>,
+    pub snapshots: u64,
+}
+
+fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
     write_particles(sim, out)?;
-    write_series(sim, out, series)?;
+    write_series(sim, out, &mut p.series)?;
+    let diag = &mut p.diagnostics;
     diag.record(sim);
     io::write_atomic(&out.join("diagnostics.csv"), |w| {
         w.write_all(diag.text.as_bytes())
-    })
+    })?;
+    p.snapshots += 1;
+    p.last_written = Some(sim.step);
+    Ok(())
 }
 
 /// The particle files of one snapshot, in every configured format, under
@@ -254,6 +322,10 @@ pub fn resolved_settings(sim: &Simulation) -> String {
     for p in &mut c.phases {
         p.mass = Some(p.mass());
     }
+    c.output.checkpoint_interval = Some(match c.checkpoint_interval() {
+        Some(t) => CheckpointInterval::Every(t),
+        None => CheckpointInterval::Off(crate::config::OffTag::Off),
+    });
     let mut head = String::new();
     for line in source_report(sim) {
         writeln!(head, "# {line}").unwrap();
@@ -306,18 +378,158 @@ pub fn source_report(sim: &Simulation) -> Vec<String> {
 }
 
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
-    let end = case.simulation.end_time;
-    let interval = case.simulation.output_interval;
-    let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    let sim = Simulation::try_new(case).map_err(RunError::Output)?;
     prepare_output(&opts.out, opts.force)?;
     let out = &opts.out;
+    let settings = resolved_settings(&sim);
     io::write_atomic(&out.join("settings.toml"), |w| {
-        w.write_all(resolved_settings(&sim).as_bytes())
+        w.write_all(settings.as_bytes())
     })?;
     write_boundary(&sim, out)?;
-    let mut diag = Diagnostics::new(&sim);
-    let mut series = Vec::new();
-    let bar = if opts.progress {
+    let progress = RunProgress {
+        diagnostics: Diagnostics::new(&sim),
+        series: Vec::new(),
+        next_output: 0.0,
+        next_checkpoint: sim.case.checkpoint_interval().map(|_| 0.0),
+        last_written: None,
+        snapshots: 0,
+    };
+    drive(sim, settings, progress, out, opts.progress, None)
+}
+
+/// The keys `resume --set` may change: none of them changes what the state
+/// holds or what has been written.
+pub const RESUME_KEYS: [&str; 5] = [
+    "simulation.end_time",
+    "simulation.dt",
+    "simulation.cfl",
+    "simulation.max_speed",
+    "output.checkpoint_interval",
+];
+
+/// Continues the run in `dir` from its `checkpoint.bin`; the outputs are
+/// those of an uninterrupted run. `overrides` may change the keys of
+/// [`RESUME_KEYS`] (a smaller dt after an instability, a later end).
+pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary, RunError> {
+    if let Some(o) = overrides
+        .iter()
+        .find(|o| !RESUME_KEYS.contains(&o.key.as_str()))
+    {
+        return Err(RunError::Output(format!(
+            "--set {}: resume can only change {}; start a new run for other changes",
+            o.key,
+            RESUME_KEYS.join(", ")
+        )));
+    }
+    let path = dir.join(checkpoint::FILE);
+    if !path.exists() {
+        return Err(RunError::Output(format!(
+            "{}: no checkpoint to resume from (is {} a run folder? checkpoints follow output.checkpoint_interval, Ctrl-C and an instability)",
+            path.display(),
+            dir.display()
+        )));
+    }
+    let c = checkpoint::read(&path).map_err(RunError::Output)?;
+    let settings_path = dir.join("settings.toml");
+    match std::fs::read_to_string(&settings_path) {
+        Ok(text) if text == c.settings => {}
+        Ok(_) => {
+            return Err(RunError::Output(format!(
+                "{}: differs from the case the checkpoint was taken with; a resumed run continues that case (resume --set changes {}); restore the file or start a new run",
+                settings_path.display(),
+                RESUME_KEYS.join(", ")
+            )));
+        }
+        Err(e) => {
+            return Err(RunError::Output(format!(
+                "{}: {e}: a run folder holds the settings its checkpoint was taken with",
+                settings_path.display()
+            )));
+        }
+    }
+    let name = settings_path.display().to_string();
+    let case = crate::config::parse_settings(&name, &c.settings, overrides)
+        .map_err(|e| RunError::Output(e.to_string()))?;
+    check_writable(dir)?;
+    let old_interval = {
+        let old = crate::config::parse_settings(&name, &c.settings, &[])
+            .map_err(|e| RunError::Output(e.to_string()))?;
+        old.checkpoint_interval()
+    };
+    let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    sim.restore(c.state)
+        .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))?;
+    let mut progress = c.run;
+    let every = sim.case.checkpoint_interval();
+    if every != old_interval {
+        progress.next_checkpoint = every.map(|e| (sim.time / e).floor() * e + e);
+    }
+    // Snapshots after the checkpoint are written again (the same, unless
+    // --set changed the run); a diagnosis of a stop after it is stale.
+    remove_snapshots_after(dir, sim.step)?;
+    let _ = std::fs::remove_file(dir.join("diagnosis.txt"));
+    let settings = if overrides.is_empty() {
+        c.settings
+    } else {
+        // The checkpoint first, then the settings it now names: a resume
+        // stopped between the two renames finds them differing and says so.
+        let s = resolved_settings(&sim);
+        checkpoint::write(&path, &encode(&sim, &s, &progress))?;
+        io::write_atomic(&settings_path, |w| w.write_all(s.as_bytes()))?;
+        s
+    };
+    let from = (sim.step, sim.time);
+    drive(sim, settings, progress, dir, show, Some(from))
+}
+
+/// Removes the particle files of steps after `step` (a run stopped later than
+/// its checkpoint left them); the resumed run writes its own.
+fn remove_snapshots_after(dir: &Path, step: u64) -> Result<(), RunError> {
+    for (_, sub) in FORMAT_DIRS {
+        let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let Some((stem, _)) = name.rsplit_once('.') else {
+                continue;
+            };
+            let later = stem
+                .rsplit_once('_')
+                .and_then(|(_, n)| n.parse::<u64>().ok())
+                .is_some_and(|n| n > step);
+            if later {
+                std::fs::remove_file(e.path())
+                    .map_err(|err| RunError::Output(format!("{}: {err}", e.path().display())))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn encode(sim: &Simulation, settings: &str, p: &RunProgress) -> checkpoint::Encoded {
+    checkpoint::encode(&Checkpoint {
+        sphdem_version: env!("CARGO_PKG_VERSION").to_string(),
+        settings: settings.to_string(),
+        state: sim.state(),
+        run: p.clone(),
+    })
+}
+
+/// The run loop, from a fresh start or a checkpoint.
+fn drive(
+    mut sim: Simulation,
+    settings: String,
+    mut p: RunProgress,
+    out: &Path,
+    show: bool,
+    resumed_from: Option<(u64, f64)>,
+) -> Result<Summary, RunError> {
+    let end = sim.case.simulation.end_time;
+    let interval = sim.case.simulation.output_interval;
+    let every = sim.case.checkpoint_interval();
+    let ckpt_path = out.join(checkpoint::FILE);
+    let bar = if show {
         let b = ProgressBar::new(1000);
         b.set_style(
             ProgressStyle::with_template("{bar:30} t={msg} [{elapsed_precise} < {eta_precise}]")
@@ -328,18 +540,47 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         None
     };
     let start = Instant::now();
+    let (step0, snapshots0) = (sim.step, p.snapshots);
     let mut fluid_steps = 0.0;
-    let mut snapshots = 0;
-    let mut next_output = 0.0;
-    let mut last_written = None;
+    // The state of the last snapshot, when no checkpoint was written with
+    // it: on an instability it becomes the checkpoint (the last good state).
+    let mut good: Option<checkpoint::Encoded> = None;
+    // (step, time) of the last good state on disk or in `good`.
+    let mut good_at = resumed_from;
     // Half a step of slack so a snapshot is not skipped by rounding.
-    let due = |sim: &Simulation, next: f64| sim.time >= next - 1e-9 * interval;
+    let due = |time: f64, next: f64, interval: f64| time >= next - 1e-9 * interval;
     loop {
-        if due(&sim, next_output) {
-            snapshot(&sim, out, &mut diag, &mut series)?;
-            snapshots += 1;
-            last_written = Some(sim.step);
-            next_output = (sim.time / interval).floor() * interval + interval;
+        let mut wrote = false;
+        if due(sim.time, p.next_output, interval) {
+            snapshot(&sim, out, &mut p)?;
+            wrote = true;
+            p.next_output = (sim.time / interval).floor() * interval + interval;
+        }
+        let periodic = match (every, p.next_checkpoint) {
+            (Some(e), Some(next)) if due(sim.time, next, e) => {
+                p.next_checkpoint = Some((sim.time / e).floor() * e + e);
+                true
+            }
+            _ => false,
+        };
+        let stop = STOP.load(Ordering::SeqCst);
+        if periodic || stop {
+            checkpoint::write(&ckpt_path, &encode(&sim, &settings, &p))?;
+            good = None;
+            good_at = Some((sim.step, sim.time));
+        } else if wrote {
+            good = Some(encode(&sim, &settings, &p));
+            good_at = Some((sim.step, sim.time));
+        }
+        if stop {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            return Err(RunError::Interrupted {
+                step: sim.step,
+                time: sim.time,
+                checkpoint: ckpt_path,
+            });
         }
         if sim.time >= end - 1e-12 * end {
             break;
@@ -347,23 +588,41 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         let before = sim.n_fluid() as f64;
         // The surface flag is only written out, so only snapshot steps compute it.
         let next_time = sim.time + sim.next_dt();
-        sim.set_need_colour(next_time >= next_output - 1e-9 * interval || next_time >= end);
+        sim.set_need_colour(next_time >= p.next_output - 1e-9 * interval || next_time >= end);
         if let Err(e) = sim.step() {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            let mut note = String::new();
+            if let Some(g) = good.take() {
+                checkpoint::write(&ckpt_path, &g)?;
+            }
+            if let Some((step, time)) = good_at {
+                let dt = if e.dt > e.stable_dt {
+                    0.5 * e.stable_dt
+                } else {
+                    0.5 * e.dt
+                };
+                write!(
+                    note,
+                    "  the last good state (step {step}, t = {time:.6} s) is in {}: continue from it with\n    sphdem resume {} --set simulation.dt={dt:.2e}",
+                    ckpt_path.display(),
+                    out.display()
+                )
+                .unwrap();
+            }
             let report = format!(
-                "{e}\n  last snapshot: see {}/diagnostics.csv\n",
+                "{e}\n{note}\n  last snapshot: see {}/diagnostics.csv\n",
                 out.display()
             );
             io::write_atomic(&out.join("diagnosis.txt"), |w| {
                 w.write_all(report.as_bytes())
             })?;
-            if let Some(b) = &bar {
-                b.abandon();
-            }
-            return Err(RunError::Unstable(e));
+            return Err(RunError::Unstable(e, note));
         }
         fluid_steps += before;
         if let Some(b) = &bar {
-            let rate = fluid_steps / start.elapsed().as_secs_f64().max(1e-9);
+            let secs = start.elapsed().as_secs_f64().max(1e-9);
             b.set_position((1000.0 * sim.time / end).min(1000.0) as u64);
             b.set_message(format!(
                 "{:.4}/{:.4} s  step {}  particles {}  {:.0} steps/s  {:.2} M particle-steps/s",
@@ -371,22 +630,23 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
                 end,
                 sim.step,
                 sim.n_fluid(),
-                sim.step as f64 / start.elapsed().as_secs_f64().max(1e-9),
-                rate * 1e-6
+                (sim.step - step0) as f64 / secs,
+                fluid_steps / secs * 1e-6
             ));
         }
     }
-    if last_written != Some(sim.step) {
-        snapshot(&sim, out, &mut diag, &mut series)?;
-        snapshots += 1;
+    if p.last_written != Some(sim.step) {
+        snapshot(&sim, out, &mut p)?;
     }
     if let Some(b) = &bar {
         b.finish();
     }
     Ok(Summary {
         steps: sim.step,
-        snapshots,
+        steps_taken: sim.step - step0,
+        snapshots: (p.snapshots - snapshots0) as usize,
         wall_seconds: start.elapsed().as_secs_f64(),
         fluid_particle_steps: fluid_steps,
+        resumed_from,
     })
 }

@@ -17,6 +17,9 @@ use rayon::prelude::*;
 use std::fmt;
 use std::time::{Duration, Instant};
 
+mod state;
+pub use state::State;
+
 /// Lowest continuity density, as a fraction of the rest density.
 const DENSITY_FLOOR: Real = 0.5;
 

@@ -96,6 +96,12 @@ fn bad_input_is_exit_2_with_file_line_and_key_and_writes_nothing() {
             "output.fields",
             "fields = [\"temperature\"]",
         ),
+        (
+            "[output]",
+            "[output]\ncheckpoint_interval = -1.0",
+            "output.checkpoint_interval",
+            "checkpoint_interval = -1.0",
+        ),
     ];
     for (from, to, key, line_text) in cases {
         let path = write_case(&dir, from, to);
@@ -222,10 +228,19 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
             "no temporary file left in {sub}"
         );
     }
-    // A second run into the same folder is refused without --force.
+    // A second run into the same folder is refused without --force, and
+    // leaves it as it was.
+    let before = std::fs::read(out.join("diagnostics.csv")).unwrap();
+    let checkpoint = std::fs::read(out.join("checkpoint.bin")).unwrap();
     let o = sphdem(&args, &dir);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"));
+    assert_eq!(std::fs::read(out.join("diagnostics.csv")).unwrap(), before);
+    assert_eq!(
+        std::fs::read(out.join("checkpoint.bin")).unwrap(),
+        checkpoint
+    );
+    assert!(out.join("csv/water_000000.csv").exists());
     let mut forced = args.to_vec();
     forced.push("--force");
     assert!(sphdem(&forced, &dir).status.success());
