@@ -85,7 +85,8 @@ const RUN_FILES: [&str; 4] = [
     checkpoint::FILE,
 ];
 
-/// Refuses a non-empty existing folder unless `force`; creates the layout.
+/// Refuses a non-empty existing folder unless `force`, and a folder sphdem
+/// cannot write to before anything in it is touched; creates the layout.
 pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
     if out.exists() {
         let non_empty = std::fs::read_dir(out)
@@ -96,6 +97,9 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
                 "{}: the output folder exists and is not empty; pass --force to overwrite it or --out to choose another",
                 out.display()
             )));
+        }
+        if out.is_dir() {
+            check_writable(out)?;
         }
         // Old snapshots would mix with the new run's: remove what sphdem
         // writes, nothing else.

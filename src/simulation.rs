@@ -26,6 +26,12 @@ const DENSITY_FLOOR: Real = 0.5;
 /// Largest liquid pressure gradient a gas particle feels, in rho_l |g|.
 const BUOYANCY_CAP: Real = 2.0;
 
+/// A step that deletes more than this fraction of a phase, and more than
+/// `LOSS_MIN` particles, stops the run as unstable: a flow leaves the domain
+/// gradually, an explosion throws particles out between two checks.
+const LOSS_FRACTION: f64 = 0.1;
+const LOSS_MIN: u64 = 100;
+
 enum AnyModel {
     Seed(SeedModel),
     Wcsph(WcsphModel),
@@ -60,22 +66,44 @@ pub struct StepLimits {
     /// (the lance speed included); sub-stepped, it does not limit dt.
     pub dem_contact: Real,
     pub cfl_factor: Real,
+    /// The largest sound speed and the largest flow speed (particles and
+    /// the sources' exit speeds) that enter the CFL limit.
+    pub sound_speed: Real,
+    pub flow_speed: Real,
+    /// h_s, the half support the CFL limit is taken over.
+    pub hs: Real,
 }
 
 impl StepLimits {
+    /// Every limit on dt with its name, the CFL factor applied: the step
+    /// must not exceed any of them.
+    pub fn all(&self) -> [(&'static str, Real); 5] {
+        [
+            ("CFL (sound and flow speed)", self.cfl_factor * self.cfl),
+            ("force", self.cfl_factor * self.force),
+            ("viscous", self.viscous),
+            ("surface tension", self.surface_tension),
+            ("DEM contact reach", self.dem_reach),
+        ]
+    }
+
     /// The largest stable step and the name of the limit that binds.
     pub fn stable_dt(&self) -> (Real, &'static str) {
-        [
-            (self.cfl_factor * self.cfl, "CFL (sound and flow speed)"),
-            (self.cfl_factor * self.force, "force"),
-            (self.viscous, "viscous"),
-            (self.surface_tension, "surface tension"),
-            (self.dem_reach, "DEM contact reach"),
-        ]
-        .into_iter()
-        .fold((Real::INFINITY, "none"), |best, l| {
-            if l.0 < best.0 { l } else { best }
-        })
+        self.all().into_iter().map(|(name, t)| (t, name)).fold(
+            (Real::INFINITY, "none"),
+            |best, l| {
+                if l.0 < best.0 { l } else { best }
+            },
+        )
+    }
+
+    /// The limits `dt` exceeds, with the factor by which it does.
+    pub fn exceeded(&self, dt: Real) -> Vec<(&'static str, Real, Real)> {
+        self.all()
+            .into_iter()
+            .filter(|&(_, t)| dt > t)
+            .map(|(name, t)| (name, t, dt / t))
+            .collect()
     }
 }
 
@@ -90,6 +118,10 @@ pub struct Instability {
     pub dt: Real,
     pub stable_dt: Real,
     pub binding: &'static str,
+    /// The limits at the last good state (the start of the failing step).
+    pub limits: StepLimits,
+    /// Whether dt is fixed by the case (or "auto").
+    pub fixed_dt: bool,
 }
 
 impl fmt::Display for Instability {
@@ -109,11 +141,30 @@ impl fmt::Display for Instability {
             "  dt = {:.3e} s; the {} limit at the last good state allows {:.3e} s",
             self.dt, self.binding, self.stable_dt
         )?;
+        for (name, limit, factor) in self.limits.exceeded(self.dt) {
+            write!(
+                f,
+                "\n  violated: the {name} limit {limit:.3e} s, exceeded {factor:.1}x"
+            )?;
+        }
         if self.dt > self.stable_dt {
             write!(
                 f,
                 "\n  suggestion: set simulation.dt to {:.2e} or \"auto\"",
                 0.5 * self.stable_dt
+            )?;
+        } else if !self.fixed_dt {
+            write!(
+                f,
+                "\n  suggestion: dt kept every limit; lower simulation.cfl (now {}) to {}, or check sound speeds, stiffness and simulation.max_speed",
+                self.limits.cfl_factor,
+                0.5 * self.limits.cfl_factor
+            )?;
+        } else {
+            write!(
+                f,
+                "\n  suggestion: dt kept every limit at the last good state; try simulation.dt = {:.2e} or \"auto\"",
+                0.5 * self.dt
             )?;
         }
         Ok(())
@@ -178,6 +229,8 @@ pub struct Simulation {
     source_speed: Real,
     order: Vec<u32>,
     scratch: Vec<Real>,
+    /// Per phase, the particles the last deletion removed and where the first was.
+    lost: Vec<(u64, [Real; 3])>,
 }
 
 impl Simulation {
@@ -455,6 +508,7 @@ impl Simulation {
             level_time: None,
             order,
             scratch,
+            lost: vec![(0, [0.0; 3]); n],
         };
         // The CSV rows now live in the particle arrays: a restarted bath is
         // not held twice.
@@ -781,6 +835,9 @@ impl Simulation {
             },
             surface_tension: st,
             cfl_factor: self.case.simulation.cfl,
+            sound_speed: c_max,
+            flow_speed: vmax,
+            hs,
         }
     }
 
@@ -836,6 +893,7 @@ impl Simulation {
         self.seed_sources(self.time, dt);
         self.move_walls(self.time + dt);
         self.wrap_periodic();
+        self.lost.fill((0, [0.0; 3]));
         self.delete_outside();
         self.timers.integration += t0.elapsed() - dem_time;
         self.evaluate(dt);
@@ -945,17 +1003,35 @@ impl Simulation {
                 .into_par_iter()
                 .with_min_len(4096)
                 .find_map_first(|i| reason(i).map(|r| (i, r)));
-            if let Some((i, reason)) = found {
+            // A sudden loss: particles flung out of the domain (or through a
+            // wall) between two checks, before their speed could be seen.
+            let (gone, first) = self.lost[a];
+            let found = found.map(|(i, r)| (f.pos.get(i), r)).or_else(|| {
+                (gone > LOSS_MIN && gone as f64 > LOSS_FRACTION * (f.len() as u64 + gone) as f64)
+                    .then(|| {
+                        (
+                            first,
+                            format!(
+                                "{gone} of its {} particles ({:.0} %) left the domain or leaked through a wall in one step (the first from here)",
+                                f.len() as u64 + gone,
+                                100.0 * gone as f64 / (f.len() as u64 + gone) as f64
+                            ),
+                        )
+                    })
+            });
+            if let Some((position, reason)) = found {
                 let (stable_dt, binding) = limits.stable_dt();
                 return Err(Instability {
                     step: self.step,
                     time: self.time,
                     phase: self.props[a].name.clone(),
-                    position: f.pos.get(i),
+                    position,
                     reason,
                     dt,
                     stable_dt,
                     binding,
+                    limits: *limits,
+                    fixed_dt: matches!(self.case.simulation.dt, TimeStep::Fixed(_)),
                 });
             }
         }
@@ -1008,6 +1084,11 @@ impl Simulation {
             let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
             let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
             let gone = keep.iter().filter(|k| !**k).count();
+            let first = keep
+                .iter()
+                .position(|k| !*k)
+                .map_or([0.0; 3], |i| f.pos.get(i));
+            self.lost[a] = (gone as u64, first);
             f.retain(&keep);
             self.deleted[a] += gone as u64;
             self.leaked[a] += through_wall as u64;

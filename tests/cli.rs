@@ -331,10 +331,55 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let diagnosis = std::fs::read_to_string(dir.join("runs/dam-break/diagnosis.txt")).unwrap();
-    assert!(
-        diagnosis.contains("phase `water`") && diagnosis.contains("suggestion"),
-        "{diagnosis}"
+    for want in [
+        "phase `water`",
+        "violated: the CFL (sound and flow speed) limit",
+        "suggestion",
+        "the last good state (step 0,",
+    ] {
+        assert!(diagnosis.contains(want), "`{want}` in {diagnosis}");
+    }
+    // The last good state is a checkpoint: resume it with the suggested dt.
+    let ck = sphdem::checkpoint::read(&dir.join("runs/dam-break/checkpoint.bin")).unwrap();
+    assert_eq!(ck.state.step, 0);
+    let resume = diagnosis
+        .lines()
+        .find(|l| l.trim_start().starts_with("sphdem resume"))
+        .expect("the resume command");
+    let dt = resume.rsplit_once("simulation.dt=").unwrap().1.trim();
+    let o = sphdem(
+        &[
+            "resume",
+            "runs/dam-break",
+            "--quiet",
+            "--set",
+            &format!("simulation.dt={dt}"),
+            "--set",
+            "simulation.end_time=0.0003",
+        ],
+        &dir,
     );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("runs/dam-break/diagnosis.txt").exists());
+    let settings = std::fs::read_to_string(dir.join("runs/dam-break/settings.toml")).unwrap();
+    assert!(
+        settings.contains(&format!("dt = {}", dt.parse::<f64>().unwrap())),
+        "{settings}"
+    );
+    let _ = std::fs::remove_dir_all(dir.join("runs"));
+    let o = sphdem(
+        &[
+            "run",
+            "dam-break.toml",
+            "--quiet",
+            "--set",
+            "simulation.dt=0.002",
+            "--set",
+            "simulation.end_time=0.2",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(
         dir.join("runs/dam-break/csv/water_000000.csv").exists(),
         "earlier snapshots are kept"
@@ -464,4 +509,89 @@ fn bench_names_its_cases_when_given_an_unknown_one() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("cannot be rescaled"), "{}", stderr(&o));
+}
+#[test]
+fn a_read_only_output_folder_is_refused_and_left_intact() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempdir("readonly");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let run = [
+        "run",
+        "dam-break.toml",
+        "--quiet",
+        "--force",
+        "--set",
+        "simulation.end_time=0.0003",
+        "--set",
+        "simulation.output_interval=0.0001",
+    ];
+    assert!(sphdem(&run, &dir).status.success());
+    let out = dir.join("runs/dam-break");
+    let listing = |d: &Path| -> Vec<(PathBuf, Vec<u8>)> {
+        let mut v = Vec::new();
+        for sub in ["", "csv", "vtu"] {
+            for e in std::fs::read_dir(d.join(sub)).unwrap() {
+                let p = e.unwrap().path();
+                if p.is_file() {
+                    v.push((p.clone(), std::fs::read(&p).unwrap()));
+                }
+            }
+        }
+        v.sort();
+        v
+    };
+    let before = listing(&out);
+    // Permissions do not bind root: there, the run goes as `nobody`, owning
+    // the folders (its own csv/ and vtu/ stay writable, as a user's would).
+    let root = unsafe { libc::geteuid() } == 0;
+    let mut prefix: Vec<String> = Vec::new();
+    if root {
+        let have = |c: &str| Command::new(c).arg("--version").output().is_ok();
+        if !have("setpriv") {
+            eprintln!("skipped: running as root without setpriv, permissions are not enforced");
+            return;
+        }
+        let o = Command::new("chown")
+            .args(["-R", "65534:65534"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        prefix = [
+            "setpriv",
+            "--reuid=65534",
+            "--regid=65534",
+            "--clear-groups",
+        ]
+        .map(String::from)
+        .to_vec();
+    }
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let as_user = |args: &[&str]| -> Output {
+        let bin = env!("CARGO_BIN_EXE_sphdem");
+        let mut cmd = match prefix.split_first() {
+            Some((p, rest)) => {
+                let mut c = Command::new(p);
+                c.args(rest).arg(bin);
+                c
+            }
+            None => Command::new(bin),
+        };
+        cmd.args(args).current_dir(&dir).output().unwrap()
+    };
+    let o = as_user(&run);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).ok();
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    assert!(
+        msg.contains("runs/dam-break") && msg.contains("cannot write"),
+        "{msg}"
+    );
+    assert_eq!(listing(&out), before, "the earlier snapshots are intact");
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let o = as_user(&["resume", "runs/dam-break"]);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).ok();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot write"), "{}", stderr(&o));
+    assert_eq!(listing(&out), before);
 }
