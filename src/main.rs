@@ -417,9 +417,24 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     let (stable, binding) = l.stable_dt();
     println!("  time-step limits at t = 0 (s):");
     println!(
-        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max))",
+        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max), h_s = {:.4e} m, c = {:.4} m/s, |v|max = {:.4} m/s with the jets)",
         l.cfl_factor * l.cfl,
-        l.cfl_factor
+        l.cfl_factor,
+        l.hs,
+        l.sound_speed,
+        l.flow_speed
+    );
+    let part = |v: f64| {
+        if v > 0.0 {
+            format!("{:.3e}", l.cfl_factor * l.hs / v)
+        } else {
+            "none".to_string()
+        }
+    };
+    println!(
+        "      of which sound speed {}  (cfl x h_s / c), jet and flow speed {}  (cfl x h_s / |v|max)",
+        part(l.sound_speed),
+        part(l.flow_speed)
     );
     println!("    force    {:.3e}", l.cfl_factor * l.force);
     println!("    viscous  {:.3e}", l.viscous);
@@ -432,7 +447,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         let step = fixed.unwrap_or(stable);
         let sub = l.dem_contact / sim.case.dem.steps_per_contact;
         println!(
-            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m): {} sub-steps of {:.3e} s per step",
+            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m; sub-stepped, it does not limit dt): {} sub-steps of {:.3e} s per step",
             l.dem_contact,
             c.stiffness,
             c.reach,
@@ -458,13 +473,18 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
             );
         }
     }
+    let warnings = run::dt_warnings(&sim);
+    for w in &warnings {
+        println!("  warning: {w}");
+    }
     match fixed {
-        Some(dt) if dt > stable => {
+        Some(dt) if warnings.is_empty() => {
             println!(
-                "  warning: the fixed dt = {dt:.3e} s exceeds the {binding} limit {stable:.3e} s: expect the run to blow up"
-            );
+                "  fixed dt = {dt:.3e} s respects every limit ({:.2}x the binding one)",
+                dt / stable
+            )
         }
-        Some(dt) => println!("  fixed dt = {dt:.3e} s respects every limit"),
+        Some(_) => {}
         None => println!("  dt = \"auto\": each step takes the binding limit"),
     }
     Ok(())

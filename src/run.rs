@@ -3,7 +3,7 @@
 
 use crate::checkpoint::{self, Checkpoint};
 use crate::config::Case;
-use crate::config::{CheckpointInterval, Format, Override};
+use crate::config::{CheckpointInterval, Format, Override, TimeStep};
 use crate::simulation::{Instability, Simulation};
 use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -381,6 +381,36 @@ pub fn source_report(sim: &Simulation) -> Vec<String> {
         .collect()
 }
 
+/// Warnings on a fixed dt above the stability limits at the current state,
+/// one line each (empty with "auto" or a dt within every limit).
+pub fn dt_warnings(sim: &Simulation) -> Vec<String> {
+    let TimeStep::Fixed(dt) = sim.case.simulation.dt else {
+        return Vec::new();
+    };
+    let limits = sim.limits();
+    let exceeded = limits.exceeded(dt);
+    let mut out: Vec<String> = exceeded
+        .iter()
+        .map(|(name, t, f)| {
+            format!("the fixed dt = {dt:.3e} s exceeds the {name} limit {t:.3e} s ({f:.1}x)")
+        })
+        .collect();
+    let worst = exceeded.iter().map(|e| e.2).fold(0.0, f64::max);
+    let (stable, _) = limits.stable_dt();
+    if worst >= 10.0 {
+        out.push(format!(
+            "dt is {worst:.0}x a stability limit: a dt an order of magnitude too large explodes the run (Young 2016); set simulation.dt to {:.2e} or \"auto\"",
+            0.5 * stable
+        ));
+    } else if worst > 1.0 {
+        out.push(format!(
+            "expect the run to blow up: set simulation.dt to {:.2e} or \"auto\"",
+            0.5 * stable
+        ));
+    }
+    out
+}
+
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     let sim = Simulation::try_new(case).map_err(RunError::Output)?;
     prepare_output(&opts.out, opts.force)?;
@@ -390,6 +420,9 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         w.write_all(settings.as_bytes())
     })?;
     write_boundary(&sim, out)?;
+    for w in dt_warnings(&sim) {
+        eprintln!("warning: {w}");
+    }
     let progress = RunProgress {
         diagnostics: Diagnostics::new(&sim),
         series: Vec::new(),
@@ -482,6 +515,9 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
         io::write_atomic(&settings_path, |w| w.write_all(s.as_bytes()))?;
         s
     };
+    for w in dt_warnings(&sim) {
+        eprintln!("warning: {w}");
+    }
     let from = (sim.step, sim.time);
     drive(sim, settings, progress, dir, show, Some(from))
 }

@@ -305,12 +305,31 @@ fn init_lists_examples_and_check_reports_limits() {
     ] {
         assert!(text.contains(want), "check prints {want}: {text}");
     }
-    // An oversized fixed dt is flagged before the run.
+    assert!(text.contains("of which sound speed"), "{text}");
+    // An oversized fixed dt is flagged before the run: each limit it
+    // exceeds, and an order of magnitude as a certain blow-up.
     let o = sphdem(
         &["check", "droplet.toml", "--set", "simulation.dt=0.01"],
         &dir,
     );
-    assert!(String::from_utf8_lossy(&o.stdout).contains("warning: the fixed dt"));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    for want in [
+        "warning: the fixed dt = 1.000e-2 s exceeds the CFL (sound and flow speed) limit",
+        "surface tension limit",
+        "order of magnitude",
+    ] {
+        assert!(text.contains(want), "`{want}` in {text}");
+    }
+    let o = sphdem(
+        &["check", "droplet.toml", "--set", "simulation.dt=1e-7"],
+        &dir,
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("respects every limit") && !text.contains("warning"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -330,6 +349,11 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
         &dir,
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let msg = stderr(&o);
+    let warned = msg
+        .find("warning: the fixed dt")
+        .expect("warned before the run");
+    assert!(warned < msg.find("unstable").unwrap(), "{msg}");
     let diagnosis = std::fs::read_to_string(dir.join("runs/dam-break/diagnosis.txt")).unwrap();
     for want in [
         "phase `water`",
@@ -510,6 +534,7 @@ fn bench_names_its_cases_when_given_an_unknown_one() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("cannot be rescaled"), "{}", stderr(&o));
 }
+
 #[test]
 fn a_read_only_output_folder_is_refused_and_left_intact() {
     use std::os::unix::fs::PermissionsExt;
