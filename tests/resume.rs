@@ -227,7 +227,8 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
                 std::fs::write(cut.join(&f), "spoilt").unwrap();
             }
         }
-        let o = sphdem(&["resume", cut.to_str().unwrap()], &dir);
+        // On one thread, the whole run on all: the results do not depend on it.
+        let o = sphdem(&["resume", cut.to_str().unwrap(), "--threads", "1"], &dir);
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         assert!(
             stderr(&o).contains(&format!("resumed at step {at}")),
