@@ -25,7 +25,7 @@ pub enum RunError {
     Output(String),
     Io(std::io::Error),
     /// The instability, and where the last good state was kept.
-    Unstable(Instability, String),
+    Unstable(Box<Instability>, String),
     /// Stopped by a signal after writing a checkpoint (exit 130).
     Interrupted {
         step: u64,

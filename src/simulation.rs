@@ -855,7 +855,7 @@ impl Simulation {
 
     /// Advances one step, of the fixed dt or the stable one. On instability
     /// the state is left as found at detection.
-    pub fn step(&mut self) -> Result<(), Instability> {
+    pub fn step(&mut self) -> Result<(), Box<Instability>> {
         // One pass over the particles for the limits, reused by the diagnosis.
         let limits = self.limits();
         let dt = self.dt_within(&limits);
@@ -977,7 +977,7 @@ impl Simulation {
         self.dem_substeps = n;
     }
 
-    fn check(&self, dt: Real, limits: &StepLimits) -> Result<(), Instability> {
+    fn check(&self, dt: Real, limits: &StepLimits) -> Result<(), Box<Instability>> {
         let max2 = self.max_speed * self.max_speed;
         for (a, f) in self.fluid.iter().enumerate() {
             let reason = |i: usize| {
@@ -1021,7 +1021,7 @@ impl Simulation {
             });
             if let Some((position, reason)) = found {
                 let (stable_dt, binding) = limits.stable_dt();
-                return Err(Instability {
+                return Err(Box::new(Instability {
                     step: self.step,
                     time: self.time,
                     phase: self.props[a].name.clone(),
@@ -1032,7 +1032,7 @@ impl Simulation {
                     binding,
                     limits: *limits,
                     fixed_dt: matches!(self.case.simulation.dt, TimeStep::Fixed(_)),
-                });
+                }));
             }
         }
         Ok(())
