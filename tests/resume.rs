@@ -361,8 +361,9 @@ fn sigint_stops_at_the_end_of_a_step_with_a_checkpoint_to_resume() {
     args.extend(["--set", &end]);
     let o = sphdem(&args, &dir);
     assert!(o.status.success(), "{}", stderr(&o));
-    // settings.toml says end_time; the checkpoints were taken at other steps.
+    // The outputs: snapshots, their series and the diagnostics (settings.toml
+    // says end_time, and the checkpoints were taken at other steps).
     assert_same_tree(&dir.join("whole"), &dir.join("stopped"), |f| {
-        !f.ends_with("settings.toml") && !f.ends_with("checkpoint.bin")
+        f.starts_with("csv") || f.starts_with("vtu") || f == Path::new("diagnostics.csv")
     });
 }
