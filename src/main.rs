@@ -65,6 +65,20 @@ enum Command {
     /// Draw the diagnostics time series (particle counts, kinetic energy,
     /// cavity) of a run as PNGs in RUN_DIR.
     Plot { run_dir: PathBuf },
+    /// Continue a run from its checkpoint.bin (after Ctrl-C, a crash or an
+    /// instability); the outputs are those of an uninterrupted run.
+    Resume {
+        /// The run folder.
+        dir: PathBuf,
+        /// Change simulation.end_time, simulation.dt, simulation.cfl,
+        /// simulation.max_speed or output.checkpoint_interval.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Validate a case and print particle counts, neighbours and time-step limits.
     Check {
         case: PathBuf,
@@ -125,6 +139,8 @@ enum Failure {
     ChecksFailed(String),
     Unstable(String),
     Other(String),
+    /// Stopped by SIGINT or SIGTERM with a checkpoint (exit 130).
+    Interrupted(String),
 }
 
 impl From<ConfigError> for Failure {
@@ -153,6 +169,17 @@ fn main() -> ExitCode {
             eprintln!("error: {m}");
             ExitCode::from(1)
         }
+        Err(Failure::Interrupted(m)) => {
+            eprintln!("{m}");
+            ExitCode::from(130)
+        }
+    }
+}
+
+/// A picture is a convenience: failing to draw one does not fail the run.
+fn draw_preview(out: &Path) {
+    if let Err(m) = preview(out) {
+        eprintln!("warning: no preview: {m}");
     }
 }
 
@@ -166,6 +193,47 @@ fn preview(out: &std::path::Path) -> Result<(), String> {
         &render::Options::default(),
         &out.join("preview.png"),
     )
+}
+
+/// SIGINT and SIGTERM stop a run at the end of the current step with a
+/// checkpoint; a second one exits at once (130).
+fn catch_signals() -> Result<(), Failure> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, &run::STOP)
+            .and_then(|_| signal_hook::flag::register(sig, &run::STOP))
+            .map_err(|e| Failure::Other(format!("cannot handle signals: {e}")))?;
+    }
+    Ok(())
+}
+
+fn run_failure(e: RunError, out: &Path) -> Failure {
+    match e {
+        RunError::Output(m) => Failure::BadInput(m),
+        RunError::Io(e) => Failure::Other(e.to_string()),
+        RunError::Unstable(i, note) => Failure::Unstable(format!(
+            "{i}\n{note}\n  diagnosis written to {}",
+            out.join("diagnosis.txt").display()
+        )),
+        e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
+            "{e}\n  continue with: sphdem resume {}",
+            out.display()
+        )),
+    }
+}
+
+fn print_summary(summary: &run::Summary, out: &Path) {
+    if let Some((step, time)) = summary.resumed_from {
+        eprintln!("resumed at step {step} (t = {time:.6} s)");
+    }
+    eprintln!(
+        "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
+        summary.steps_taken,
+        summary.snapshots,
+        out.display(),
+        summary.wall_seconds,
+        summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
+    );
 }
 
 fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
@@ -208,6 +276,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                 .unwrap_or_else(|| "case".into());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
             let progress = !quiet && std::io::stderr().is_terminal();
+            catch_signals()?;
             let summary = run::run(
                 c,
                 &RunOptions {
@@ -216,30 +285,34 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                     progress,
                 },
             )
-            .map_err(|e| match e {
-                RunError::Output(m) => Failure::BadInput(m),
-                RunError::Io(e) => Failure::Other(e.to_string()),
-                RunError::Unstable(i) => Failure::Unstable(format!(
-                    "{i}\n  diagnosis written to {}",
-                    out.join("diagnosis.txt").display()
-                )),
-            })?;
+            .map_err(|e| run_failure(e, &out))?;
             if !quiet {
-                eprintln!(
-                    "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
-                    summary.steps,
-                    summary.snapshots,
-                    out.display(),
-                    summary.wall_seconds,
-                    summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
-                );
+                print_summary(&summary, &out);
             }
             if !no_preview {
-                // A picture is a convenience: failing to draw one does not fail the run.
-                if let Err(m) = preview(&out) {
-                    eprintln!("warning: no preview: {m}");
-                }
+                draw_preview(&out);
             }
+            Ok(())
+        }
+        Command::Resume {
+            dir,
+            set,
+            threads,
+            quiet,
+        } => {
+            set_threads(threads)?;
+            let overrides = set
+                .iter()
+                .map(|s| Override::parse(s))
+                .collect::<Result<Vec<_>, _>>()?;
+            let progress = !quiet && std::io::stderr().is_terminal();
+            catch_signals()?;
+            let summary =
+                run::resume(&dir, &overrides, progress).map_err(|e| run_failure(e, &dir))?;
+            if !quiet {
+                print_summary(&summary, &dir);
+            }
+            draw_preview(&dir);
             Ok(())
         }
         Command::Check { case, set } => check(&case, &set),
@@ -513,9 +586,24 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     let (stable, binding) = l.stable_dt();
     println!("  time-step limits at t = 0 (s):");
     println!(
-        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max))",
+        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max), h_s = {:.4e} m, c = {:.4} m/s, |v|max = {:.4} m/s with the jets)",
         l.cfl_factor * l.cfl,
-        l.cfl_factor
+        l.cfl_factor,
+        l.hs,
+        l.sound_speed,
+        l.flow_speed
+    );
+    let part = |v: f64| {
+        if v > 0.0 {
+            format!("{:.3e}", l.cfl_factor * l.hs / v)
+        } else {
+            "none".to_string()
+        }
+    };
+    println!(
+        "      of which sound speed {}  (cfl x h_s / c), jet and flow speed {}  (cfl x h_s / |v|max)",
+        part(l.sound_speed),
+        part(l.flow_speed)
     );
     println!("    force    {:.3e}", l.cfl_factor * l.force);
     println!("    viscous  {:.3e}", l.viscous);
@@ -528,7 +616,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         let step = fixed.unwrap_or(stable);
         let sub = l.dem_contact / sim.case.dem.steps_per_contact;
         println!(
-            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m): {} sub-steps of {:.3e} s per step",
+            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m; sub-stepped, it does not limit dt): {} sub-steps of {:.3e} s per step",
             l.dem_contact,
             c.stiffness,
             c.reach,
@@ -554,13 +642,18 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
             );
         }
     }
+    let warnings = run::dt_warnings(&sim);
+    for w in &warnings {
+        println!("  warning: {w}");
+    }
     match fixed {
-        Some(dt) if dt > stable => {
+        Some(dt) if warnings.is_empty() => {
             println!(
-                "  warning: the fixed dt = {dt:.3e} s exceeds the {binding} limit {stable:.3e} s: expect the run to blow up"
-            );
+                "  fixed dt = {dt:.3e} s respects every limit ({:.2}x the binding one)",
+                dt / stable
+            )
         }
-        Some(dt) => println!("  fixed dt = {dt:.3e} s respects every limit"),
+        Some(_) => {}
         None => println!("  dt = \"auto\": each step takes the binding limit"),
     }
     Ok(())

@@ -96,6 +96,12 @@ fn bad_input_is_exit_2_with_file_line_and_key_and_writes_nothing() {
             "output.fields",
             "fields = [\"temperature\"]",
         ),
+        (
+            "[output]",
+            "[output]\ncheckpoint_interval = -1.0",
+            "output.checkpoint_interval",
+            "checkpoint_interval = -1.0",
+        ),
     ];
     for (from, to, key, line_text) in cases {
         let path = write_case(&dir, from, to);
@@ -222,10 +228,19 @@ fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
             "no temporary file left in {sub}"
         );
     }
-    // A second run into the same folder is refused without --force.
+    // A second run into the same folder is refused without --force, and
+    // leaves it as it was.
+    let before = std::fs::read(out.join("diagnostics.csv")).unwrap();
+    let checkpoint = std::fs::read(out.join("checkpoint.bin")).unwrap();
     let o = sphdem(&args, &dir);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"));
+    assert_eq!(std::fs::read(out.join("diagnostics.csv")).unwrap(), before);
+    assert_eq!(
+        std::fs::read(out.join("checkpoint.bin")).unwrap(),
+        checkpoint
+    );
+    assert!(out.join("csv/water_000000.csv").exists());
     let mut forced = args.to_vec();
     forced.push("--force");
     assert!(sphdem(&forced, &dir).status.success());
@@ -290,12 +305,31 @@ fn init_lists_examples_and_check_reports_limits() {
     ] {
         assert!(text.contains(want), "check prints {want}: {text}");
     }
-    // An oversized fixed dt is flagged before the run.
+    assert!(text.contains("of which sound speed"), "{text}");
+    // An oversized fixed dt is flagged before the run: each limit it
+    // exceeds, and an order of magnitude as a certain blow-up.
     let o = sphdem(
         &["check", "droplet.toml", "--set", "simulation.dt=0.01"],
         &dir,
     );
-    assert!(String::from_utf8_lossy(&o.stdout).contains("warning: the fixed dt"));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    for want in [
+        "warning: the fixed dt = 1.000e-2 s exceeds the CFL (sound and flow speed) limit",
+        "surface tension limit",
+        "order of magnitude",
+    ] {
+        assert!(text.contains(want), "`{want}` in {text}");
+    }
+    let o = sphdem(
+        &["check", "droplet.toml", "--set", "simulation.dt=1e-7"],
+        &dir,
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("respects every limit") && !text.contains("warning"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -315,11 +349,61 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
         &dir,
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let msg = stderr(&o);
+    let warned = msg
+        .find("warning: the fixed dt")
+        .expect("warned before the run");
+    assert!(warned < msg.find("unstable").unwrap(), "{msg}");
     let diagnosis = std::fs::read_to_string(dir.join("runs/dam-break/diagnosis.txt")).unwrap();
-    assert!(
-        diagnosis.contains("phase `water`") && diagnosis.contains("suggestion"),
-        "{diagnosis}"
+    for want in [
+        "phase `water`",
+        "violated: the CFL (sound and flow speed) limit",
+        "suggestion",
+        "the last good state (step 0,",
+    ] {
+        assert!(diagnosis.contains(want), "`{want}` in {diagnosis}");
+    }
+    // The last good state is a checkpoint: resume it with the suggested dt.
+    let ck = sphdem::checkpoint::read(&dir.join("runs/dam-break/checkpoint.bin")).unwrap();
+    assert_eq!(ck.state.step, 0);
+    let resume = diagnosis
+        .lines()
+        .find(|l| l.trim_start().starts_with("sphdem resume"))
+        .expect("the resume command");
+    let dt = resume.rsplit_once("simulation.dt=").unwrap().1.trim();
+    let o = sphdem(
+        &[
+            "resume",
+            "runs/dam-break",
+            "--quiet",
+            "--set",
+            &format!("simulation.dt={dt}"),
+            "--set",
+            "simulation.end_time=0.0003",
+        ],
+        &dir,
     );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("runs/dam-break/diagnosis.txt").exists());
+    let settings = std::fs::read_to_string(dir.join("runs/dam-break/settings.toml")).unwrap();
+    assert!(
+        settings.contains(&format!("dt = {}", dt.parse::<f64>().unwrap())),
+        "{settings}"
+    );
+    let _ = std::fs::remove_dir_all(dir.join("runs"));
+    let o = sphdem(
+        &[
+            "run",
+            "dam-break.toml",
+            "--quiet",
+            "--set",
+            "simulation.dt=0.002",
+            "--set",
+            "simulation.end_time=0.2",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(
         dir.join("runs/dam-break/csv/water_000000.csv").exists(),
         "earlier snapshots are kept"
@@ -482,4 +566,90 @@ fn validate_writes_the_report_and_a_figure_per_case() {
         stderr(&o)
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_read_only_output_folder_is_refused_and_left_intact() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempdir("readonly");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let run = [
+        "run",
+        "dam-break.toml",
+        "--quiet",
+        "--force",
+        "--set",
+        "simulation.end_time=0.0003",
+        "--set",
+        "simulation.output_interval=0.0001",
+    ];
+    assert!(sphdem(&run, &dir).status.success());
+    let out = dir.join("runs/dam-break");
+    let listing = |d: &Path| -> Vec<(PathBuf, Vec<u8>)> {
+        let mut v = Vec::new();
+        for sub in ["", "csv", "vtu"] {
+            for e in std::fs::read_dir(d.join(sub)).unwrap() {
+                let p = e.unwrap().path();
+                if p.is_file() {
+                    v.push((p.clone(), std::fs::read(&p).unwrap()));
+                }
+            }
+        }
+        v.sort();
+        v
+    };
+    let before = listing(&out);
+    // Permissions do not bind root: there, the run goes as `nobody`, owning
+    // the folders (its own csv/ and vtu/ stay writable, as a user's would).
+    let root = unsafe { libc::geteuid() } == 0;
+    let mut prefix: Vec<String> = Vec::new();
+    if root {
+        let have = |c: &str| Command::new(c).arg("--version").output().is_ok();
+        if !have("setpriv") {
+            eprintln!("skipped: running as root without setpriv, permissions are not enforced");
+            return;
+        }
+        let o = Command::new("chown")
+            .args(["-R", "65534:65534"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        prefix = [
+            "setpriv",
+            "--reuid=65534",
+            "--regid=65534",
+            "--clear-groups",
+        ]
+        .map(String::from)
+        .to_vec();
+    }
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let as_user = |args: &[&str]| -> Output {
+        let bin = env!("CARGO_BIN_EXE_sphdem");
+        let mut cmd = match prefix.split_first() {
+            Some((p, rest)) => {
+                let mut c = Command::new(p);
+                c.args(rest).arg(bin);
+                c
+            }
+            None => Command::new(bin),
+        };
+        cmd.args(args).current_dir(&dir).output().unwrap()
+    };
+    let o = as_user(&run);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).ok();
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    assert!(
+        msg.contains("runs/dam-break") && msg.contains("cannot write"),
+        "{msg}"
+    );
+    assert_eq!(listing(&out), before, "the earlier snapshots are intact");
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let o = as_user(&["resume", "runs/dam-break"]);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o755)).ok();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot write"), "{}", stderr(&o));
+    assert_eq!(listing(&out), before);
 }
