@@ -3,27 +3,9 @@
 mod common;
 
 use common::vtu::{read_pvd, read_vtu};
+use common::{sphdem, stderr, tempdir};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn sphdem(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sphdem"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphdem-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// A small case to corrupt: dam-break with one key replaced.
 fn write_case(dir: &Path, from: &str, to: &str) -> PathBuf {

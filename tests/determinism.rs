@@ -44,53 +44,7 @@ fn results_do_not_depend_on_the_thread_count() {
 
 /// Water under a gas jet: contact sub-steps, buoyancy and seeding in play.
 fn run_jet(threads: usize, scheme: &str) -> (Simulation, usize) {
-    let text = format!(
-        r#"
-[simulation]
-scheme = "{scheme}"
-end_time = 1.0
-output_interval = 1.0
-dt = 1.5e-4
-[kernel]
-h = 0.0375
-[domain]
-min = [-0.09, -0.09, 0.0]
-max = [0.09, 0.09, 0.3]
-[[phase]]
-name = "water"
-kind = "liquid"
-rest_density = 998.0
-spacing = 0.015
-sound_speed = 15.0
-viscosity = 1.0e-3
-[[phase]]
-name = "gas"
-kind = "gas"
-rest_density = 10.0
-spacing = 0.015
-eos = "ideal-gas"
-stiffness = 400.0
-[dem]
-stiffness = 5.0e4
-damping = 2.0
-[[fill]]
-phase = "water"
-height = 0.06
-[boundary]
-shape = "box"
-min = [-0.09, -0.09, 0.0]
-max = [0.09, 0.09, 0.3]
-open_top = true
-[[lance]]
-phase = "gas"
-height = 0.03
-nozzles = 3
-nozzle_circle_radius = 0.02
-nozzle_diameter = 0.015
-speed = 15.0
-speed_spread = 2.0
-"#
-    );
+    let text = common::jet_case(scheme, "end_time = 1.0\noutput_interval = 1.0\ndt = 1.5e-4");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

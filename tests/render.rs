@@ -1,22 +1,9 @@
 //! Pictures: the preview `run` leaves, `render` frames and films, `plot`.
 
+mod common;
+
+use common::{sphdem, tempdir};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn sphdem(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sphdem"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphdem-render-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Pixels of exactly this colour.
 fn count(path: &Path, rgb: [u8; 3]) -> usize {
@@ -47,7 +34,7 @@ const WALL: [u8; 3] = [170, 170, 170];
 
 #[test]
 fn run_leaves_a_preview_of_the_water_column_and_render_draws_every_snapshot() {
-    let dir = tempdir("frames");
+    let dir = tempdir("render-frames");
     let out = short_run(&dir, &[]);
     let preview = out.join("preview.png");
     // The cut through the tank shows the water column and the walls.
@@ -109,7 +96,7 @@ fn run_leaves_a_preview_of_the_water_column_and_render_draws_every_snapshot() {
 
 #[test]
 fn render_without_csv_snapshots_says_what_to_turn_on() {
-    let dir = tempdir("nocsv");
+    let dir = tempdir("render-nocsv");
     let out = short_run(&dir, &["--set", "output.format=[\"vtu\"]", "--no-preview"]);
     assert!(!out.join("preview.png").exists());
     let o = sphdem(&["render", "runs/dam-break"], &dir);

@@ -2,28 +2,12 @@
 //! uninterrupted one writes, byte for byte; Ctrl-C stops with a checkpoint;
 //! a cut, foreign or changed checkpoint is refused with a clear message.
 
+mod common;
+
+use common::{sphdem, stderr, tempdir};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn sphdem(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sphdem"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sphdem-resume-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Every file under `root`, relative, sorted.
 fn files(root: &Path) -> Vec<PathBuf> {
@@ -78,58 +62,13 @@ fn step_of(file: &Path) -> Option<u64> {
     stem.rsplit_once('_')?.1.parse().ok()
 }
 
-/// Water under a three-nozzle gas jet: seeding with its random spread,
-/// contact sub-steps and buoyancy all carry state across the checkpoint.
+/// The jet tank of tests/common: seeding with its random spread, contact
+/// sub-steps and buoyancy all carry state across the checkpoint.
 fn jet_case(scheme: &str) -> String {
-    format!(
-        r#"
-[simulation]
-scheme = "{scheme}"
-end_time = 0.015
-output_interval = 0.003
-dt = 1.5e-4
-[kernel]
-h = 0.0375
-[domain]
-min = [-0.09, -0.09, 0.0]
-max = [0.09, 0.09, 0.3]
-[[phase]]
-name = "water"
-kind = "liquid"
-rest_density = 998.0
-spacing = 0.015
-sound_speed = 15.0
-viscosity = 1.0e-3
-[[phase]]
-name = "gas"
-kind = "gas"
-rest_density = 10.0
-spacing = 0.015
-eos = "ideal-gas"
-stiffness = 400.0
-[dem]
-stiffness = 5.0e4
-damping = 2.0
-[[fill]]
-phase = "water"
-height = 0.06
-[boundary]
-shape = "box"
-min = [-0.09, -0.09, 0.0]
-max = [0.09, 0.09, 0.3]
-open_top = true
-[[lance]]
-phase = "gas"
-height = 0.03
-nozzles = 3
-nozzle_circle_radius = 0.02
-nozzle_diameter = 0.015
-speed = 15.0
-speed_spread = 2.0
-[output]
-checkpoint_interval = 0.008
-"#
-    )
+    common::jet_case(
+        scheme,
+        "end_time = 0.015\noutput_interval = 0.003\ndt = 1.5e-4",
+    ) + "[output]\ncheckpoint_interval = 0.008\n"
 }
 
 /// A turning drum, half full: its walls move and are checkpointed.
@@ -165,7 +104,7 @@ checkpoint_interval = 0.006
 
 #[test]
 fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
-    let dir = tempdir("bits");
+    let dir = tempdir("resume-bits");
     let cases = [
         ("jet-wcsph", jet_case("wcsph")),
         ("jet-seed", jet_case("seed")),
@@ -245,7 +184,7 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
 
 #[test]
 fn a_cut_foreign_or_changed_checkpoint_is_refused() {
-    let dir = tempdir("refuse");
+    let dir = tempdir("resume-refuse");
     assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
     let out = dir.join("run");
     let o = sphdem(
@@ -317,7 +256,7 @@ fn a_cut_foreign_or_changed_checkpoint_is_refused() {
 
 #[test]
 fn sigint_stops_at_the_end_of_a_step_with_a_checkpoint_to_resume() {
-    let dir = tempdir("sigint");
+    let dir = tempdir("resume-sigint");
     assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
     let common = [
         "--quiet",

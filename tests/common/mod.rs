@@ -1,6 +1,8 @@
 #![allow(dead_code)]
 pub mod vtu;
 use sphdem::config::{self, Case, Override};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 /// A built-in example with overrides applied.
 pub fn example(name: &str, sets: &[&str]) -> Case {
@@ -11,4 +13,76 @@ pub fn example(name: &str, sets: &[&str]) -> Case {
 
 pub fn case(text: &str) -> Case {
     config::parse("test.toml", text, &[]).unwrap()
+}
+
+/// Runs the sphdem binary in `dir`.
+pub fn sphdem(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sphdem"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// An empty folder of its own for a test.
+pub fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphdem-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Water in a small open box under a three-nozzle gas jet: DEM contact
+/// sub-steps, buoyancy and seeding with its random spread all in play.
+/// `simulation` holds the [simulation] keys besides the scheme.
+pub fn jet_case(scheme: &str, simulation: &str) -> String {
+    format!(
+        r#"
+[simulation]
+scheme = "{scheme}"
+{simulation}
+[kernel]
+h = 0.0375
+[domain]
+min = [-0.09, -0.09, 0.0]
+max = [0.09, 0.09, 0.3]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 998.0
+spacing = 0.015
+sound_speed = 15.0
+viscosity = 1.0e-3
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.015
+eos = "ideal-gas"
+stiffness = 400.0
+[dem]
+stiffness = 5.0e4
+damping = 2.0
+[[fill]]
+phase = "water"
+height = 0.06
+[boundary]
+shape = "box"
+min = [-0.09, -0.09, 0.0]
+max = [0.09, 0.09, 0.3]
+open_top = true
+[[lance]]
+phase = "gas"
+height = 0.03
+nozzles = 3
+nozzle_circle_radius = 0.02
+nozzle_diameter = 0.015
+speed = 15.0
+speed_spread = 2.0
+"#
+    )
 }
