@@ -361,6 +361,30 @@ fn frame_size(range: ((f64, f64), (f64, f64)), opts: &Options) -> (u32, u32) {
     (plot_w + extra, ((plot_w - 80) as f64 * aspect) as u32 + 100)
 }
 
+/// The walls of a run (drawn in every frame), none without boundary.csv.
+fn read_walls(files: &RunFiles) -> Result<Vec<ParticleRow>, String> {
+    match &files.walls {
+        Some(p) => read_particle_csv(p),
+        None => Ok(Vec::new()),
+    }
+}
+
+/// Runs `draw` on a temporary file next to `out` (with `out`'s extension,
+/// which picks the encoder) and renames it to `out`: a picture is whole or
+/// absent.
+fn write_via_temp(
+    out: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("png");
+    let tmp = out.with_extension(format!("tmp.{ext}"));
+    let result = draw(&tmp).and_then(|()| std::fs::rename(&tmp, out).map_err(|x| x.to_string()));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|m| format!("{}: {m}", out.display()))
+}
+
 /// Draws one snapshot to `out` (PNG).
 pub fn render_png(
     files: &RunFiles,
@@ -369,24 +393,13 @@ pub fn render_png(
     out: &Path,
 ) -> Result<(), String> {
     plot::register()?;
-    let walls = match &files.walls {
-        Some(p) => read_particle_csv(p)?,
-        None => Vec::new(),
-    };
-    let frame = project(files, snap, &walls, opts)?;
+    let frame = project(files, snap, &read_walls(files)?, opts)?;
     let size = frame_size(frame.range, opts);
-    let tmp = out.with_extension("png.tmp.png");
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    write_via_temp(out, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
         draw(&root, files, snap, &frame, opts)?;
-        root.present().map_err(|x| x.to_string())?;
-        drop(root);
-        std::fs::rename(&tmp, out).map_err(|x| x.to_string())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|m| format!("{}: {m}", out.display()))
+        root.present().map_err(|x| x.to_string())
+    })
 }
 
 /// Draws every snapshot into one animated GIF at `out` (`delay_ms` per frame).
@@ -397,15 +410,11 @@ pub fn render_gif(
     out: &Path,
 ) -> Result<(), String> {
     plot::register()?;
-    let walls = match &files.walls {
-        Some(p) => read_particle_csv(p)?,
-        None => Vec::new(),
-    };
+    let walls = read_walls(files)?;
     let first = project(files, &files.snapshots[0], &walls, opts)?;
     let size = frame_size(first.range, opts);
-    let tmp = out.with_extension("gif.tmp.gif");
-    let result = (|| {
-        let root = BitMapBackend::gif(&tmp, size, delay_ms)
+    write_via_temp(out, |tmp| {
+        let root = BitMapBackend::gif(tmp, size, delay_ms)
             .map_err(|x| x.to_string())?
             .into_drawing_area();
         for snap in &files.snapshots {
@@ -415,13 +424,8 @@ pub fn render_gif(
             draw(&root, files, snap, &frame, opts)?;
             root.present().map_err(|x| x.to_string())?;
         }
-        drop(root);
-        std::fs::rename(&tmp, out).map_err(|x| x.to_string())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|m| format!("{}: {m}", out.display()))
+        Ok(())
+    })
 }
 
 /// The diagnostics time series of a run, as PNGs next to diagnostics.csv:
