@@ -165,8 +165,8 @@ impl Grid {
     /// `q`, whose cell is `c`, in storage order: d = (q - shift) - x_j,
     /// r2 = |d|^2. Only about one candidate in three lies within the
     /// radius, too few for the branch predictor: distances are computed a
-    /// block at a time in a loop the compiler vectorises, the hits marked in
-    /// a bit mask, and only the hits visited.
+    /// block at a time, four lanes at once, the hits marked in a bit mask
+    /// (`block_hits`, shared with `Hits::collect`), and only the hits visited.
     #[inline(always)]
     pub fn for_each_within(
         &self,
@@ -178,36 +178,20 @@ impl Grid {
         mut f: impl FnMut(usize, [Real; 3], Real, [Real; 3]),
     ) {
         let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
-        let r2max = radius * radius;
+        let r2max = f64x4::splat(radius * radius);
+        let mut r2s = [0.0 as Real; BLOCK];
         for &Run { start, end, shift } in self.runs(c, q, radius, cell_start).iter() {
+            let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
             let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
-            const BLOCK: usize = 64;
-            let mut r2s = [0.0 as Real; BLOCK];
             let mut first = start;
             while first < end {
                 let len = (end - first).min(BLOCK);
-                let (xs, ys, zs) = (
-                    &px[first..first + len],
-                    &py[first..first + len],
-                    &pz[first..first + len],
-                );
-                for (k, r2) in r2s[..len].iter_mut().enumerate() {
-                    let (dx, dy, dz) = (qx - xs[k], qy - ys[k], qz - zs[k]);
-                    *r2 = dx * dx + dy * dy + dz * dz;
-                }
-                let mut mask = 0u64;
-                for (k, &r2) in r2s[..len].iter().enumerate() {
-                    mask |= ((r2 < r2max) as u64) << k;
-                }
+                let mut mask = block_hits(qs, pos, first, len, r2max, &mut r2s);
                 while mask != 0 {
                     let k = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    f(
-                        first + k,
-                        [qx - xs[k], qy - ys[k], qz - zs[k]],
-                        r2s[k],
-                        shift,
-                    );
+                    let j = first + k;
+                    f(j, [qx - px[j], qy - py[j], qz - pz[j]], r2s[k], shift);
                 }
                 first += len;
             }
@@ -317,36 +301,54 @@ impl Rows {
 /// Width of the lanes hits are read in.
 pub const HIT_LANES: usize = 4;
 
-/// PAST_END[n]: 0 for the first n lanes, infinity for the rest (added to
-/// r^2, it masks the lanes past the end of a run without a branch).
-pub(crate) const PAST_END: [[Real; HIT_LANES]; HIT_LANES + 1] = {
-    let mut t = [[0.0; HIT_LANES]; HIT_LANES + 1];
-    let mut n = 0;
-    while n <= HIT_LANES {
-        let mut l = n;
-        while l < HIT_LANES {
-            t[n][l] = Real::INFINITY;
-            l += 1;
-        }
-        n += 1;
-    }
-    t
-};
-
-/// VALID[n]: 1 for the first n lanes, 0 for the rest.
-const VALID: [[Real; HIT_LANES]; HIT_LANES + 1] = {
-    let mut t = [[0.0; HIT_LANES]; HIT_LANES + 1];
+/// table[n]: `inside` in the first n lanes, `outside` in the rest.
+const fn lane_table(inside: Real, outside: Real) -> [[Real; HIT_LANES]; HIT_LANES + 1] {
+    let mut t = [[outside; HIT_LANES]; HIT_LANES + 1];
     let mut n = 0;
     while n <= HIT_LANES {
         let mut l = 0;
         while l < n {
-            t[n][l] = 1.0;
+            t[n][l] = inside;
             l += 1;
         }
         n += 1;
     }
     t
-};
+}
+
+/// PAST_END[n]: 0 for the first n lanes, infinity for the rest (added to
+/// r^2, it masks the lanes past the end of a run without a branch).
+pub(crate) const PAST_END: [[Real; HIT_LANES]; HIT_LANES + 1] = lane_table(0.0, Real::INFINITY);
+
+/// VALID[n]: 1 for the first n lanes, 0 for the rest.
+const VALID: [[Real; HIT_LANES]; HIT_LANES + 1] = lane_table(1.0, 0.0);
+
+/// Candidates whose hits one bit mask marks.
+const BLOCK: usize = 64;
+
+/// r^2 of the candidates `first..first + len` (len <= BLOCK) of a set,
+/// four at a time, into `r2[..len]` (which needs room for len rounded up to
+/// whole lanes), and the bit mask of those closer than sqrt(r2max).
+#[inline(always)]
+fn block_hits(
+    q: [f64x4; 3],
+    pos: &Vec3s,
+    first: usize,
+    len: usize,
+    r2max: f64x4,
+    r2: &mut [Real],
+) -> u64 {
+    let mut mask = 0u64;
+    for o in (0..len).step_by(HIT_LANES) {
+        let (_, v) = chunk_distances(q, pos, first + o);
+        r2[o..o + HIT_LANES].copy_from_slice(&v.to_array());
+        mask |= (v.simd_lt(r2max).to_bitmask() as u64) << o;
+    }
+    if len < BLOCK {
+        mask &= (1u64 << len) - 1;
+    }
+    mask
+}
 
 /// d = q - x_j and r^2 of the particles j0..j0 + 4 of a set. Lanes past
 /// the end of a run read the particles after it (for the caller to
@@ -407,7 +409,6 @@ impl Hits {
     /// block, not per chunk), and the hits moved down over the slots.
     #[inline(always)]
     pub fn collect(&mut self, runs: &Runs, q: [Real; 3], radius: Real, pos: &Vec3s) {
-        const BLOCK: usize = 64;
         let r2max = f64x4::splat(radius * radius);
         let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
         let mut n = 0;
@@ -418,16 +419,7 @@ impl Hits {
             while first < end {
                 let len = (end - first).min(BLOCK);
                 self.reserve(n + len + HIT_LANES);
-                let mut mask = 0u64;
-                for o in (0..len).step_by(HIT_LANES) {
-                    let (_, r2) = chunk_distances(qs, pos, first + o);
-                    let bits = r2.simd_lt(r2max).to_bitmask() as u64;
-                    self.r2[n + o..n + o + HIT_LANES].copy_from_slice(&r2.to_array());
-                    mask |= bits << o;
-                }
-                if len < BLOCK {
-                    mask &= (1u64 << len) - 1;
-                }
+                let mut mask = block_hits(qs, pos, first, len, r2max, &mut self.r2[n..]);
                 // A hit never overtakes its read: n <= n0 + k.
                 let n0 = n;
                 while mask != 0 {
