@@ -149,7 +149,7 @@ fn project(
         let index = files.phases.iter().position(|p| p == phase).unwrap_or(0);
         rows.extend(read_particle_csv(path)?.into_iter().map(|r| (index, r)));
     }
-    rows.extend(walls.iter().map(|r| (usize::MAX, r.clone())));
+    rows.extend(walls.iter().map(|r| (usize::MAX, *r)));
     // The vessel axis: the middle of the walls in y (of everything without walls).
     let (y_lo, y_hi) = rows
         .iter()
@@ -322,7 +322,7 @@ where
             Colour::Speed => ("m/s", "speed"),
             _ => ("Pa", "pressure"),
         };
-        let (w, h) = bar.dim_in_pixel();
+        let h = bar.dim_in_pixel().1;
         let (top, bottom) = (60, h as i32 - 60);
         for y in top..bottom {
             let t = (bottom - y) as f64 / (bottom - top) as f64;
@@ -347,7 +347,6 @@ where
             .map_err(|x| e(&x))?;
         bar.draw(&Text::new(label(min), (44, bottom - 6), style))
             .map_err(|x| e(&x))?;
-        let _ = w;
     }
     Ok(())
 }
