@@ -149,7 +149,38 @@ impl From<ConfigError> for Failure {
     }
 }
 
+/// The instruction-set extensions this build was compiled for that the CPU
+/// lacks (checked before anything else runs, so an old CPU gets a message,
+/// not an illegal instruction).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+fn missing_cpu_features() -> Option<String> {
+    let missing: Vec<&str> = [
+        ("avx2", is_x86_feature_detected!("avx2")),
+        ("fma", is_x86_feature_detected!("fma")),
+        ("bmi1", is_x86_feature_detected!("bmi1")),
+        ("bmi2", is_x86_feature_detected!("bmi2")),
+        ("lzcnt", is_x86_feature_detected!("lzcnt")),
+        ("movbe", is_x86_feature_detected!("movbe")),
+    ]
+    .into_iter()
+    .filter(|&(_, present)| !present)
+    .map(|(name, _)| name)
+    .collect();
+    (!missing.is_empty()).then(|| missing.join(", "))
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+fn missing_cpu_features() -> Option<String> {
+    None
+}
+
 fn main() -> ExitCode {
+    if let Some(missing) = missing_cpu_features() {
+        eprintln!(
+            "error: this sphdem was built for x86-64-v3 CPUs (.cargo/config.toml) and this CPU lacks {missing}; rebuild with RUSTFLAGS=\"-C target-cpu=x86-64\" cargo build --release"
+        );
+        return ExitCode::from(2);
+    }
     let cli = Cli::parse();
     match dispatch(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
@@ -447,9 +478,14 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             let scratch = std::env::temp_dir().join(format!("sphdem-bench-{}", std::process::id()));
             let r = bench::run(&name, c, steps, &scratch).map_err(Failure::BadInput)?;
             println!(
-                "case {}  threads {}  fluid particles {} ({})  boundary particles {}  neighbours/particle {:.1}",
+                "case {}  threads {}  build {}  fluid particles {} ({})  boundary particles {}  neighbours/particle {:.1}",
                 r.case,
                 r.threads,
+                if cfg!(target_feature = "avx2") {
+                    "avx2"
+                } else {
+                    "baseline"
+                },
                 r.particles,
                 r.phase_list(),
                 r.boundary,
