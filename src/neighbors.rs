@@ -118,14 +118,15 @@ impl Grid {
         let tol = 1e-9 * radius;
         let r2 = radius * radius;
         for dz in -1i64..=1 {
-            let Some((cz, sz)) = self.wrap(2, c[2] as i64 + dz, nz) else {
+            let Some((cz, sz, iz)) = self.wrap(2, c[2] as i64 + dz, nz) else {
                 continue;
             };
             let ez = self.gap(2, cz, q[2] - sz, tol);
             for dy in -1i64..=1 {
-                let Some((cy, sy)) = self.wrap(1, c[1] as i64 + dy, ny) else {
+                let Some((cy, sy, iy)) = self.wrap(1, c[1] as i64 + dy, ny) else {
                     continue;
                 };
+                let image_yz = 3 * (iy + 1) + 9 * (iz + 1);
                 let ey = self.gap(1, cy, q[1] - sy, tol);
                 let rem = r2 - ey * ey - ez * ez;
                 if rem <= 0.0 {
@@ -145,6 +146,7 @@ impl Grid {
                                 row + (a - image * n) as usize,
                                 row + (b - image * n) as usize + 1,
                                 [image as Real * self.period[0], sy, sz],
+                                (image + 1 + image_yz) as u8,
                             );
                         }
                     }
@@ -153,6 +155,7 @@ impl Grid {
                         row + self.clamped(0, lo),
                         row + self.clamped(0, hi) + 1,
                         [0.0, sy, sz],
+                        (1 + image_yz) as u8,
                     );
                 }
             }
@@ -180,7 +183,10 @@ impl Grid {
         let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
         let r2max = f64x4::splat(radius * radius);
         let mut r2s = [0.0 as Real; BLOCK];
-        for &Run { start, end, shift } in self.runs(c, q, radius, cell_start).iter() {
+        for &Run {
+            start, end, shift, ..
+        } in self.runs(c, q, radius, cell_start).iter()
+        {
             let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
             let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
             let mut first = start;
@@ -216,21 +222,44 @@ impl Grid {
         (below.max(above) - tol).max(0.0)
     }
 
+    /// Cell `c` along `axis` wrapped into the grid: the cell, the shift of
+    /// the query and the image (-1, 0 or 1).
     #[inline(always)]
-    fn wrap(&self, axis: usize, c: i64, n: usize) -> Option<(usize, Real)> {
+    fn wrap(&self, axis: usize, c: i64, n: usize) -> Option<(usize, Real, i64)> {
         if c >= 0 && (c as usize) < n {
-            Some((c as usize, 0.0))
+            Some((c as usize, 0.0, 0))
         } else if self.periodic[axis] {
             // A cell wrapped from below holds images one period down, so the
             // query is moved up by a period (the shift is subtracted).
             if c < 0 {
-                Some(((c + n as i64) as usize, -self.period[axis]))
+                Some(((c + n as i64) as usize, -self.period[axis], -1))
             } else {
-                Some(((c - n as i64) as usize, self.period[axis]))
+                Some(((c - n as i64) as usize, self.period[axis], 1))
             }
         } else {
             None
         }
+    }
+
+    /// The query shift of periodic image `code` (a `Run::image`).
+    #[inline(always)]
+    pub fn image_shift(&self, code: u8) -> [Real; 3] {
+        let c = code as i64;
+        let offset = [c % 3, (c / 3) % 3, c / 9].map(|k| (k - 1) as Real);
+        [0, 1, 2].map(|a| offset[a] * self.period[a])
+    }
+
+    /// Cells in one z-layer (cells of layer s are s * n .. (s + 1) * n).
+    pub fn layer_cells(&self) -> usize {
+        self.dims[0] * self.dims[1]
+    }
+
+    pub fn layers(&self) -> usize {
+        self.dims[2]
+    }
+
+    pub fn periodic(&self, axis: usize) -> bool {
+        self.periodic[axis]
     }
 }
 
@@ -238,12 +267,13 @@ impl Grid {
 const MAX_RUNS: usize = 27;
 
 /// Particles `start..end` of a set, and the periodic image offset to
-/// subtract from the query point for them.
+/// subtract from the query point for them (`image` codes it: 13 for none).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Run {
     pub start: usize,
     pub end: usize,
     pub shift: [Real; 3],
+    pub image: u8,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -254,12 +284,13 @@ pub struct Runs {
 
 impl Runs {
     #[inline(always)]
-    fn push(&mut self, start: u32, end: u32, shift: [Real; 3]) {
+    fn push(&mut self, start: u32, end: u32, shift: [Real; 3], image: u8) {
         if end > start {
             self.runs[self.len] = Run {
                 start: start as usize,
                 end: end as usize,
                 shift,
+                image,
             };
             self.len += 1;
         }
@@ -277,13 +308,15 @@ pub struct Rows {
     len: usize,
     cells: [(usize, usize); MAX_RUNS],
     shift: [[Real; 3]; MAX_RUNS],
+    image: [u8; MAX_RUNS],
 }
 
 impl Rows {
     #[inline(always)]
-    fn push(&mut self, first: usize, end: usize, shift: [Real; 3]) {
+    fn push(&mut self, first: usize, end: usize, shift: [Real; 3], image: u8) {
         self.cells[self.len] = (first, end);
         self.shift[self.len] = shift;
+        self.image[self.len] = image;
         self.len += 1;
     }
 
@@ -291,8 +324,14 @@ impl Rows {
     #[inline(always)]
     pub fn runs(&self, cell_start: &[u32]) -> Runs {
         let mut out = Runs::default();
-        for (&(first, end), &shift) in self.cells[..self.len].iter().zip(&self.shift) {
-            out.push(cell_start[first], cell_start[end], shift);
+        for k in 0..self.len {
+            let (first, end) = self.cells[k];
+            out.push(
+                cell_start[first],
+                cell_start[end],
+                self.shift[k],
+                self.image[k],
+            );
         }
         out
     }
@@ -350,6 +389,47 @@ fn block_hits(
     mask
 }
 
+/// Scans the candidates of `runs` (over positions `pos`) for a query at
+/// `q`, in blocks of up to 64: `chunk(r2)` for every four consecutive
+/// candidates (r^2 infinite in the lanes past the end of a run, so a
+/// kernel of r^2 sums them without a branch), then `block(first, mask,
+/// image)` with the bit mask of the candidates `first..` within `radius`.
+/// For a pass that sums over the candidates and keeps the hits for a later
+/// one: no hit is moved.
+#[inline(always)]
+pub fn scan(
+    runs: &Runs,
+    q: [Real; 3],
+    radius: Real,
+    pos: &Vec3s,
+    mut chunk: impl FnMut(f64x4),
+    mut block: impl FnMut(usize, u64, u8),
+) {
+    let r2max = f64x4::splat(radius * radius);
+    for &Run {
+        start,
+        end,
+        shift,
+        image,
+    } in runs.iter()
+    {
+        let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
+        let mut first = start;
+        while first < end {
+            let len = (end - first).min(BLOCK);
+            let mut mask = 0u64;
+            for o in (0..len).step_by(HIT_LANES) {
+                let (_, r2) = chunk_distances(qs, pos, first + o);
+                let r2 = r2 + f64x4::new(PAST_END[(len - o).min(HIT_LANES)]);
+                chunk(r2);
+                mask |= (r2.simd_lt(r2max).to_bitmask() as u64) << o;
+            }
+            block(first, mask, image);
+            first += len;
+        }
+    }
+}
+
 /// d = q - x_j and r^2 of the particles j0..j0 + 4 of a set. Lanes past
 /// the end of a run read the particles after it (for the caller to
 /// mask); only at the very end of the array are they copies of j0.
@@ -370,14 +450,15 @@ pub(crate) fn chunk_distances(q: [f64x4; 3], pos: &Vec3s, j0: usize) -> ([f64x4;
 }
 
 /// The particles of one set within the support of a query: index,
-/// d = x_i - x_j and r^2, stored by component so lanes load contiguously.
-/// Entries past `len`, up to the next multiple of HIT_LANES, repeat the
-/// first hit; `chunks` masks them. The buffers grow to the most hits seen
-/// and are reused, so a worker allocates only while they grow.
+/// periodic image, d = x_i - x_j and r^2, stored by component so lanes load
+/// contiguously. Entries past `len`, up to the next multiple of HIT_LANES,
+/// repeat the first hit; `chunks` masks them. The buffers grow to the most
+/// hits seen and are reused, so a worker allocates only while they grow.
 #[derive(Default)]
 pub struct Hits {
     len: usize,
     j: Vec<usize>,
+    image: Vec<u8>,
     d: [Vec<Real>; 3],
     r2: Vec<Real>,
 }
@@ -412,7 +493,13 @@ impl Hits {
         let r2max = f64x4::splat(radius * radius);
         let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
         let mut n = 0;
-        for &Run { start, end, shift } in runs.iter() {
+        for &Run {
+            start,
+            end,
+            shift,
+            image,
+        } in runs.iter()
+        {
             let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
             let (qx, qy, qz) = (q[0] - shift[0], q[1] - shift[1], q[2] - shift[2]);
             let mut first = start;
@@ -427,6 +514,7 @@ impl Hits {
                     mask &= mask - 1;
                     let j = first + k;
                     self.j[n] = j;
+                    self.image[n] = image;
                     self.d[0][n] = qx - px[j];
                     self.d[1][n] = qy - py[j];
                     self.d[2][n] = qz - pz[j];
@@ -437,10 +525,48 @@ impl Hits {
             }
         }
         self.len = n;
+        self.pad();
+    }
+
+    /// Replaces the hits by a kept list (`HitStore::list`) of a query at
+    /// `q` over positions `pos`: d and r^2 recomputed as `collect` computes
+    /// them, so the result is the same to the bit.
+    #[inline(always)]
+    pub fn load(&mut self, list: KeptList, q: [Real; 3], pos: &Vec3s, grid: &Grid) {
+        let n: usize = list.mask.iter().map(|m| m.count_ones() as usize).sum();
+        self.reserve(n);
+        let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
+        let mut n = 0;
+        for ((&first, &mask), &image) in list.first.iter().zip(list.mask).zip(list.image) {
+            let shift = grid.image_shift(image);
+            let qs = [0, 1, 2].map(|a| q[a] - shift[a]);
+            let mut mask = mask;
+            while mask != 0 {
+                let j = first as usize + mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let d = [qs[0] - px[j], qs[1] - py[j], qs[2] - pz[j]];
+                self.j[n] = j;
+                self.image[n] = image;
+                self.d[0][n] = d[0];
+                self.d[1][n] = d[1];
+                self.d[2][n] = d[2];
+                self.r2[n] = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                n += 1;
+            }
+        }
+        self.len = n;
+        self.pad();
+    }
+
+    /// Fills the slots up to whole lanes with copies of the first hit.
+    #[inline(always)]
+    fn pad(&mut self) {
+        let n = self.len;
         if n > 0 {
             let padded = n.div_ceil(HIT_LANES) * HIT_LANES;
             for k in n..padded {
                 self.j[k] = self.j[0];
+                self.image[k] = self.image[0];
                 self.r2[k] = self.r2[0];
                 for a in 0..3 {
                     self.d[a][k] = self.d[a][0];
@@ -455,6 +581,7 @@ impl Hits {
         if self.j.len() < n + HIT_LANES {
             let size = (2 * self.j.len()).max(n + HIT_LANES).max(512);
             self.j.resize(size, 0);
+            self.image.resize(size, 0);
             self.r2.resize(size, 0.0);
             for d in &mut self.d {
                 d.resize(size, 0.0);
@@ -466,6 +593,65 @@ impl Hits {
     #[inline(always)]
     pub fn chunks(&self) -> HitChunks<'_> {
         HitChunks { hits: self, at: 0 }
+    }
+}
+
+/// Hit lists kept from one pass for a later one over the same positions
+/// (the seed scheme's density and forces), one list per `close`, read
+/// back in the same order by `list`. A list is kept as the bit masks of
+/// its blocks of up to 64 candidates (with the first candidate and the
+/// periodic image of each): about 13 bytes per 20 hits.
+#[derive(Default)]
+pub struct HitStore {
+    ends: Vec<u32>,
+    first: Vec<u32>,
+    mask: Vec<u64>,
+    image: Vec<u8>,
+}
+
+/// One kept list: its blocks.
+#[derive(Clone, Copy)]
+pub struct KeptList<'a> {
+    first: &'a [u32],
+    mask: &'a [u64],
+    image: &'a [u8],
+}
+
+impl HitStore {
+    pub fn clear(&mut self) {
+        self.ends.clear();
+        self.first.clear();
+        self.mask.clear();
+        self.image.clear();
+    }
+
+    /// Adds the hits `mask` marks among candidates `first..first + 64`
+    /// (all in periodic image `image`) to the open list.
+    #[inline(always)]
+    pub fn push_block(&mut self, first: usize, mask: u64, image: u8) {
+        if mask != 0 {
+            self.first.push(first as u32);
+            self.mask.push(mask);
+            self.image.push(image);
+        }
+    }
+
+    /// Closes the open list.
+    #[inline(always)]
+    pub fn close(&mut self) {
+        self.ends.push(self.first.len() as u32);
+    }
+
+    /// The k-th list closed.
+    #[inline(always)]
+    pub fn list(&self, k: usize) -> KeptList<'_> {
+        let start = if k == 0 { 0 } else { self.ends[k - 1] as usize };
+        let end = self.ends[k] as usize;
+        KeptList {
+            first: &self.first[start..end],
+            mask: &self.mask[start..end],
+            image: &self.image[start..end],
+        }
     }
 }
 
@@ -593,7 +779,7 @@ mod tests {
             for i in 0..sorted.len() {
                 let q = sorted.get(i);
                 let mut found = Vec::new();
-                for &Run { start: s, end: e, shift } in grid.runs(cells.coords(&grid, i), q, h, &cells.cell_start).iter() {
+                for &Run { start: s, end: e, shift, .. } in grid.runs(cells.coords(&grid, i), q, h, &cells.cell_start).iter() {
                     for j in s..e {
                         let p = sorted.get(j);
                         let d = [q[0] - shift[0] - p[0], q[1] - shift[1] - p[1], q[2] - shift[2] - p[2]];

@@ -125,26 +125,26 @@ impl PhaseParticles {
             });
     }
 
-    /// Sizes the derived arrays to the particle count.
-    pub fn fit_derived(&mut self) {
+    /// Sizes the derived arrays to the particle count; `continuity` (the
+    /// wcsph scheme) also those of the continuity pass, `drho` and
+    /// `normal`, which the seed scheme leaves empty (32 bytes a particle).
+    pub fn fit_derived(&mut self, continuity: bool) {
         let n = self.len();
         self.acc.resize(n, [0.0; 3]);
         self.density.resize(n, 0.0);
-        self.drho.resize(n, 0.0);
         self.pressure.resize(n, 0.0);
         self.inv_density.resize(n, 0.0);
         self.pressure_term.resize(n, 0.0);
         self.surface.resize(n, 0);
-        self.normal.resize(n, [0.0; 3]);
+        let m = if continuity { n } else { 0 };
+        self.drho.resize(m, 0.0);
+        self.normal.resize(m, [0.0; 3]);
     }
     /// Pressure from density by `eos`, and the derived per-particle terms.
     pub fn update_pressure(&mut self, eos: &crate::sph::Eos, clamp: bool) {
         for i in 0..self.len() {
-            let rho = self.density[i];
-            let p = eos.clamped(rho, clamp);
-            self.pressure[i] = p;
-            self.inv_density[i] = 1.0 / rho;
-            self.pressure_term[i] = p / (rho * rho);
+            (self.pressure[i], self.inv_density[i], self.pressure_term[i]) =
+                eos.state(self.density[i], clamp);
         }
     }
 

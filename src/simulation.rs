@@ -8,7 +8,7 @@ use crate::dem::{self, Contact, Contacts};
 use crate::diagnostics;
 use crate::geometry;
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{CellList, Grid};
+use crate::neighbors::{CellList, Grid, HitStore};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
@@ -229,6 +229,9 @@ pub struct Simulation {
     source_speed: Real,
     order: Vec<u32>,
     scratch: Vec<Real>,
+    /// The seed scheme's hit lists, per phase, of the two z-layers of cells
+    /// between their density and their forces (`evaluate`).
+    kept: [Vec<Vec<HitStore>>; 2],
     /// Per phase, the particles the last deletion removed and where the first was.
     lost: Vec<(u64, [Real; 3])>,
 }
@@ -331,8 +334,9 @@ impl Simulation {
             .map(|_| PhaseParticles::default())
             .collect();
         // Lattices start at rest in hydrostatic balance below their top.
+        let continuity = case.simulation.scheme == Scheme::Wcsph;
         let hydrostatic = |f: &mut PhaseParticles, a: usize, start: usize, top: Real| {
-            f.fit_derived();
+            f.fit_derived(continuity);
             let (eos, rho0, g) = (
                 props[a].eos,
                 props[a].rest_density,
@@ -508,6 +512,7 @@ impl Simulation {
             level_time: None,
             order,
             scratch,
+            kept: Default::default(),
             lost: vec![(0, [0.0; 3]); n],
         };
         // The CSV rows now live in the particle arrays: a restarted bath is
@@ -578,6 +583,7 @@ impl Simulation {
     /// Adds the particles the sources seed during the step just integrated
     /// (except inside a liquid); they start at the phase's rest density.
     fn seed_sources(&mut self, time: f64, dt: Real) {
+        let continuity = self.case.simulation.scheme == Scheme::Wcsph;
         let mut batch = std::mem::take(&mut self.seed_buffer);
         let reach = self.contact.map_or(0.0, |c| c.reach);
         for (a, e) in &mut self.emitters {
@@ -611,7 +617,7 @@ impl Simulation {
             for &(p, v) in &batch {
                 f.push(p, v);
             }
-            f.fit_derived();
+            f.fit_derived(continuity);
             for rho in &mut f.density[start..] {
                 *rho = self.props[*a].rest_density;
             }
@@ -656,6 +662,7 @@ impl Simulation {
     /// velocities) and pressure, then accelerations.
     fn evaluate(&mut self, dt: Real) {
         let t0 = Instant::now();
+        let continuity = self.case.simulation.scheme == Scheme::Wcsph;
         for (a, f) in self.fluid.iter_mut().enumerate() {
             self.cells[a].build(&self.grid, &f.pos, &mut self.order);
             f.pos.permute(&self.order, &mut self.scratch);
@@ -664,21 +671,94 @@ impl Simulation {
             // The continuity pass reads the neighbours' 1/rho before the
             // pressure update refreshes it: it must follow the new order.
             crate::particles::permute(&mut f.inv_density, &self.order, &mut self.scratch);
-            f.fit_derived();
+            f.fit_derived(continuity);
         }
         let t1 = Instant::now();
         let clamp = self.case.simulation.clamp_negative_pressure;
         let mut pairs = 0;
+        let (mut density_time, mut force_time) = (Duration::ZERO, Duration::ZERO);
         match &self.model {
             AnyModel::Seed(m) => {
-                for a in 0..self.fluid.len() {
-                    let mut density = std::mem::take(&mut self.fluid[a].density);
-                    pairs += sph::density_pass(m, &self.sources(), a, &mut density);
-                    self.fluid[a].density = density;
+                let m = m.clone();
+                let m = &m;
+                // Density and forces at the same positions, in one sweep
+                // over the z-layers of cells: layer s's density (hit lists
+                // kept), then layer s - 1's forces, whose neighbours lie in
+                // layers s - 2 to s, all summed by then. The force pass
+                // searches nothing, and only two layers' lists are held.
+                let layers = self.grid.layers();
+                let per_layer = self.grid.layer_cells();
+                let mut kept = std::mem::take(&mut self.kept);
+                for slot in &mut kept {
+                    slot.resize_with(self.fluid.len(), Vec::new);
                 }
-                for (f, props) in self.fluid.iter_mut().zip(&self.props) {
-                    f.update_pressure(&props.eos, clamp);
+                let range = |cells: &CellList, s: usize| {
+                    cells.cell_start[s * per_layer] as usize
+                        ..cells.cell_start[(s + 1) * per_layer] as usize
+                };
+                let mut density = |sim: &mut Self, s: usize, slot: &mut [Vec<HitStore>]| {
+                    let t = Instant::now();
+                    let mut pairs = 0;
+                    for (a, kept) in slot.iter_mut().enumerate() {
+                        let r = range(&sim.cells[a], s);
+                        let f = &mut sim.fluid[a];
+                        let mut v = [
+                            std::mem::take(&mut f.density),
+                            std::mem::take(&mut f.pressure),
+                            std::mem::take(&mut f.inv_density),
+                            std::mem::take(&mut f.pressure_term),
+                        ];
+                        let [rho, p, inv, pt] = &mut v;
+                        let out = sph::DensityOut {
+                            density: &mut rho[r.clone()],
+                            pressure: &mut p[r.clone()],
+                            inv_density: &mut inv[r.clone()],
+                            pressure_term: &mut pt[r.clone()],
+                        };
+                        pairs += sph::density_layer(m, &sim.sources(), a, r, clamp, out, kept);
+                        let f = &mut sim.fluid[a];
+                        [f.density, f.pressure, f.inv_density, f.pressure_term] = v;
+                    }
+                    density_time += t.elapsed();
+                    pairs
+                };
+                let mut forces = |sim: &mut Self, s: usize, slot: &[Vec<HitStore>]| {
+                    let t = Instant::now();
+                    let mut pairs = 0;
+                    for (a, kept) in slot.iter().enumerate() {
+                        let r = range(&sim.cells[a], s);
+                        let mut acc = std::mem::take(&mut sim.fluid[a].acc);
+                        let mut surface = std::mem::take(&mut sim.fluid[a].surface);
+                        pairs += sph::force_layer(
+                            m,
+                            &sim.sources(),
+                            a,
+                            &sim.force,
+                            r.clone(),
+                            &mut acc[r.clone()],
+                            &mut surface[r],
+                            kept,
+                        );
+                        sim.fluid[a].acc = acc;
+                        sim.fluid[a].surface = surface;
+                    }
+                    force_time += t.elapsed();
+                    pairs
+                };
+                // Periodic in z, layer 0's forces need the top layer's
+                // density (its lists are kept when it comes round again).
+                if self.grid.periodic(2) {
+                    pairs += density(self, layers - 1, &mut kept[1]);
                 }
+                for s in 0..=layers {
+                    if s < layers {
+                        pairs += density(self, s, &mut kept[s % 2]);
+                    }
+                    if s > 0 {
+                        pairs += forces(self, s - 1, &kept[(s - 1) % 2]);
+                    }
+                }
+                self.kept = kept;
             }
             AnyModel::Wcsph(m) => {
                 // Every rate from the same densities, then every update (at
@@ -711,23 +791,19 @@ impl Simulation {
                 for (f, props) in self.fluid.iter_mut().zip(&self.props) {
                     f.update_pressure(&props.eos, clamp);
                 }
+                density_time = t1.elapsed();
             }
         }
         let t2 = Instant::now();
-        for a in 0..self.fluid.len() {
-            let mut acc = std::mem::take(&mut self.fluid[a].acc);
-            let mut surface = std::mem::take(&mut self.fluid[a].surface);
-            let src = self.sources();
-            pairs += match &self.model {
-                AnyModel::Seed(m) => {
-                    sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface)
-                }
-                AnyModel::Wcsph(m) => {
-                    sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface)
-                }
-            };
-            self.fluid[a].acc = acc;
-            self.fluid[a].surface = surface;
+        if let AnyModel::Wcsph(m) = &self.model {
+            for a in 0..self.fluid.len() {
+                let mut acc = std::mem::take(&mut self.fluid[a].acc);
+                let mut surface = std::mem::take(&mut self.fluid[a].surface);
+                let src = self.sources();
+                pairs += sph::force_pass(m, &src, a, &self.force, &mut acc, &mut surface);
+                self.fluid[a].acc = acc;
+                self.fluid[a].surface = surface;
+            }
         }
         for a in 0..self.fluid.len() {
             if self.buoyant[a].is_empty() {
@@ -754,8 +830,8 @@ impl Simulation {
         let t3 = Instant::now();
         self.pair_count += pairs;
         self.timers.neighbours += t1 - t0;
-        self.timers.density += t2 - t1;
-        self.timers.forces += t3 - t2;
+        self.timers.density += density_time;
+        self.timers.forces += force_time + (t3 - t2);
     }
 
     fn sources(&self) -> Sources<'_> {
@@ -1065,14 +1141,14 @@ impl Simulation {
     fn delete_outside(&mut self) {
         let d = &self.case.domain;
         let periodic = [0, 1, 2].map(|a| d.is_periodic(a));
-        let (vessel, depth) = (&self.vessel, self.leak_depth);
+        let leaks = self.vessel.leak_test(self.leak_depth);
         for (a, f) in self.fluid.iter_mut().enumerate() {
             // NaN positions are kept so that the stability check reports them.
             let inside = |i: usize| {
                 let p = f.pos.get(i);
                 (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
             };
-            let leaked = |i: usize| vessel.leaked(f.pos.get(i), depth);
+            let leaked = |i: usize| leaks(f.pos.get(i));
             // Most steps delete nothing: look before allocating the mask.
             if (0..f.len())
                 .into_par_iter()
@@ -1238,45 +1314,184 @@ impl Vessel {
         }
     }
 
-    /// Whether `p` lies behind the wall, beyond `depth` from its inner face:
-    /// a particle there has leaked through (an open top is no wall).
-    pub fn leaked(&self, p: [Real; 3], depth: Real) -> bool {
+    /// Whether a point lies behind the wall, beyond `depth` from its inner
+    /// face: a particle there has leaked through (an open top is no wall).
+    /// The grown vessel is built once, for a test of every particle.
+    pub fn leak_test(&self, depth: Real) -> Box<dyn Fn([Real; 3]) -> bool + Sync + '_> {
         match self {
-            Vessel::None => false,
+            Vessel::None => Box::new(|_| false),
             Vessel::Box {
                 min,
                 max,
                 open_top,
                 periodic,
-            } => (0..3).any(|a| {
-                !periodic[a]
-                    && (p[a] < min[a] - depth || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
+            } => Box::new(move |p| {
+                (0..3).any(|a| {
+                    !periodic[a]
+                        && (p[a] < min[a] - depth
+                            || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
+                })
             }),
             // The vessel grown by `depth` all round (radii out, floor down):
             // outside it and below the open top, a particle is in or behind the wall.
             Vessel::Converter(c) => {
-                let grown = ConverterCfg {
+                let inside = ConverterCfg {
                     floor_z: c.floor_z - depth,
                     bottom_radius: c.bottom_radius + depth,
                     barrel_radius: c.barrel_radius + depth,
                     mouth_radius: c.mouth_radius.map(|r| r + depth),
                     ..c.clone()
-                };
-                p[2] < c.top() && !grown.contains(p, 0.0)
+                }
+                .inside_test();
+                let top = c.top();
+                Box::new(move |p| p[2] < top && !inside(p))
             }
             Vessel::Drum(d) => {
-                let grown = DrumCfg {
+                let inside = DrumCfg {
                     radius: d.radius + depth,
                     length: d.length + if d.end_caps { 2.0 * depth } else { 0.0 },
                     ..d.clone()
-                };
+                }
+                .inside_test();
                 let along = match d.axis {
                     DrumAxis::X => 0,
                     DrumAxis::Y => 1,
                 };
-                let open_end = !d.end_caps && (p[along] - d.centre[along]).abs() > 0.5 * d.length;
-                !open_end && !grown.contains(p, 0.0)
+                Box::new(move |p| {
+                    let open_end =
+                        !d.end_caps && (p[along] - d.centre[along]).abs() > 0.5 * d.length;
+                    !open_end && !inside(p)
+                })
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sph::Model;
+
+    /// Steel under oxygen, pure SPH (each phase sums over both) in the
+    /// seed scheme, in a closed box or periodic on every axis.
+    fn two_layers(periodic: bool) -> Case {
+        let (domain, boundary) = if periodic {
+            ("periodic = [\"x\", \"y\", \"z\"]", "")
+        } else {
+            (
+                "",
+                "[boundary]\nshape = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.21, 0.175, 0.35]",
+            )
+        };
+        let text = format!(
+            r#"
+[simulation]
+scheme = "seed"
+coupling = "pure-sph"
+end_time = 1.0
+output_interval = 1.0
+dt = 5.0e-4
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.21, 0.175, 0.35]
+{domain}
+[[phase]]
+name = "steel"
+kind = "liquid"
+rest_density = 7050.0
+spacing = 0.0175
+mass = 0.038
+eos = "ideal-gas"
+stiffness = 12.0
+viscosity = 28.0
+[[phase]]
+name = "oxygen"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0336
+mass = 0.00038
+eos = "ideal-gas"
+stiffness = 12.0
+viscosity = 1.0
+[[block]]
+phase = "steel"
+min = [0.0, 0.0, 0.0]
+max = [0.21, 0.175, 0.14]
+[[block]]
+phase = "oxygen"
+min = [0.0, 0.0, 0.16]
+max = [0.21, 0.175, 0.35]
+{boundary}
+"#
+        );
+        crate::config::parse("two-layers", &text, &[]).unwrap()
+    }
+
+    /// The seed scheme sums density and forces in one sweep over z-layers,
+    /// the forces over the hit lists kept from the density pass. They must
+    /// be the forces a full search gives, to the bit, and the densities the
+    /// brute-force sum over every particle (and periodic image) in reach.
+    #[test]
+    fn the_layer_sweep_gives_the_searched_forces_and_brute_force_densities() {
+        for periodic in [false, true] {
+            let mut sim = Simulation::new(two_layers(periodic));
+            for _ in 0..5 {
+                sim.step().unwrap();
+            }
+            let AnyModel::Seed(m) = &sim.model else {
+                panic!("seed scheme")
+            };
+            let src = sim.sources();
+            let period = [0, 1, 2].map(|a| sim.case.domain.max[a] - sim.case.domain.min[a]);
+            for a in 0..sim.fluid.len() {
+                let f = &sim.fluid[a];
+                let mut acc = vec![[0.0; 3]; f.len()];
+                let mut surface = vec![0; f.len()];
+                sph::force_pass(m, &src, a, &sim.force, &mut acc, &mut surface);
+                assert!(acc == f.acc, "periodic {periodic}, phase {a}: forces");
+                assert!(
+                    surface == f.surface,
+                    "periodic {periodic}, phase {a}: surface"
+                );
+                let props = &sim.props[a];
+                for i in (0..f.len()).step_by(7) {
+                    let q = f.pos.get(i);
+                    let sum_over = |pos: &Vec3s| {
+                        (0..pos.len())
+                            .map(|j| {
+                                let p = pos.get(j);
+                                let r2: Real = (0..3)
+                                    .map(|k| {
+                                        let mut d = q[k] - p[k];
+                                        if periodic {
+                                            d -= period[k] * (d / period[k]).round();
+                                        }
+                                        d * d
+                                    })
+                                    .sum();
+                                m.density_w(r2)
+                            })
+                            .sum::<Real>()
+                    };
+                    let mut rho = props.wall_mass * sum_over(&sim.boundary.pos);
+                    for &b in &sim.sph_sources[a] {
+                        rho += sim.props[b].mass * sum_over(&sim.fluid[b].pos);
+                    }
+                    rho *= props.density_norm;
+                    assert!(
+                        (f.density[i] - rho).abs() <= 1e-12 * rho,
+                        "periodic {periodic}, phase {a}, particle {i}: density {} against {rho}",
+                        f.density[i]
+                    );
+                }
+            }
+            assert_eq!(
+                sim.sph_sources[0].len(),
+                2,
+                "pure SPH: steel sums both phases"
+            );
         }
     }
 }

@@ -6,12 +6,11 @@
 use crate::Real;
 use crate::config::{EosKind, PhaseCfg};
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
-use crate::neighbors::{
-    CellList, Grid, HIT_LANES, HitLanes, Hits, PAST_END, Run, Runs, chunk_distances,
-};
-use crate::particles::{BoundaryParticles, PhaseParticles};
+use crate::neighbors::{CellList, Grid, HIT_LANES, HitLanes, HitStore, Hits, scan};
+use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use rayon::prelude::*;
 use std::cell::RefCell;
+use std::ops::Range;
 use wide::f64x4;
 
 /// Width of the pair lanes.
@@ -95,6 +94,7 @@ pub trait Model: Sync {
 /// The thesis as written: poly6 density, spiky pressure gradient with the
 /// (p_i + p_j) / 2 rho_j average (eq. 2.13), viscosity Laplacian (eq. 2.14),
 /// each force per unit volume divided by rho_i.
+#[derive(Clone)]
 pub struct SeedModel {
     pub poly6: Poly6,
     pub spiky: Spiky,
@@ -280,6 +280,13 @@ impl Eos {
         let v = self.pressure(rho);
         if clamp { v.max(0.0) } else { v }
     }
+    /// Pressure at density `rho`, 1 / rho and p / rho^2 (the pair loops'
+    /// per-particle terms).
+    #[inline]
+    pub fn state(&self, rho: Real, clamp: bool) -> (Real, Real, Real) {
+        let p = self.clamped(rho, clamp);
+        (p, 1.0 / rho, p / (rho * rho))
+    }
     /// The density at which the EOS gives pressure `p`.
     pub fn density(&self, p: Real) -> Real {
         match *self {
@@ -355,64 +362,98 @@ fn lane_sum(v: [Real; LANES]) -> Real {
     (v[0] + v[1]) + (v[2] + v[3])
 }
 
-/// Visits the candidates of `runs` themselves (over positions `pos`), four
-/// consecutive particles at a time: `f(d, r2)` per chunk, d = x_i - x_j
-/// per axis, lanes past the end of the run masked by r2 = infinity. For
-/// sums of a kernel that is zero outside the support: every candidate is
-/// computed and none branched on, the loads are contiguous and the lanes
-/// are vectors. The order of the chunks, and of the terms within each
-/// lane, is fixed by the cell order.
+/// Particles per block of the layer passes: each block keeps its own hit
+/// lists, so the blocks of a layer run in parallel and need no merging.
+pub const LAYER_BLOCK: usize = 64;
+
+/// Set `k` that phase `a` gathers from: its SPH sources in order, then the
+/// walls.
 #[inline(always)]
-fn gather_lanes(
-    runs: &Runs,
-    q: [Real; 3],
-    pos: &crate::particles::Vec3s,
-    mut f: impl FnMut([f64x4; 3], f64x4),
-) {
-    for &Run { start, end, shift } in runs.iter() {
-        let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
-        let mut j0 = start;
-        while j0 < end {
-            let n = (end - j0).min(LANES);
-            let (d, r2) = chunk_distances(qs, pos, j0);
-            f(d, r2 + f64x4::new(PAST_END[n]));
-            j0 += n;
-        }
+fn set_of<'a>(src: &Sources<'a>, a: usize, k: usize) -> (&'a Vec3s, &'a CellList) {
+    match src.sph[a].get(k) {
+        Some(&b) => (&src.fluid[b].pos, &src.cells[b]),
+        None => (&src.boundary.pos, src.boundary_cells),
     }
 }
 
-/// Density summation of phase `a` over its SPH sources and the walls.
-/// Returns the number of pairs within the support.
-pub fn density_pass<M: Model>(model: &M, src: &Sources, a: usize, density: &mut [Real]) -> u64 {
+/// What the density summation sets, for a range of particles.
+pub struct DensityOut<'a> {
+    pub density: &'a mut [Real],
+    pub pressure: &'a mut [Real],
+    pub inv_density: &'a mut [Real],
+    pub pressure_term: &'a mut [Real],
+}
+
+/// Density summation (the seed scheme) of phase `a`'s particles `range`
+/// over its SPH sources and the walls, and their pressure. Each particle's
+/// hit lists are kept in `kept` (one store per LAYER_BLOCK particles) for
+/// `force_layer`, which then needs no search of its own. Returns the
+/// number of pairs within the support.
+pub fn density_layer<M: Model>(
+    model: &M,
+    src: &Sources,
+    a: usize,
+    range: Range<usize>,
+    clamp: bool,
+    out: DensityOut,
+    kept: &mut Vec<HitStore>,
+) -> u64 {
     let me = &src.fluid[a];
     let props = &src.phases[a];
-    density
+    let sets = src.sph[a].len() + 1;
+    let blocks = range.len().div_ceil(LAYER_BLOCK);
+    if kept.len() < blocks {
+        kept.resize_with(blocks, HitStore::default);
+    }
+    let DensityOut {
+        density,
+        pressure,
+        inv_density,
+        pressure_term,
+    } = out;
+    kept[..blocks]
         .par_iter_mut()
+        .zip(density.par_chunks_mut(LAYER_BLOCK))
+        .zip(pressure.par_chunks_mut(LAYER_BLOCK))
+        .zip(inv_density.par_chunks_mut(LAYER_BLOCK))
+        .zip(pressure_term.par_chunks_mut(LAYER_BLOCK))
         .enumerate()
-        .with_min_len(256)
-        .map(|(i, rho)| {
-            let q = me.pos.get(i);
-            let cell = src.cells[a].coords(src.grid, i);
+        .map(|(block, ((((store, rho), p), inv), pt))| {
+            store.clear();
             let h2 = f64x4::splat(src.h2);
-            // Counted in floating point, which vectorises (exact far beyond
-            // any neighbour count).
-            let mut pairs = f64x4::ZERO;
-            let rows = src.grid.rows(cell, q, src.h);
-            let mut sum_over = |pos, cells: &CellList| {
-                let mut s = f64x4::ZERO;
-                gather_lanes(&rows.runs(&cells.cell_start), q, pos, |_, r2| {
-                    s += model.density_w4(r2);
-                    pairs += f64x4::ONE & r2.simd_lt(h2);
-                });
-                lane_sum(s.to_array())
-            };
-            let mut sum = 0.0;
-            for &b in &src.sph[a] {
-                sum += src.phases[b].mass * sum_over(&src.fluid[b].pos, &src.cells[b]);
+            let mut pairs = 0;
+            for l in 0..rho.len() {
+                let i = range.start + block * LAYER_BLOCK + l;
+                let q = me.pos.get(i);
+                let rows = src.grid.rows(src.cells[a].coords(src.grid, i), q, src.h);
+                let mut sum = 0.0;
+                for k in 0..sets {
+                    let (pos, cells) = set_of(src, a, k);
+                    let mut w = f64x4::ZERO;
+                    // Counted in floating point, which vectorises.
+                    let mut n = f64x4::ZERO;
+                    scan(
+                        &rows.runs(&cells.cell_start),
+                        q,
+                        src.h,
+                        pos,
+                        |r2| {
+                            w += model.density_w4(r2);
+                            n += f64x4::ONE & r2.simd_lt(h2);
+                        },
+                        |first, mask, image| store.push_block(first, mask, image),
+                    );
+                    store.close();
+                    let mass = src.sph[a]
+                        .get(k)
+                        .map_or(props.wall_mass, |&b| src.phases[b].mass);
+                    sum += mass * lane_sum(w.to_array());
+                    pairs += lane_sum(n.to_array()) as u64;
+                }
+                rho[l] = sum * props.density_norm;
+                (p[l], inv[l], pt[l]) = props.eos.state(rho[l], clamp);
             }
-            sum += props.wall_mass * sum_over(&src.boundary.pos, src.boundary_cells);
-            *rho = sum * props.density_norm;
-            lane_sum(pairs.to_array()) as u64
+            pairs
         })
         .sum()
 }
@@ -438,8 +479,11 @@ fn add_pairs(acc: &mut [f64x4; 3], f: [f64x4; 3], lanes: &HitLanes) {
     }
 }
 
-/// Accelerations of phase `a`: SPH pair terms with its sources and the walls,
-/// gravity, and CSF surface tension from its own colour field.
+/// Accelerations of phase `a` (all of its particles, each searching its
+/// own hit lists): SPH pair terms with its sources and the walls, gravity,
+/// and CSF surface tension from its own colour field. The wcsph scheme's
+/// pass: its continuity rates are taken at other positions, so there are no
+/// hit lists to reuse.
 pub fn force_pass<M: Model>(
     model: &M,
     src: &Sources,
@@ -448,212 +492,260 @@ pub fn force_pass<M: Model>(
     acc: &mut [[Real; 3]],
     surface: &mut [u8],
 ) -> u64 {
-    let me = &src.fluid[a];
-    let props = &src.phases[a];
-    let sigma = props.surface_tension;
-    let colour = fp.need_colour || sigma > 0.0;
-    let c_a = props.eos.sound_speed();
-    let g = fp.gravity;
     acc.par_iter_mut()
         .zip(surface.par_iter_mut())
         .enumerate()
         .with_min_len(128)
         .map(|(i, (out, surf))| {
             SCRATCH.with_borrow_mut(|scratch| {
-                let q = me.pos.get(i);
-                let cell = src.cells[a].coords(src.grid, i);
-                let si = Side::of(me, props, i);
-                let thr = props.surface_threshold;
-                // Curvature CSF: normals from the rate pass, unit where reliable.
-                let unit = |n: [Real; 3]| {
-                    let m2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                    if m2 > thr * thr {
-                        let inv = 1.0 / m2.sqrt();
-                        Some([n[0] * inv, n[1] * inv, n[2] * inv])
-                    } else {
-                        None
-                    }
-                };
-                let unit_i = if fp.curvature_csf {
-                    unit(me.normal[i])
-                } else {
-                    None
-                };
-                let rows = src.grid.rows(cell, q, src.h);
-                let mut pairs = 0u64;
-                let mut acc = [f64x4::ZERO; 3];
-                let mut normal = [f64x4::ZERO; 3];
-                let mut lap = f64x4::ZERO;
-                let (mut div, mut moment) = (0.0, 0.0);
-                // Keeps r above zero in the lanes: the r = 0 terms are masked.
-                let tiny = f64x4::splat(1e-24 * src.h2);
-                for &b in &src.sph[a] {
-                    let other = &src.fluid[b];
-                    let pb = &src.phases[b];
-                    let c = 0.5 * (c_a + pb.eos.sound_speed());
-                    let own = b == a;
-                    // The thesis' colour field: the particle itself belongs in
-                    // the Laplacian sum (without it the bulk value is not zero).
-                    let colour_sums = own && colour && !fp.curvature_csf;
-                    let hits = &mut scratch.fluid;
-                    hits.collect(&rows.runs(&src.cells[b].cell_start), q, src.h, &other.pos);
-                    pairs += hits.len() as u64;
-                    for lanes in hits.chunks() {
-                        let nb = Neighbours::of(other, pb, lanes.j);
-                        if colour_sums {
-                            let vol = lanes.valid * f64x4::splat(pb.mass) * nb.inv_density;
-                            let (gf, lp) = fp.colour.grad_and_laplacian_inside4(lanes.r2);
-                            let gfc = vol * gf;
-                            for k in 0..3 {
-                                normal[k] += gfc * lanes.d[k];
-                            }
-                            lap += vol * lp;
-                        }
-                        let r = lanes.r2.fast_max(tiny).sqrt();
-                        let f = model.pair(&si, &nb, c, lanes.d, lanes.r2, r);
-                        add_pairs(&mut acc, f, &lanes);
-                    }
-                    if own && fp.curvature_csf && sigma > 0.0 {
-                        let Some(ni) = unit_i else { continue };
-                        gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
-                            if let Some(nj) = unit(other.normal[j]) {
-                                let gw =
-                                    pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
-                                // div n = sum V_j (n_j - n_i) . grad W, normalised by
-                                // the first moment so a truncated kernel is not under-counted.
-                                div += gw
-                                    * ((nj[0] - ni[0]) * d[0]
-                                        + (nj[1] - ni[1]) * d[1]
-                                        + (nj[2] - ni[2]) * d[2]);
-                                moment -= gw * r2 / 3.0;
-                            }
-                        });
-                    }
-                }
-                // Walls mirror the particle's density and pressure, the pressure
-                // raised by the hydrostatic head between them, and never pull.
-                // A particle closer to a wall particle than the nominal distance
-                // (half its spacing plus half the wall's) also feels a contact
-                // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
-                // own pressure is zero, cannot sink through the floor.
-                let rho_i = si.density;
-                let walls = &src.boundary;
-                let (mut near, mut sw, mut swd) =
-                    (f64x4::splat(Real::INFINITY), f64x4::ZERO, [f64x4::ZERO; 3]);
-                let wall_hits = &mut scratch.walls;
-                wall_hits.collect(
-                    &rows.runs(&src.boundary_cells.cell_start),
-                    q,
-                    src.h,
-                    &walls.pos,
-                );
-                pairs += wall_hits.len() as u64;
-                for lanes in wall_hits.chunks() {
-                    near = near.fast_min(lanes.masked_r2);
-                    let w = model.density_w4(lanes.masked_r2);
-                    sw += w;
-                    for k in 0..3 {
-                        swd[k] += w * lanes.d[k];
-                    }
-                }
-                let nearest2 = near.to_array().into_iter().fold(Real::INFINITY, Real::min);
-                let (sw, swd) = (lane_sum(sw.to_array()), swd.map(|v| lane_sum(v.to_array())));
-                let mut acc_i = g;
-                // The kernel pressure of the wall layers fades as a fast
-                // particle reaches them (the gradient vanishes at r = 0), and a
-                // particle level with the first layer is pushed sideways by it:
-                // a force along the wall normal, growing with the depth inside
-                // the nominal distance to the walls' centroid (less the slack),
-                // stops it before it crosses.
-                if sw > 0.0 {
-                    let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
-                    let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-                    // The slack: particles at rest against a wall (compressed,
-                    // or off the calibration lattice) feel nothing.
-                    let depth_n = props.wall_normal_distance - props.wall_normal_slack - dn;
-                    if depth_n > 0.0 && dn > 0.0 {
-                        let k =
-                            props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
-                        acc_i[0] += k * c[0];
-                        acc_i[1] += k * c[1];
-                        acc_i[2] += k * c[2];
-                    }
-                }
-                let depth = props.wall_contact_distance - nearest2.sqrt();
-                let p_own = if depth > 0.0 {
-                    si.pressure.max(props.wall_contact_stiffness * depth)
-                } else {
-                    si.pressure
-                };
-                let p_i = p_own.max(0.0);
-                let i_side = Side {
-                    pressure: p_i,
-                    pressure_term: p_i * si.inv_density * si.inv_density,
-                    ..si
-                };
-                let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
-                let wall_mass = props.wall_mass;
-                let splat = f64x4::splat;
-                for lanes in wall_hits.chunks() {
-                    let d = lanes.d;
-                    let head = splat(-rho_i)
-                        * (splat(g[0]) * d[0] + splat(g[1]) * d[1] + splat(g[2]) * d[2]);
-                    let wall_pressure = (splat(p_own) + head).fast_max(f64x4::ZERO);
-                    let vel = if fp.free_slip {
-                        si.vel.map(splat)
-                    } else {
-                        let lane = |v: &[Real]| f64x4::new(lanes.j.map(|j| v[j]));
-                        [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)]
-                    };
-                    let wall = Neighbours {
-                        mass: wall_mass,
-                        viscosity: wall_viscosity,
-                        inv_density: splat(si.inv_density),
-                        pressure_term: wall_pressure * splat(si.inv_density * si.inv_density),
-                        pressure: wall_pressure,
-                        vel,
-                    };
-                    let r = lanes.r2.fast_max(tiny).sqrt();
-                    let f = model.pair(&i_side, &wall, c_a, d, lanes.r2, r);
-                    add_pairs(&mut acc, f, &lanes);
-                }
-                for k in 0..3 {
-                    acc_i[k] += lane_sum(acc[k].to_array());
-                }
-                let normal = normal.map(|v| lane_sum(v.to_array()));
-                let lap = lane_sum(lap.to_array());
-                *surf = 0;
-                if fp.curvature_csf {
-                    if unit_i.is_some() {
-                        *surf = 1;
-                        if sigma > 0.0 && moment > 0.0 {
-                            // Brackbill CSF per unit volume: sigma kappa n, kappa = -div n_hat.
-                            let kappa = -div / moment;
-                            let n = me.normal[i];
-                            let k = sigma * kappa / rho_i;
-                            acc_i[0] += k * n[0];
-                            acc_i[1] += k * n[1];
-                            acc_i[2] += k * n[2];
-                        }
-                    }
-                } else if colour {
-                    let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
-                    if n2 > thr * thr {
-                        *surf = 1;
-                        if sigma > 0.0 {
-                            // Thesis eq. 2.20, a force per unit volume: -sigma lap(c) n / |n|.
-                            let k = -sigma * lap / (n2.sqrt() * rho_i);
-                            acc_i[0] += k * normal[0];
-                            acc_i[1] += k * normal[1];
-                            acc_i[2] += k * normal[2];
-                        }
-                    }
-                }
-                *out = acc_i;
+                let q = src.fluid[a].pos.get(i);
+                let rows = src.grid.rows(src.cells[a].coords(src.grid, i), q, src.h);
+                let (f, flag, pairs) = particle_force(model, src, a, fp, i, scratch, |k, hits| {
+                    let (pos, cells) = set_of(src, a, k);
+                    hits.collect(&rows.runs(&cells.cell_start), q, src.h, pos);
+                });
+                (*out, *surf) = (f, flag);
                 pairs
             })
         })
         .sum()
+}
+
+/// `force_pass` for phase `a`'s particles `range` (their slices `acc` and
+/// `surface`), over the hit lists `density_layer` kept for them (the seed
+/// scheme: density and forces at the same positions).
+#[allow(clippy::too_many_arguments)]
+pub fn force_layer<M: Model>(
+    model: &M,
+    src: &Sources,
+    a: usize,
+    fp: &ForceParams,
+    range: Range<usize>,
+    acc: &mut [[Real; 3]],
+    surface: &mut [u8],
+    kept: &[HitStore],
+) -> u64 {
+    let sets = src.sph[a].len() + 1;
+    acc.par_chunks_mut(LAYER_BLOCK)
+        .zip(surface.par_chunks_mut(LAYER_BLOCK))
+        .zip(kept.par_iter())
+        .enumerate()
+        .map(|(block, ((acc, surf), store))| {
+            SCRATCH.with_borrow_mut(|scratch| {
+                let mut pairs = 0;
+                for l in 0..acc.len() {
+                    let i = range.start + block * LAYER_BLOCK + l;
+                    let q = src.fluid[a].pos.get(i);
+                    let (f, flag, n) = particle_force(model, src, a, fp, i, scratch, |k, hits| {
+                        hits.load(store.list(l * sets + k), q, set_of(src, a, k).0, src.grid);
+                    });
+                    (acc[l], surf[l]) = (f, flag);
+                    pairs += n;
+                }
+                pairs
+            })
+        })
+        .sum()
+}
+
+/// The acceleration of particle `i` of phase `a`, its surface flag and its
+/// pair count; `fill(k, hits)` puts its hits in set k (`set_of`) into `hits`.
+#[inline(always)]
+fn particle_force<M: Model>(
+    model: &M,
+    src: &Sources,
+    a: usize,
+    fp: &ForceParams,
+    i: usize,
+    scratch: &mut Scratch,
+    mut fill: impl FnMut(usize, &mut Hits),
+) -> ([Real; 3], u8, u64) {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    let sigma = props.surface_tension;
+    let colour = fp.need_colour || sigma > 0.0;
+    let c_a = props.eos.sound_speed();
+    let g = fp.gravity;
+    let q = me.pos.get(i);
+    let cell = src.cells[a].coords(src.grid, i);
+    let si = Side::of(me, props, i);
+    let thr = props.surface_threshold;
+    // Curvature CSF: normals from the rate pass, unit where reliable.
+    let unit = |n: [Real; 3]| {
+        let m2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if m2 > thr * thr {
+            let inv = 1.0 / m2.sqrt();
+            Some([n[0] * inv, n[1] * inv, n[2] * inv])
+        } else {
+            None
+        }
+    };
+    let unit_i = if fp.curvature_csf {
+        unit(me.normal[i])
+    } else {
+        None
+    };
+    let mut pairs = 0u64;
+    let mut acc = [f64x4::ZERO; 3];
+    let mut normal = [f64x4::ZERO; 3];
+    let mut lap = f64x4::ZERO;
+    let (mut div, mut moment) = (0.0, 0.0);
+    // Keeps r above zero in the lanes: the r = 0 terms are masked.
+    let tiny = f64x4::splat(1e-24 * src.h2);
+    for (k, &b) in src.sph[a].iter().enumerate() {
+        let other = &src.fluid[b];
+        let pb = &src.phases[b];
+        let c = 0.5 * (c_a + pb.eos.sound_speed());
+        let own = b == a;
+        // The thesis' colour field: the particle itself belongs in
+        // the Laplacian sum (without it the bulk value is not zero).
+        let colour_sums = own && colour && !fp.curvature_csf;
+        let hits = &mut scratch.fluid;
+        fill(k, hits);
+        pairs += hits.len() as u64;
+        for lanes in hits.chunks() {
+            let nb = Neighbours::of(other, pb, lanes.j);
+            if colour_sums {
+                let vol = lanes.valid * f64x4::splat(pb.mass) * nb.inv_density;
+                let (gf, lp) = fp.colour.grad_and_laplacian_inside4(lanes.r2);
+                let gfc = vol * gf;
+                for k in 0..3 {
+                    normal[k] += gfc * lanes.d[k];
+                }
+                lap += vol * lp;
+            }
+            let r = lanes.r2.fast_max(tiny).sqrt();
+            let f = model.pair(&si, &nb, c, lanes.d, lanes.r2, r);
+            add_pairs(&mut acc, f, &lanes);
+        }
+        if own && fp.curvature_csf && sigma > 0.0 {
+            let Some(ni) = unit_i else { continue };
+            gather(src, cell, q, &other.pos, &src.cells[b], |j, d, r2| {
+                if let Some(nj) = unit(other.normal[j]) {
+                    let gw = pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
+                    // div n = sum V_j (n_j - n_i) . grad W, normalised by
+                    // the first moment so a truncated kernel is not under-counted.
+                    div += gw
+                        * ((nj[0] - ni[0]) * d[0]
+                            + (nj[1] - ni[1]) * d[1]
+                            + (nj[2] - ni[2]) * d[2]);
+                    moment -= gw * r2 / 3.0;
+                }
+            });
+        }
+    }
+    // Walls mirror the particle's density and pressure, the pressure
+    // raised by the hydrostatic head between them, and never pull.
+    // A particle closer to a wall particle than the nominal distance
+    // (half its spacing plus half the wall's) also feels a contact
+    // pressure rho0 c^2 depth / spacing: an under-dense splash, whose
+    // own pressure is zero, cannot sink through the floor.
+    let rho_i = si.density;
+    let walls = &src.boundary;
+    let (mut near, mut sw, mut swd) = (f64x4::splat(Real::INFINITY), f64x4::ZERO, [f64x4::ZERO; 3]);
+    let wall_hits = &mut scratch.walls;
+    fill(src.sph[a].len(), wall_hits);
+    pairs += wall_hits.len() as u64;
+    for lanes in wall_hits.chunks() {
+        near = near.fast_min(lanes.masked_r2);
+        let w = model.density_w4(lanes.masked_r2);
+        sw += w;
+        for k in 0..3 {
+            swd[k] += w * lanes.d[k];
+        }
+    }
+    let nearest2 = near.to_array().into_iter().fold(Real::INFINITY, Real::min);
+    let (sw, swd) = (lane_sum(sw.to_array()), swd.map(|v| lane_sum(v.to_array())));
+    let mut acc_i = g;
+    // The kernel pressure of the wall layers fades as a fast
+    // particle reaches them (the gradient vanishes at r = 0), and a
+    // particle level with the first layer is pushed sideways by it:
+    // a force along the wall normal, growing with the depth inside
+    // the nominal distance to the walls' centroid (less the slack),
+    // stops it before it crosses.
+    if sw > 0.0 {
+        let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
+        let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        // The slack: particles at rest against a wall (compressed,
+        // or off the calibration lattice) feel nothing.
+        let depth_n = props.wall_normal_distance - props.wall_normal_slack - dn;
+        if depth_n > 0.0 && dn > 0.0 {
+            let k = props.wall_contact_stiffness * depth_n / (rho_i * props.spacing * dn);
+            acc_i[0] += k * c[0];
+            acc_i[1] += k * c[1];
+            acc_i[2] += k * c[2];
+        }
+    }
+    let depth = props.wall_contact_distance - nearest2.sqrt();
+    let p_own = if depth > 0.0 {
+        si.pressure.max(props.wall_contact_stiffness * depth)
+    } else {
+        si.pressure
+    };
+    let p_i = p_own.max(0.0);
+    let i_side = Side {
+        pressure: p_i,
+        pressure_term: p_i * si.inv_density * si.inv_density,
+        ..si
+    };
+    let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
+    let wall_mass = props.wall_mass;
+    let splat = f64x4::splat;
+    for lanes in wall_hits.chunks() {
+        let d = lanes.d;
+        let head = splat(-rho_i) * (splat(g[0]) * d[0] + splat(g[1]) * d[1] + splat(g[2]) * d[2]);
+        let wall_pressure = (splat(p_own) + head).fast_max(f64x4::ZERO);
+        let vel = if fp.free_slip {
+            si.vel.map(splat)
+        } else {
+            let lane = |v: &[Real]| f64x4::new(lanes.j.map(|j| v[j]));
+            [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)]
+        };
+        let wall = Neighbours {
+            mass: wall_mass,
+            viscosity: wall_viscosity,
+            inv_density: splat(si.inv_density),
+            pressure_term: wall_pressure * splat(si.inv_density * si.inv_density),
+            pressure: wall_pressure,
+            vel,
+        };
+        let r = lanes.r2.fast_max(tiny).sqrt();
+        let f = model.pair(&i_side, &wall, c_a, d, lanes.r2, r);
+        add_pairs(&mut acc, f, &lanes);
+    }
+    for k in 0..3 {
+        acc_i[k] += lane_sum(acc[k].to_array());
+    }
+    let normal = normal.map(|v| lane_sum(v.to_array()));
+    let lap = lane_sum(lap.to_array());
+    let mut surf = 0;
+    if fp.curvature_csf {
+        if unit_i.is_some() {
+            surf = 1;
+            if sigma > 0.0 && moment > 0.0 {
+                // Brackbill CSF per unit volume: sigma kappa n, kappa = -div n_hat.
+                let kappa = -div / moment;
+                let n = me.normal[i];
+                let k = sigma * kappa / rho_i;
+                acc_i[0] += k * n[0];
+                acc_i[1] += k * n[1];
+                acc_i[2] += k * n[2];
+            }
+        }
+    } else if colour {
+        let n2 = normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2];
+        if n2 > thr * thr {
+            surf = 1;
+            if sigma > 0.0 {
+                // Thesis eq. 2.20, a force per unit volume: -sigma lap(c) n / |n|.
+                let k = -sigma * lap / (n2.sqrt() * rho_i);
+                acc_i[0] += k * normal[0];
+                acc_i[1] += k * normal[1];
+                acc_i[2] += k * normal[2];
+            }
+        }
+    }
+    (acc_i, surf, pairs)
 }
 
 /// Continuity equation of phase `a` (wcsph): d rho_i/dt = rho_i sum_j V_j

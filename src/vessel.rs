@@ -230,6 +230,12 @@ impl ConverterCfg {
         self.contains_in(&self.revolved(), p, clearance)
     }
 
+    /// `contains(p, 0.0)` with the profile built once, for many points.
+    pub fn inside_test(self) -> impl Fn([Real; 3]) -> bool + Sync {
+        let v = self.revolved();
+        move |p| self.contains_in(&v, p, 0.0)
+    }
+
     fn contains_in(&self, v: &Revolved, p: [Real; 3], clearance: Real) -> bool {
         let [r, z] = v.local(p);
         self.radius_at(z).is_some_and(|rad| r <= rad) && v.distance([r, z]) >= clearance
@@ -385,6 +391,12 @@ impl DrumCfg {
     /// (from the mantle only, at open ends).
     pub fn contains(&self, p: [Real; 3], clearance: Real) -> bool {
         self.contains_in(&self.revolved(), p, clearance)
+    }
+
+    /// `contains(p, 0.0)` with the profile built once, for many points.
+    pub fn inside_test(self) -> impl Fn([Real; 3]) -> bool + Sync {
+        let v = self.revolved();
+        move |p| self.contains_in(&v, p, 0.0)
     }
 
     fn contains_in(&self, v: &Revolved, p: [Real; 3], clearance: Real) -> bool {

@@ -88,14 +88,14 @@ impl Simulation {
                 f.pos.z.len(),
                 f.acc.len(),
                 f.density.len(),
-                f.drho.len(),
                 f.pressure.len(),
                 f.inv_density.len(),
                 f.pressure_term.len(),
-                f.normal.len(),
                 f.surface.len(),
             ];
-            if lens.iter().any(|&l| l != m) {
+            // The continuity arrays are empty in the seed scheme.
+            let continuity = [f.drho.len(), f.normal.len()];
+            if lens.iter().any(|&l| l != m) || continuity.iter().any(|&l| l != m && l != 0) {
                 return Err(format!(
                     "phase {}: the checkpoint's particle arrays differ in length",
                     p.name
