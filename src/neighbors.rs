@@ -609,6 +609,17 @@ pub struct HitStore {
     image: Vec<u8>,
 }
 
+/// `v.push(x)`, growing the buffer by a quarter, not doubling it: the
+/// stores keep their size from step to step, and doubling would leave a
+/// quarter of them unused on average.
+#[inline(always)]
+fn push_tight<T>(v: &mut Vec<T>, x: T) {
+    if v.len() == v.capacity() {
+        v.reserve_exact(v.capacity() / 4 + 64);
+    }
+    v.push(x);
+}
+
 /// One kept list: its blocks.
 #[derive(Clone, Copy)]
 pub struct KeptList<'a> {
@@ -630,16 +641,16 @@ impl HitStore {
     #[inline(always)]
     pub fn push_block(&mut self, first: usize, mask: u64, image: u8) {
         if mask != 0 {
-            self.first.push(first as u32);
-            self.mask.push(mask);
-            self.image.push(image);
+            push_tight(&mut self.first, first as u32);
+            push_tight(&mut self.mask, mask);
+            push_tight(&mut self.image, image);
         }
     }
 
     /// Closes the open list.
     #[inline(always)]
     pub fn close(&mut self) {
-        self.ends.push(self.first.len() as u32);
+        push_tight(&mut self.ends, self.first.len() as u32);
     }
 
     /// The k-th list closed.
@@ -692,7 +703,6 @@ pub struct CellList {
     pub cell_start: Vec<u32>,
     /// Cell index of each (sorted) particle.
     pub cell_of: Vec<u32>,
-    unsorted: Vec<u32>,
     cursor: Vec<u32>,
 }
 
@@ -702,12 +712,13 @@ impl CellList {
     pub fn build(&mut self, grid: &Grid, pos: &Vec3s, order: &mut Vec<u32>) {
         let n = pos.len();
         let nc = grid.n_cells();
-        self.unsorted.clear();
-        self.unsorted
+        // Cells in the old order first; rewritten in the new one below.
+        self.cell_of.clear();
+        self.cell_of
             .extend((0..n).map(|i| grid.index(grid.coords(pos.get(i))) as u32));
         self.cell_start.clear();
         self.cell_start.resize(nc + 1, 0);
-        for &c in &self.unsorted {
+        for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;
         }
         for k in 0..nc {
@@ -717,14 +728,14 @@ impl CellList {
         self.cursor.extend_from_slice(&self.cell_start[..nc]);
         order.clear();
         order.resize(n, 0);
-        for (i, &c) in self.unsorted.iter().enumerate() {
+        for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut self.cursor[c as usize];
             order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        self.cell_of.clear();
-        self.cell_of
-            .extend(order.iter().map(|&o| self.unsorted[o as usize]));
+        for (c, w) in self.cell_start.windows(2).enumerate() {
+            self.cell_of[w[0] as usize..w[1] as usize].fill(c as u32);
+        }
     }
 
     pub fn coords(&self, grid: &Grid, i: usize) -> [usize; 3] {
