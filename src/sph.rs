@@ -663,6 +663,8 @@ fn particle_force<M: Model>(
     // a force along the wall normal, growing with the depth inside
     // the nominal distance to the walls' centroid (less the slack),
     // stops it before it crosses.
+    // The wall normal, towards the particle, where walls are in view.
+    let mut wall_normal = None;
     if sw > 0.0 {
         let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
         let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
@@ -674,6 +676,9 @@ fn particle_force<M: Model>(
             acc_i[0] += k * c[0];
             acc_i[1] += k * c[1];
             acc_i[2] += k * c[2];
+        }
+        if dn > 0.0 {
+            wall_normal = Some(c.map(|v| v / dn));
         }
     }
     let depth = props.wall_contact_distance - nearest2.sqrt();
@@ -691,6 +696,34 @@ fn particle_force<M: Model>(
     let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
     let wall_mass = props.wall_mass;
     let splat = f64x4::splat;
+    // No slip at the wall face, not at the first wall layer half a wall
+    // spacing behind it (Morris, Fox & Zhu 1997): a wall particle takes the
+    // velocity that continues the particle's linearly through the wall's
+    // at the face, v_B = v_w - (d_B / d_A) (v_A - v_w), with d_A and d_B the
+    // distances of the particle and of the wall particle to the face along
+    // the wall normal. d_B / d_A is capped at 1 (beta = 1 + d_B / d_A at 2;
+    // Morris et al. cap it at 1.5, which leaves the Poiseuille case 6.7 %
+    // fast), so a particle at the face is not held fast; without a normal
+    // it is 0.
+    let half_wall = props.wall_contact_distance - 0.5 * props.spacing;
+    let (n_hat, d_a) = match wall_normal {
+        Some(n) if !fp.free_slip => {
+            let mut first_layer = f64x4::splat(Real::INFINITY);
+            for lanes in wall_hits.chunks() {
+                let along =
+                    lanes.d[0] * splat(n[0]) + lanes.d[1] * splat(n[1]) + lanes.d[2] * splat(n[2]);
+                // Padding lanes repeat the first hit: they leave the minimum as it is.
+                first_layer = first_layer.fast_min(along);
+            }
+            let first = first_layer
+                .to_array()
+                .into_iter()
+                .fold(Real::INFINITY, Real::min);
+            (n, first - half_wall)
+        }
+        _ => ([0.0; 3], Real::INFINITY),
+    };
+    let extrapolation_cap = splat(1.0);
     for lanes in wall_hits.chunks() {
         let d = lanes.d;
         let head = splat(-rho_i) * (splat(g[0]) * d[0] + splat(g[1]) * d[1] + splat(g[2]) * d[2]);
@@ -699,7 +732,15 @@ fn particle_force<M: Model>(
             si.vel.map(splat)
         } else {
             let lane = |v: &[Real]| f64x4::new(lanes.j.map(|j| v[j]));
-            [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)]
+            let v_w = [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)];
+            let along = d[0] * splat(n_hat[0]) + d[1] * splat(n_hat[1]) + d[2] * splat(n_hat[2]);
+            let d_b = (along - splat(d_a)).fast_max(f64x4::ZERO);
+            let ratio = if d_a > 0.0 {
+                (d_b / splat(d_a)).fast_min(extrapolation_cap)
+            } else {
+                extrapolation_cap
+            };
+            [0, 1, 2].map(|k| v_w[k] - ratio * (splat(si.vel[k]) - v_w[k]))
         };
         let wall = Neighbours {
             mass: wall_mass,

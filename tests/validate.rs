@@ -70,12 +70,10 @@ fn head_on_pair_conserves_momentum_and_gives_the_contact_laws_restitution() {
     assert_case("dem-pair");
 }
 
-/// Poiseuille flow between plates (Morris et al. 1997) within 5 % of the
-/// series solution. Known miss (the report shows it): the no-slip sits near
-/// the first wall-particle layer, not the wall face, so the flow is 13 %
-/// too fast (docs/validation.md).
+/// Poiseuille flow between plates (Morris et al. 1997): layer-averaged
+/// profile RMS and centre-line speed within 5 % of the series solution. It
+/// fails without the no-slip extrapolation to the wall face (13 % fast).
 #[test]
-#[ignore = "known miss: centre-line 13.7 % fast, no-slip at the wall particles rather than the face"]
 fn poiseuille_profile_follows_the_series_solution() {
     assert_case("poiseuille");
 }
