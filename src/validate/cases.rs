@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 /// A case that blew up: the instability's message.
 pub type CaseError = String;
 
-fn parse(name: &str, text: &str, sets: &[String]) -> Case {
+pub(crate) fn parse(name: &str, text: &str, sets: &[String]) -> Case {
     let overrides: Vec<Override> = sets
         .iter()
         .map(|s| Override::parse(s).expect("validation override"))

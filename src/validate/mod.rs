@@ -5,6 +5,7 @@
 //! call the same functions and assert the same tolerances.
 
 pub mod cases;
+pub mod ladder;
 pub mod plot;
 
 use plot::{Figure, Legend, Series, Style};
@@ -17,6 +18,8 @@ pub enum Status {
     Pass,
     Fail,
     NotRun,
+    /// Reported, not judged (a baseline shown for comparison).
+    Info,
 }
 
 impl Status {
@@ -28,6 +31,7 @@ impl Status {
             Status::Pass => "pass",
             Status::Fail => "**FAIL**",
             Status::NotRun => "not run",
+            Status::Info => "info",
         }
     }
 }
@@ -143,8 +147,8 @@ pub const CASES: &[CaseDef] = &[
     },
     CaseDef {
         name: "density-ratio",
-        about: "density-ratio ladder (water-air to steel-oxygen)",
-        run: None,
+        about: "still gas over liquid at density ratios 1 to 7000, SPH-DEM against pure SPH",
+        run: Some(ladder::report),
     },
     CaseDef {
         name: "jet-cavity",
@@ -178,14 +182,11 @@ pub fn case_names() -> Vec<&'static str> {
 
 fn not_run(name: &'static str) -> CaseReport {
     let (title, why) = match name {
-        "density-ratio" => (
-            "Density-ratio ladder",
-            "A column of liquid under gas at density ratios from water-air (830) to steel-oxygen (5000-7000), checking the interface stays sharp and the liquid's hydrostatics hold; not implemented yet.",
-        ),
-        _ => (
+        "jet-cavity" => (
             "Jet cavity (Banks & Chandrasekhara)",
             "Not in this report yet: the reduced-size sweep in tests/converter.rs asserts the trends, and docs/validation.md gives its depths (a third of the Banks-Chandrasekhara band, a known miss).",
         ),
+        _ => (name, "Not implemented yet."),
     };
     let mut r = CaseReport::new(name, title, why);
     r.checks.push(Check {
@@ -303,6 +304,11 @@ pub mod tol {
     /// integrated contact law.
     pub const RESTITUTION: f64 = 0.03;
     pub const POISEUILLE: f64 = 0.05;
+    /// Density-ratio ladder: largest interface drift, in spacings.
+    pub const LADDER_DRIFT: f64 = 1.0;
+    /// Spurious speeds below sqrt(2 g dx LADDER_HOP): kinetic energy that
+    /// lifts a particle less than LADDER_HOP spacings.
+    pub const LADDER_HOP: f64 = 1.0;
 }
 
 fn hydrostatic(_: Set) -> CaseReport {

@@ -1,0 +1,680 @@
+//! Case 6, the density-ratio ladder: a still two-layer tank, gas over
+//! liquid, at density ratios 1, 10, 100, 1000 and 7000, SPH-DEM against pure
+//! SPH (thesis chapter 4): interface position, spurious speeds, stability.
+//! The set-up and measurement ([`rung`]) and the report ([`report`]).
+
+use super::cases::{self, CaseError};
+use super::plot::{Figure, Legend, Series, Style};
+use super::{CaseReport, Check, Set, Status, check, tol};
+use crate::simulation::Simulation;
+use std::time::Instant;
+
+/// The rungs: (gas density ratio, liquid density). Water-like liquid up to
+/// 1000:1, steel over a gas of density 1 at the top.
+pub const RUNGS: [(f64, f64); 5] = [
+    (1.0, 1000.0),
+    (10.0, 1000.0),
+    (100.0, 1000.0),
+    (1000.0, 1000.0),
+    (7000.0, 7000.0),
+];
+
+const G: f64 = 9.81;
+
+/// The thesis' steel-oxygen pair (0.038 and 0.00038 kg, K = 5e5 N/m^1.5,
+/// eta = 5): its reduced mass. Every rung's contact has the thesis' K / m*
+/// and eta / sqrt(m* K), so the same contact time and restitution.
+const THESIS_M_EFF: f64 = 0.038 * 0.00038 / (0.038 + 0.00038);
+const THESIS_K: f64 = 5.0e5;
+const THESIS_ETA: f64 = 5.0;
+
+/// The interface model of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// SPH within each phase and the walls, DEM contact across the interface.
+    SphDem,
+    /// Every phase in one SPH sum (thesis chapter 4's failing baseline).
+    PureSph,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::SphDem => "SPH-DEM",
+            Mode::PureSph => "pure SPH",
+        }
+    }
+    fn coupling(self) -> &'static str {
+        match self {
+            Mode::SphDem => "sph-dem",
+            Mode::PureSph => "pure-sph",
+        }
+    }
+}
+
+/// The tank of one rung: a column of 8 x 8 particles, periodic in x and y,
+/// between a floor and a lid, liquid under gas.
+#[derive(Clone, Debug)]
+pub struct Tank {
+    pub ratio: f64,
+    pub mode: Mode,
+    pub liquid_density: f64,
+    /// Particle spacing of both phases (m); h = 2.5 dx.
+    pub dx: f64,
+    pub liquid_layers: usize,
+    pub gas_layers: usize,
+    /// Sound speed of both phases (m/s): p = c^2 (rho - rho0).
+    pub sound_speed: f64,
+    /// Kinematic viscosity of both phases (m^2/s).
+    pub nu: f64,
+    pub dt: f64,
+    pub end_time: f64,
+    /// Gas among liquid feels the liquid's pressure gradient (`dem.buoyancy`).
+    pub buoyancy: bool,
+    /// Contact radius / h (`dem.radius_factor`); the gas's bottom layer
+    /// starts 2 r above the liquid's top layer.
+    pub radius_factor: f64,
+}
+
+/// Particles across x and y: the least a periodic axis allows (3 h).
+const ACROSS: usize = 8;
+
+impl Tank {
+    /// The case's tank at `ratio` (liquid density `liquid`), `mode`, run
+    /// for `end_time` seconds.
+    pub fn new(ratio: f64, liquid: f64, mode: Mode, end_time: f64) -> Self {
+        Self {
+            ratio,
+            mode,
+            liquid_density: liquid,
+            dx: 0.01,
+            liquid_layers: 8,
+            gas_layers: 8,
+            sound_speed: 10.0,
+            nu: 5.0e-3,
+            dt: 2.5e-4,
+            end_time,
+            buoyancy: true,
+            radius_factor: 0.25,
+        }
+    }
+
+    pub fn gas_density(&self) -> f64 {
+        self.liquid_density / self.ratio
+    }
+    pub fn h(&self) -> f64 {
+        2.5 * self.dx
+    }
+
+    /// The summed density of a uniform lattice over its rest density: the
+    /// seed scheme sums the raw poly6 kernel (0.9954 at h = 2.5 dx).
+    fn lattice_factor(&self) -> f64 {
+        let poly6 = crate::kernels::Poly6::new(self.h());
+        crate::geometry::lattice_sums(self.dx, self.h(), |r2| poly6.w(r2)).0 * self.dx.powi(3)
+    }
+
+    /// The layers' heights, bottom up, of each phase in hydrostatic
+    /// balance: the gas under its own weight below the lid, the liquid
+    /// under its own and the gas's; each layer is as thick as makes its
+    /// summed density that of its pressure. Also the liquid's surface, the
+    /// gas's bottom face and the lid.
+    fn layers(&self) -> (Vec<f64>, Vec<f64>, [f64; 3]) {
+        let c2 = self.sound_speed * self.sound_speed;
+        let s = self.lattice_factor();
+        // From the top down: (depth of each layer's centre, thickness),
+        // the total depth and the pressure at the bottom.
+        let column = |rho0: f64, n: usize, load: f64| {
+            let mut out = Vec::with_capacity(n);
+            let (mut depth, mut p) = (0.0, load);
+            for _ in 0..n {
+                let mut dz = self.dx;
+                for _ in 0..4 {
+                    let pc = p + rho0 * G * 0.5 * dz;
+                    dz = self.dx * s * rho0 / (rho0 + pc / c2);
+                }
+                out.push((depth + 0.5 * dz, dz));
+                depth += dz;
+                p += rho0 * G * dz;
+            }
+            (out, depth, p)
+        };
+        let (gas, gas_depth, gas_load) = column(self.gas_density(), self.gas_layers, 0.0);
+        let (liquid, surface, _) = column(self.liquid_density, self.liquid_layers, gas_load);
+        // The gas's bottom layer touches the liquid's top one: centres 2 r
+        // apart (or a spacing, if more), in both modes.
+        let reach = (2.0 * self.radius_factor * self.h()).max(self.dx);
+        let gas_bottom = surface - liquid[0].0 + reach - 0.5 * gas[gas.len() - 1].1;
+        let lid = gas_bottom + gas_depth;
+        let liquid = liquid.iter().rev().map(|&(d, _)| surface - d).collect();
+        let gas = gas.iter().rev().map(|&(d, _)| lid - d).collect();
+        (liquid, gas, [surface, gas_bottom, lid])
+    }
+
+    /// The lid's height (m).
+    pub fn height(&self) -> f64 {
+        self.layers().2[2]
+    }
+
+    /// The case file, its particle files written into `dir`.
+    pub fn write(&self, dir: &std::path::Path) -> Result<String, CaseError> {
+        let w = ACROSS as f64 * self.dx;
+        let (liquid, gas, [_, _, top]) = self.layers();
+        for (name, layers) in [("liquid", &liquid), ("gas", &gas)] {
+            let mut csv = String::from("x,y,z\n");
+            for &z in layers {
+                for j in 0..ACROSS {
+                    for i in 0..ACROSS {
+                        let (x, y) = ((i as f64 + 0.5) * self.dx, (j as f64 + 0.5) * self.dx);
+                        csv.push_str(&format!("{x},{y},{z}\n"));
+                    }
+                }
+            }
+            std::fs::write(dir.join(format!("{name}.csv")), csv).map_err(|e| e.to_string())?;
+        }
+        let (rho_l, rho_g) = (self.liquid_density, self.gas_density());
+        let (m_l, m_g) = (rho_l * self.dx.powi(3), rho_g * self.dx.powi(3));
+        let m_eff = m_l * m_g / (m_l + m_g);
+        let stiffness = THESIS_K / THESIS_M_EFF * m_eff;
+        let damping = THESIS_ETA / (THESIS_M_EFF * THESIS_K).sqrt() * (m_eff * stiffness).sqrt();
+        Ok(format!(
+            r#"
+[simulation]
+scheme = "seed"
+coupling = "{coupling}"
+end_time = {end}
+output_interval = {end}
+dt = {dt}
+[kernel]
+h = {h}
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [{w}, {w}, {top}]
+periodic = ["x", "y"]
+[[phase]]
+name = "liquid"
+kind = "liquid"
+rest_density = {rho_l}
+spacing = {dx}
+eos = "ideal-gas"
+stiffness = {k}
+viscosity = {mu_l}
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = {rho_g}
+spacing = {dx}
+eos = "ideal-gas"
+stiffness = {k}
+viscosity = {mu_g}
+[dem]
+radius_factor = {rf}
+stiffness = {stiffness}
+damping = {damping}
+friction = 0.5
+buoyancy = {buoyancy}
+[[initial]]
+phase = "liquid"
+file = "liquid.csv"
+[[initial]]
+phase = "gas"
+file = "gas.csv"
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [{w}, {w}, {top}]
+"#,
+            coupling = self.mode.coupling(),
+            end = self.end_time,
+            dt = self.dt,
+            h = self.h(),
+            dx = self.dx,
+            k = self.sound_speed * self.sound_speed,
+            mu_l = rho_l * self.nu,
+            mu_g = rho_g * self.nu,
+            rf = self.radius_factor,
+            buoyancy = self.buoyancy,
+        ))
+    }
+
+    /// The speed whose kinetic energy lifts a particle one spacing,
+    /// sqrt(2 g dx), times `tol::LADDER_HOP`.
+    pub fn speed_tolerance(&self) -> f64 {
+        (2.0 * G * self.dx * tol::LADDER_HOP).sqrt()
+    }
+}
+
+/// What one rung measured.
+#[derive(Clone, Debug)]
+pub struct Rung {
+    pub tank: Tank,
+    pub particles: (usize, usize),
+    /// Simulated time reached: the end time unless it became unstable.
+    pub reached: f64,
+    /// The instability's message, if the run stopped on one.
+    pub unstable: Option<String>,
+    /// Particles deleted (out of the domain or through a wall), per phase,
+    /// and when the first went.
+    pub deleted: (u64, u64),
+    pub first_loss: Option<f64>,
+    /// When a particle first exceeded `Tank::speed_tolerance`.
+    pub first_fast: Option<f64>,
+    /// The interface: midway between the mean heights of the liquid's top
+    /// layer and the gas's bottom layer (64 particles each). Its largest
+    /// |drift| from the start and its drift at the end, in spacings.
+    pub drift_max: f64,
+    pub drift_end: f64,
+    /// The mean gap between those two layers, in spacings, at the start
+    /// (2 r / dx) and at the end.
+    pub gap_start: f64,
+    pub gap_end: f64,
+    /// Largest particle speed and largest RMS speed of each phase (liquid,
+    /// gas) over the run (m/s).
+    pub max_speed: (f64, f64),
+    pub rms_speed: (f64, f64),
+    /// Most gas particles seen more than a spacing below the initial
+    /// interface, and liquid more than a spacing above it.
+    pub gas_below: usize,
+    pub liquid_above: usize,
+    /// (t, interface drift in spacings) at 200 samples.
+    pub history: Vec<(f64, f64)>,
+    /// Wall time of the run (s).
+    pub seconds: f64,
+}
+
+impl Rung {
+    /// Ran to the end without an instability or a lost particle.
+    pub fn stable(&self) -> bool {
+        self.unstable.is_none() && self.deleted == (0, 0)
+    }
+    pub fn mixed(&self) -> bool {
+        self.gas_below > 0 || self.liquid_above > 0
+    }
+    /// Every criterion of a still tank.
+    pub fn still(&self) -> bool {
+        let v = self.tank.speed_tolerance();
+        self.stable()
+            && !self.mixed()
+            && self.drift_max < tol::LADDER_DRIFT
+            && self.max_speed.0 < v
+            && self.max_speed.1 < v
+            && self.rms_speed.0 < v
+            && self.rms_speed.1 < v
+    }
+}
+
+fn speeds(f: &crate::particles::PhaseParticles) -> (f64, f64) {
+    let (mut max2, mut sum2) = (0.0f64, 0.0);
+    for i in 0..f.len() {
+        let v = f.vel.get(i);
+        let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        max2 = max2.max(v2);
+        sum2 += v2;
+    }
+    (max2.sqrt(), (sum2 / f.len().max(1) as f64).sqrt())
+}
+
+/// Mean of the `n` largest (`top`) or smallest heights.
+fn layer_mean(z: &[f64], n: usize, top: bool) -> f64 {
+    let mut z = z.to_vec();
+    z.sort_by(f64::total_cmp);
+    let n = n.min(z.len()).max(1);
+    let part = if top { &z[z.len() - n..] } else { &z[..n] };
+    part.iter().sum::<f64>() / n as f64
+}
+
+/// Runs one rung to its end time (or its instability) and measures it.
+pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
+    let start = Instant::now();
+    let dir = std::env::temp_dir().join(format!(
+        "sphdem-validate-ladder-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let sim = tank.write(&dir).and_then(|text| {
+        let path = dir.join("ladder.toml");
+        Simulation::try_new(cases::parse(&path.to_string_lossy(), &text, &[]))
+    });
+    std::fs::remove_dir_all(&dir).ok();
+    let mut sim = sim?;
+    let particles = (sim.fluid[0].len(), sim.fluid[1].len());
+    let (layer, dx) = (ACROSS * ACROSS, tank.dx);
+    let measure = |sim: &Simulation| {
+        let top = layer_mean(&sim.fluid[0].pos.z, layer, true);
+        let bottom = layer_mean(&sim.fluid[1].pos.z, layer, false);
+        (0.5 * (top + bottom), (bottom - top) / dx)
+    };
+    let (z0, gap_start) = measure(&sim);
+    let v_tol = tank.speed_tolerance();
+    let (mut drift_max, mut max_speed, mut rms_speed) =
+        (0.0f64, (0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    let (mut gas_below, mut liquid_above) = (0, 0);
+    let (mut first_loss, mut first_fast) = (None, None);
+    let mut history = vec![(0.0, 0.0)];
+    let mut unstable = None;
+    let sample = tank.end_time / 200.0;
+    let mut next = sample;
+    let mut last = (z0, gap_start);
+    while sim.time < tank.end_time - 1e-9 {
+        if let Err(e) = sim.step() {
+            unstable = Some(e.to_string());
+            break;
+        }
+        let (l, g) = (speeds(&sim.fluid[0]), speeds(&sim.fluid[1]));
+        max_speed = (max_speed.0.max(l.0), max_speed.1.max(g.0));
+        rms_speed = (rms_speed.0.max(l.1), rms_speed.1.max(g.1));
+        if first_fast.is_none() && l.0.max(g.0) >= v_tol {
+            first_fast = Some(sim.time);
+        }
+        if first_loss.is_none() && sim.deleted.iter().any(|&d| d > 0) {
+            first_loss = Some(sim.time);
+        }
+        if sim.fluid.iter().any(|f| f.len() < layer) {
+            continue;
+        }
+        last = measure(&sim);
+        drift_max = drift_max.max((last.0 - z0).abs() / dx);
+        let count = |z: &[f64], f: &dyn Fn(f64) -> bool| z.iter().filter(|&&z| f(z)).count();
+        gas_below = gas_below.max(count(&sim.fluid[1].pos.z, &|z| z < z0 - dx));
+        liquid_above = liquid_above.max(count(&sim.fluid[0].pos.z, &|z| z > z0 + dx));
+        if sim.time >= next - 1e-9 {
+            next += sample;
+            history.push((sim.time, (last.0 - z0) / dx));
+        }
+    }
+    Ok(Rung {
+        tank: tank.clone(),
+        particles,
+        reached: sim.time,
+        unstable,
+        deleted: (sim.deleted[0], sim.deleted[1]),
+        first_loss,
+        first_fast,
+        drift_max,
+        drift_end: (last.0 - z0) / dx,
+        gap_start,
+        gap_end: last.1,
+        max_speed,
+        rms_speed,
+        gas_below,
+        liquid_above,
+        history,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The runs of a set: (ratio, liquid density, mode, simulated seconds).
+fn runs(set: Set) -> Vec<(f64, f64, Mode, f64)> {
+    match set {
+        Set::Quick => vec![
+            (1000.0, 1000.0, Mode::SphDem, 0.5),
+            (7000.0, 7000.0, Mode::SphDem, 1.0),
+            (7000.0, 7000.0, Mode::PureSph, 0.25),
+        ],
+        Set::Full => RUNGS
+            .iter()
+            .flat_map(|&(r, l)| [(r, l, Mode::SphDem, 1.0), (r, l, Mode::PureSph, 1.0)])
+            .collect(),
+    }
+}
+
+/// The full set's longer run of the top rung (s).
+pub const LONG_RUN: f64 = 3.0;
+
+fn ratio_name(r: f64) -> String {
+    format!("{r}:1")
+}
+
+fn summary(r: &Rung) -> String {
+    let t = &r.tank;
+    let end = match &r.unstable {
+        Some(e) => format!(
+            "unstable at {:.3} s ({})",
+            r.reached,
+            e.lines().nth(1).unwrap_or("").trim()
+        ),
+        None => format!("{:.2} s", r.reached),
+    };
+    let when = |t: Option<f64>| t.map_or("never".to_string(), |t| format!("{t:.4} s"));
+    format!(
+        "{} {} ({} / {} kg/m^3), {} + {} particles, {end} in {:.1} s wall: interface drift max {:.2} (end {:+.2}) spacings, layer gap {:.2} -> {:.2} spacings; largest speed liquid {:.3} / gas {:.3} m/s (first above {:.2} m/s: {}), largest RMS {:.3} / {:.3} m/s; lost {} / {} (first: {}); across the interface {} gas, {} liquid.",
+        r.tank.mode.name(),
+        ratio_name(t.ratio),
+        t.liquid_density,
+        t.gas_density(),
+        r.particles.0,
+        r.particles.1,
+        r.seconds,
+        r.drift_max,
+        r.drift_end,
+        r.gap_start,
+        r.gap_end,
+        r.max_speed.0,
+        r.max_speed.1,
+        t.speed_tolerance(),
+        when(r.first_fast),
+        r.rms_speed.0,
+        r.rms_speed.1,
+        r.deleted.0,
+        r.deleted.1,
+        when(r.first_loss),
+        r.gas_below,
+        r.liquid_above,
+    )
+}
+
+/// The report of case 6.
+pub fn report(set: Set) -> CaseReport {
+    let mut r = CaseReport::new(
+        "density-ratio",
+        "Density-ratio ladder: still gas over liquid, SPH-DEM against pure SPH",
+        "A still tank, 8 x 8 particles across (periodic in x and y, the least a periodic axis allows: 3 h), 8 layers of liquid under 8 of gas between a floor and a lid (two wall layers each), dx = 0.01 m for both phases, h = 2.5 dx. Seed scheme (the thesis' Mueller kernels, p = k (rho - rho0), its integrator), c = sqrt(k) = 10 m/s for both phases (gH/c^2 under 2 %), nu = 5e-3 m^2/s for both (the seed integrator damps every mode only for nu > c^2 dt / 8 = 3.1e-3), dt = 2.5e-4 s fixed (CFL 0.2). Liquid 1000 kg/m^3 with gas at 1000, 100, 10 and 1 (ratios 1 to 1000); steel 7000 with gas at 1 (7000:1). SPH-DEM: each phase sums SPH over itself and the walls, liquid and gas meet by the DEM contact (radius h/4, the thesis' K / m* and eta / sqrt(m* K), friction 0.5, buoyancy on as in the converter examples); pure SPH: one SPH sum over both phases. Start at rest in hydrostatic balance: each layer as thick as makes its summed density that of its pressure, the liquid loaded by the gas, the gas's bottom layer 2 r above the liquid's top one. Interface: midway between the mean heights of the liquid's top layer and the gas's bottom layer; drift in spacings. Spurious speed tolerance sqrt(2 g dx) = 0.44 m/s: the speed whose kinetic energy would lift a particle one spacing. The full set runs every ratio in both modes for 1 s (and the 7000:1 SPH-DEM tank for 3 s), about 200 s on this 2-core machine; the quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s), about 25 s.",
+    );
+    let mut rungs: Vec<Rung> = vec![];
+    for (ratio, liquid, mode, end) in runs(set) {
+        match rung(&Tank::new(ratio, liquid, mode, end)) {
+            Ok(x) => rungs.push(x),
+            Err(e) => {
+                r = r.unstable(&format!("{} {}", mode.name(), ratio_name(ratio)), &e);
+            }
+        }
+    }
+    let dem: Vec<&Rung> = rungs
+        .iter()
+        .filter(|x| x.tank.mode == Mode::SphDem)
+        .collect();
+    let pure: Vec<&Rung> = rungs
+        .iter()
+        .filter(|x| x.tank.mode == Mode::PureSph)
+        .collect();
+    let v_tol = Tank::new(1.0, 1000.0, Mode::SphDem, 1.0).speed_tolerance();
+    let list = |f: &dyn Fn(&Rung) -> String| {
+        dem.iter()
+            .map(|x| format!("{} at {}", f(x), ratio_name(x.tank.ratio)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let all = |f: &dyn Fn(&Rung) -> bool| !dem.is_empty() && dem.iter().all(|x| f(x));
+    r.checks.push(check(
+        "SPH-DEM: runs to the end, no particle lost",
+        "stable",
+        list(&|x| {
+            if x.stable() {
+                format!("{:.2} s, none lost", x.reached)
+            } else if let Some(t) = x.unstable.as_ref().map(|_| x.reached) {
+                format!("unstable at {t:.3} s")
+            } else {
+                format!("{} + {} lost", x.deleted.0, x.deleted.1)
+            }
+        }),
+        "every ratio",
+        all(&|x| x.stable()),
+    ));
+    r.checks.push(check(
+        "SPH-DEM: particles over a spacing across the interface (gas below, liquid above)",
+        "0",
+        list(&|x| format!("{} / {}", x.gas_below, x.liquid_above)),
+        "0",
+        all(&|x| !x.mixed()),
+    ));
+    r.checks.push(check(
+        "SPH-DEM: interface drift, largest over the run (spacings)",
+        "0",
+        list(&|x| format!("{:.2}", x.drift_max)),
+        "< 1 spacing",
+        all(&|x| x.drift_max < tol::LADDER_DRIFT),
+    ));
+    r.checks.push(check(
+        "SPH-DEM: largest RMS speed, liquid / gas (m/s)",
+        "0 (at rest)",
+        list(&|x| format!("{:.3} / {:.3}", x.rms_speed.0, x.rms_speed.1)),
+        &format!("< sqrt(2 g dx) = {v_tol:.2} m/s"),
+        all(&|x| x.rms_speed.0 < v_tol && x.rms_speed.1 < v_tol),
+    ));
+    r.checks.push(check(
+        "SPH-DEM: largest particle speed, liquid / gas (m/s)",
+        "0 (at rest)",
+        list(&|x| format!("{:.3} / {:.3}", x.max_speed.0, x.max_speed.1)),
+        &format!("< sqrt(2 g dx) = {v_tol:.2} m/s"),
+        all(&|x| x.max_speed.0 < v_tol && x.max_speed.1 < v_tol),
+    ));
+    let mut long = None;
+    if set == Set::Full {
+        let (ratio, liquid) = RUNGS[RUNGS.len() - 1];
+        match rung(&Tank::new(ratio, liquid, Mode::SphDem, LONG_RUN)) {
+            Ok(x) => {
+                r.checks.push(check(
+                    &format!(
+                        "SPH-DEM {} over {LONG_RUN} s: runs to the end, no particle lost",
+                        ratio_name(ratio)
+                    ),
+                    "stable",
+                    match (&x.unstable, x.first_loss) {
+                        (Some(_), _) => format!("unstable at {:.3} s", x.reached),
+                        (None, Some(t)) => format!(
+                            "{} + {} lost, the first at {t:.3} s; largest gas speed {:.1} m/s",
+                            x.deleted.0, x.deleted.1, x.max_speed.1
+                        ),
+                        (None, None) => format!(
+                            "{:.2} s, none lost; largest gas speed {:.2} m/s",
+                            x.reached, x.max_speed.1
+                        ),
+                    },
+                    "stable",
+                    x.stable(),
+                ));
+                long = Some(x);
+            }
+            Err(e) => {
+                r = r.unstable(
+                    &format!("SPH-DEM {} over {LONG_RUN} s", ratio_name(ratio)),
+                    &e,
+                )
+            }
+        }
+    }
+    // Pure SPH: reported, not judged, except that the top rung must show
+    // why the thesis replaced it (chapter 4).
+    for x in &pure {
+        r.checks.push(Check {
+            metric: format!("pure SPH {} (information)", ratio_name(x.tank.ratio)),
+            reference: "-".into(),
+            result: format!(
+                "{}; drift {:.2}, gap {:.2} spacings; largest speed {:.2} / {:.2} m/s, RMS {:.2} / {:.2} m/s; lost {} / {}; across {} / {}",
+                if x.stable() {
+                    format!("{:.2} s", x.reached)
+                } else if x.unstable.is_some() {
+                    format!("unstable at {:.3} s", x.reached)
+                } else {
+                    format!("{:.2} s with losses", x.reached)
+                },
+                x.drift_max,
+                x.gap_end,
+                x.max_speed.0,
+                x.max_speed.1,
+                x.rms_speed.0,
+                x.rms_speed.1,
+                x.deleted.0,
+                x.deleted.1,
+                x.gas_below,
+                x.liquid_above,
+            ),
+            tolerance: "-".into(),
+            status: Status::Info,
+        });
+    }
+    if let Some(top) = pure
+        .iter()
+        .max_by(|a, b| a.tank.ratio.total_cmp(&b.tank.ratio))
+    {
+        r.checks.push(check(
+            &format!(
+                "pure SPH {} is not still (thesis chapter 4)",
+                ratio_name(top.tank.ratio)
+            ),
+            "SPH-DEM needed at high ratios",
+            if top.still() {
+                "still: passes every SPH-DEM criterion".into()
+            } else {
+                format!(
+                    "not still: largest gas speed {:.2} m/s, RMS {:.2} m/s",
+                    top.max_speed.1, top.rms_speed.1
+                )
+            },
+            "misses a criterion above",
+            !top.still(),
+        ));
+    }
+    for x in rungs.iter().chain(&long) {
+        r.notes.push(summary(x));
+    }
+    if set == Set::Quick {
+        r.notes.push(
+            "The quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s); `sphdem validate` (full) runs every ratio in both modes for 1 s and the 7000:1 SPH-DEM tank for 3 s.".into(),
+        );
+    }
+    let mut fig = Figure::new(
+        "Density-ratio ladder: spurious speeds",
+        "log10 (liquid density / gas density)",
+        "log10 (speed / sqrt(2 g dx))",
+    );
+    fig.legend = Legend::UpperLeft;
+    let pts = |set: &[&Rung], f: &dyn Fn(&Rung) -> f64| -> Vec<(f64, f64)> {
+        set.iter()
+            .map(|x| (x.tank.ratio.log10(), (f(x) / v_tol).max(1e-6).log10()))
+            .collect()
+    };
+    let xmax = RUNGS[RUNGS.len() - 1].0.log10();
+    fig.series.push(Series::new(
+        "tolerance: lifts a particle one spacing",
+        Style::Dashed,
+        0,
+        vec![(0.0, 0.0), (xmax, 0.0)],
+    ));
+    // Open squares the largest speeds, dots the largest RMS; blue and
+    // green SPH-DEM's gas and liquid, red and orange pure SPH's.
+    for (runs, name, gas, liquid) in [(&dem, "SPH-DEM", 1, 3), (&pure, "pure SPH", 2, 5)] {
+        fig.series.push(Series::new(
+            format!("{name}: largest gas speed"),
+            Style::Squares,
+            gas,
+            pts(runs, &|x| x.max_speed.1),
+        ));
+        fig.series.push(Series::new(
+            format!("{name}: largest gas RMS speed"),
+            Style::Points,
+            gas,
+            pts(runs, &|x| x.rms_speed.1),
+        ));
+        fig.series.push(Series::new(
+            format!("{name}: largest liquid speed"),
+            Style::Squares,
+            liquid,
+            pts(runs, &|x| x.max_speed.0),
+        ));
+    }
+    fig.x_range = Some((-0.2, xmax + 0.2));
+    fig.y_range = Some((-1.5, 2.5));
+    r.figure = Some(fig);
+    r
+}
