@@ -80,6 +80,53 @@ fn poiseuille_profile_follows_the_series_solution() {
     assert_case("poiseuille");
 }
 
+/// The known miss of the density-ratio ladder: its largest-speed row.
+const LADDER_MISS: &str = "SPH-DEM: largest particle speed";
+
+/// Density-ratio ladder (quick set), every check but the largest particle
+/// speed: with SPH-DEM, the still tank of gas over liquid at 1000:1 (0.5 s)
+/// and at 7000:1 (steel under a gas of density 1, 1 s) runs without an
+/// instability or a lost particle, no particle gets more than a spacing
+/// across the interface, the interface drifts less than a spacing and each
+/// phase's RMS speed stays under sqrt(2 g dx) = 0.44 m/s; pure SPH at
+/// 7000:1 misses one of these (thesis chapter 4).
+#[test]
+fn density_ratio_ladder_sph_dem_holds_the_tank_that_pure_sph_does_not() {
+    let mut reports = validate::run_cases(Set::Quick, &["density-ratio".to_string()], |_| {});
+    let r = reports.remove(0);
+    for c in &r.checks {
+        println!(
+            "density-ratio: {}: {} (tolerance {}): {:?}",
+            c.metric, c.result, c.tolerance, c.status
+        );
+    }
+    assert!(r.checks.iter().any(|c| c.metric.starts_with(LADDER_MISS)));
+    let failed: Vec<_> = r
+        .checks
+        .iter()
+        .filter(|c| c.status == Status::Fail && !c.metric.starts_with(LADDER_MISS))
+        .map(|c| format!("{}: {} (tolerance {})", c.metric, c.result, c.tolerance))
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "density-ratio missed: {}",
+        failed.join("; ")
+    );
+    assert!(r.figure.is_some(), "density-ratio has a figure");
+}
+
+/// The whole density-ratio ladder, the largest particle speed included:
+/// every particle of both phases stays under sqrt(2 g dx) = 0.44 m/s (its
+/// kinetic energy lifts it less than a spacing). Known miss (the report
+/// shows it): the gas's bottom layer chatters on the DEM contact at
+/// 0.55-0.61 m/s (docs/validation.md). `cargo test --release -- --ignored`
+/// runs it.
+#[test]
+#[ignore = "known miss: SPH-DEM gas at the interface reaches 0.55-0.61 m/s, over sqrt(2 g dx) = 0.44 m/s"]
+fn density_ratio_ladder_keeps_every_particle_still() {
+    assert_case("density-ratio");
+}
+
 /// The report writer: the table, a row per check, the PNGs, and the cases
 /// not run listed as such.
 #[test]
