@@ -104,3 +104,29 @@ fn the_report_lists_every_check_and_writes_the_figures() {
     assert!(!dir.join("jet-cavity.png").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A figure with a panel below renders both into one PNG, taller.
+#[test]
+fn a_figure_with_a_panel_below_renders_into_one_taller_png() {
+    use validate::plot::{Figure, Series, Style, render};
+    let dir = std::env::temp_dir().join(format!("sphdem-validate-panels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut top = Figure::new("top", "x", "y");
+    top.series
+        .push(Series::new("a", Style::Line, 1, vec![(0.0, 0.0), (1.0, 1.0)]));
+    let mut below = Figure::new("below", "t", "d");
+    below
+        .series
+        .push(Series::new("b", Style::Points, 2, vec![(0.0, 1.0), (1.0, 0.0)]));
+    top.below = Some(Box::new(below));
+    let path = dir.join("panels.png");
+    render(&top, &path).unwrap();
+    let png = std::fs::read(&path).unwrap();
+    // IHDR: width and height, big-endian, at bytes 16..24.
+    let (w, h) = (
+        u32::from_be_bytes(png[16..20].try_into().unwrap()),
+        u32::from_be_bytes(png[20..24].try_into().unwrap()),
+    );
+    assert_eq!((w, h), (960, 1200));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -17,6 +17,9 @@ pub enum Status {
     Pass,
     Fail,
     NotRun,
+    /// A measured figure without a target it could miss: neither a pass nor
+    /// a fail.
+    Info,
 }
 
 impl Status {
@@ -28,6 +31,7 @@ impl Status {
             Status::Pass => "pass",
             Status::Fail => "**FAIL**",
             Status::NotRun => "not run",
+            Status::Info => "measured",
         }
     }
 }
@@ -229,9 +233,13 @@ pub fn write_report(
         seconds
     )
     .unwrap();
+    let info = match count(Status::Info) {
+        0 => String::new(),
+        n => format!("; {n} figures measured without a target they could miss"),
+    };
     writeln!(
         md,
-        "**{pass} checks passed, {fail} failed**; {not_run} cases not run. References: `shared/reference/validation.md`.\n"
+        "**{pass} checks passed, {fail} failed**; {not_run} cases not run{info}. References: `shared/reference/validation.md`.\n"
     )
     .unwrap();
     if fail > 0 {

@@ -62,6 +62,8 @@ pub struct Figure {
     /// Axis ranges; `None` fits the data with a 5 % margin.
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
+    /// A second panel drawn under this one, in the same PNG.
+    pub below: Option<Box<Figure>>,
 }
 
 impl Figure {
@@ -78,6 +80,7 @@ impl Figure {
             legend: Legend::UpperLeft,
             x_range: None,
             y_range: None,
+            below: None,
         }
     }
 }
@@ -123,12 +126,32 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws `fig` into a 960 x 640 PNG at `path`.
+/// Draws `fig` into a 960 x 640 PNG at `path` (960 x 1200 with a panel
+/// below).
 pub fn render(fig: &Figure, path: &Path) -> Result<(), String> {
     register()?;
     let e = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (960, 640)).into_drawing_area();
+    let height = if fig.below.is_some() { 1200 } else { 640 };
+    let root = BitMapBackend::new(path, (960, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
+    match &fig.below {
+        None => draw(fig, &root, path)?,
+        Some(below) => {
+            let (top, bottom) = root.split_vertically(600);
+            draw(fig, &top, path)?;
+            draw(below, &bottom, path)?;
+        }
+    }
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
+
+fn draw(
+    fig: &Figure,
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    path: &Path,
+) -> Result<(), String> {
+    let e = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
     let all = || {
         fig.series
@@ -138,7 +161,7 @@ pub fn render(fig: &Figure, path: &Path) -> Result<(), String> {
     };
     let (x0, x1) = fig.x_range.unwrap_or_else(|| range(all().map(|p| p.0)));
     let (y0, y1) = fig.y_range.unwrap_or_else(|| range(all().map(|p| p.1)));
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(&fig.title, (FAMILY, 26))
         .margin(20)
         .x_label_area_size(60)
@@ -210,6 +233,5 @@ pub fn render(fig: &Figure, path: &Path) -> Result<(), String> {
         .border_style(BLACK)
         .draw()
         .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
     Ok(())
 }
