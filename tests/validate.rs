@@ -3,11 +3,10 @@
 //! of its checks misses its tolerance (sphdem::validate::tol), so a physics
 //! regression fails CI. References: shared/reference/validation.md.
 
-use sphdem::validate::{self, Set, Status};
+use sphdem::validate::{self, Set, Status, cavity};
 
-/// Runs one case of the quick set, prints its rows and notes, and asserts
-/// that no check failed.
-fn assert_case(name: &str) -> validate::CaseReport {
+/// Runs one case of the quick set and prints its rows and notes.
+fn run_case(name: &str) -> validate::CaseReport {
     let mut reports = validate::run_cases(Set::Quick, &[name.to_string()], |_| {});
     assert_eq!(reports.len(), 1, "case {name} exists");
     let r = reports.remove(0);
@@ -20,14 +19,32 @@ fn assert_case(name: &str) -> validate::CaseReport {
     for n in &r.notes {
         println!("{name}: {n}");
     }
+    r
+}
+
+/// Asserts that no check of `r` for which `asserted` holds failed, and that
+/// the case has a figure.
+fn assert_checks(r: &validate::CaseReport, asserted: impl Fn(&validate::Check) -> bool) {
     let failed: Vec<_> = r
         .checks
         .iter()
-        .filter(|c| c.status == Status::Fail)
+        .filter(|c| asserted(c) && c.status == Status::Fail)
         .map(|c| format!("{}: {} (tolerance {})", c.metric, c.result, c.tolerance))
         .collect();
-    assert!(failed.is_empty(), "{name} missed: {}", failed.join("; "));
-    assert!(r.figure.is_some(), "{name} has a figure");
+    assert!(
+        failed.is_empty(),
+        "{} missed: {}",
+        r.name,
+        failed.join("; ")
+    );
+    assert!(r.figure.is_some(), "{} has a figure", r.name);
+}
+
+/// Runs one case of the quick set, prints its rows and notes, and asserts
+/// that no check failed.
+fn assert_case(name: &str) -> validate::CaseReport {
+    let r = run_case(name);
+    assert_checks(&r, |_| true);
     r
 }
 
@@ -80,28 +97,98 @@ fn poiseuille_profile_follows_the_series_solution() {
     assert_case("poiseuille");
 }
 
+/// Jet cavity (case 7, quick set): three lance heights at 15 m/s and one at
+/// 25 m/s. Asserted: the depth falls as the lance rises and grows with the
+/// jet's momentum, the jet digs a cavity deeper than a water spacing, the
+/// particle accounting with seeding and deletion is exact every step, gas
+/// leaves through the open top and no water through the walls. The depths
+/// against the Banks-Chandrasekhara band are a known miss (the ignored test
+/// below; docs/validation.md).
+#[test]
+fn jet_cavity_depth_falls_with_lance_height_and_grows_with_jet_momentum() {
+    let r = run_case("jet-cavity");
+    let trends = r
+        .checks
+        .iter()
+        .filter(|c| !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m)))
+        .count();
+    assert!(trends >= 5, "the trend and accounting checks are there");
+    assert_checks(&r, |c| {
+        !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m))
+    });
+}
+
+/// The issue-5 target of the jet cavity: the mean depth inside the
+/// Banks-Chandrasekhara band (K = 6.4 to 7.8, allowing 25 %) at every lance
+/// height. Known miss: the depths are 30-50 % of the band's shallow edge.
+#[test]
+#[ignore = "known miss: cavity depths about a third to a half of the Banks-Chandrasekhara band"]
+fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band() {
+    assert_case("jet-cavity");
+}
+
 /// The report writer: the table, a row per check, the PNGs, and the cases
 /// not run listed as such.
 #[test]
 fn the_report_lists_every_check_and_writes_the_figures() {
     let dir = std::env::temp_dir().join(format!("sphdem-validate-report-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let only: Vec<String> = ["dem-pair", "jet-cavity"].map(String::from).to_vec();
-    let reports = validate::run_cases(Set::Quick, &only, |_| {});
+    let only: Vec<String> = ["dem-pair"].map(String::from).to_vec();
+    let mut reports = validate::run_cases(Set::Quick, &only, |_| {});
+    // A case without a run, as `run_cases` lists one.
+    reports.push(validate::CaseReport {
+        name: "not-run",
+        title: "A case not run".into(),
+        setup: "Not implemented yet.".into(),
+        checks: vec![validate::Check {
+            metric: "-".into(),
+            reference: "-".into(),
+            result: "-".into(),
+            tolerance: "-".into(),
+            status: Status::NotRun,
+        }],
+        figure: None,
+        notes: vec![],
+        seconds: 0.0,
+    });
+    // A measured figure without a target: neither passed nor failed.
+    reports.push(validate::CaseReport {
+        name: "measured",
+        title: "A figure without a target".into(),
+        setup: "-".into(),
+        checks: vec![validate::Check {
+            metric: "frequency".into(),
+            reference: "none".into(),
+            result: "4.2 Hz".into(),
+            tolerance: "none".into(),
+            status: Status::Info,
+        }],
+        figure: None,
+        notes: vec![],
+        seconds: 0.0,
+    });
+    assert!(reports.iter().all(|r| r.passed()));
     let path = validate::write_report(&reports, Set::Quick, 1.0, &dir).unwrap();
     let md = std::fs::read_to_string(&path).unwrap();
     assert!(md.contains("| case | metric | reference | result | tolerance | pass/fail |"));
     let rows = md.lines().filter(|l| l.starts_with("| dem-pair |")).count();
     assert_eq!(rows, reports[0].checks.len());
+    assert!(md.contains("| not-run | - | - | - | - | not run |"), "{md}");
+    assert!(md.contains("1 cases not run; 1 figures measured"), "{md}");
     assert!(
-        md.contains("| jet-cavity | - | - | - | - | not run |"),
+        md.contains("| measured | frequency | none | 4.2 Hz | none | measured |"),
+        "{md}"
+    );
+    let passed = reports[0].checks.len();
+    assert!(
+        md.contains(&format!("**{passed} checks passed, 0 failed**")),
         "{md}"
     );
     assert!(md.contains("![") && md.contains("(dem-pair.png)"));
     let png = std::fs::read(dir.join("dem-pair.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 10_000, "a figure with text, not a blank image");
-    assert!(!dir.join("jet-cavity.png").exists());
+    assert!(!dir.join("not-run.png").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -112,12 +199,19 @@ fn a_figure_with_a_panel_below_renders_into_one_taller_png() {
     let dir = std::env::temp_dir().join(format!("sphdem-validate-panels-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut top = Figure::new("top", "x", "y");
-    top.series
-        .push(Series::new("a", Style::Line, 1, vec![(0.0, 0.0), (1.0, 1.0)]));
+    top.series.push(Series::new(
+        "a",
+        Style::Line,
+        1,
+        vec![(0.0, 0.0), (1.0, 1.0)],
+    ));
     let mut below = Figure::new("below", "t", "d");
-    below
-        .series
-        .push(Series::new("b", Style::Points, 2, vec![(0.0, 1.0), (1.0, 0.0)]));
+    below.series.push(Series::new(
+        "b",
+        Style::Points,
+        2,
+        vec![(0.0, 1.0), (1.0, 0.0)],
+    ));
     top.below = Some(Box::new(below));
     let path = dir.join("panels.png");
     render(&top, &path).unwrap();

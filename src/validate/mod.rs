@@ -5,6 +5,7 @@
 //! call the same functions and assert the same tolerances.
 
 pub mod cases;
+pub mod cavity;
 pub mod plot;
 
 use plot::{Figure, Legend, Series, Style};
@@ -153,7 +154,7 @@ pub const CASES: &[CaseDef] = &[
     CaseDef {
         name: "jet-cavity",
         about: "jet cavity against Banks & Chandrasekhara",
-        run: None,
+        run: Some(cavity::jet_cavity),
     },
 ];
 
@@ -186,10 +187,7 @@ fn not_run(name: &'static str) -> CaseReport {
             "Density-ratio ladder",
             "A column of liquid under gas at density ratios from water-air (830) to steel-oxygen (5000-7000), checking the interface stays sharp and the liquid's hydrostatics hold; not implemented yet.",
         ),
-        _ => (
-            "Jet cavity (Banks & Chandrasekhara)",
-            "Not in this report yet: the reduced-size sweep in tests/converter.rs asserts the trends, and docs/validation.md gives its depths (a third of the Banks-Chandrasekhara band, a known miss).",
-        ),
+        _ => (name, "Not implemented yet."),
     };
     let mut r = CaseReport::new(name, title, why);
     r.checks.push(Check {
@@ -311,6 +309,11 @@ pub mod tol {
     /// integrated contact law.
     pub const RESTITUTION: f64 = 0.03;
     pub const POISEUILLE: f64 = 0.05;
+    /// Jet cavity: the mean depth may lie this fraction outside the
+    /// Banks-Chandrasekhara band (K = 6.4 to 7.8) on either edge.
+    pub const CAVITY_BAND: f64 = 0.25;
+    /// Jet cavity: the oscillation frequency of published water models (Hz).
+    pub const CAVITY_FREQUENCY: (f64, f64) = (3.0, 16.0);
 }
 
 fn hydrostatic(_: Set) -> CaseReport {
