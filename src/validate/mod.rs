@@ -5,6 +5,7 @@
 //! call the same functions and assert the same tolerances.
 
 pub mod cases;
+pub mod cavity;
 pub mod ladder;
 pub mod plot;
 
@@ -17,8 +18,8 @@ use std::time::Instant;
 pub enum Status {
     Pass,
     Fail,
-    NotRun,
-    /// Reported, not judged (a baseline shown for comparison).
+    /// Reported, not judged: a baseline shown for comparison, or a measured
+    /// figure without a target it could miss.
     Info,
 }
 
@@ -30,7 +31,6 @@ impl Status {
         match self {
             Status::Pass => "pass",
             Status::Fail => "**FAIL**",
-            Status::NotRun => "not run",
             Status::Info => "info",
         }
     }
@@ -110,50 +110,50 @@ pub enum Set {
 pub struct CaseDef {
     pub name: &'static str,
     pub about: &'static str,
-    run: Option<fn(Set) -> CaseReport>,
+    run: fn(Set) -> CaseReport,
 }
 
-/// Every case, in report order; those without a function are listed as not run.
+/// Every case, in report order.
 pub const CASES: &[CaseDef] = &[
     CaseDef {
         name: "hydrostatic",
         about: "tank at rest, pressure against rho g (H - z)",
-        run: Some(hydrostatic),
+        run: hydrostatic,
     },
     CaseDef {
         name: "dam-break",
         about: "Martin & Moyce surge front",
-        run: Some(dam_break),
+        run: dam_break,
     },
     CaseDef {
         name: "droplet",
         about: "cube to sphere under surface tension, zero g",
-        run: Some(droplet),
+        run: droplet,
     },
     CaseDef {
         name: "drop-oscillation",
         about: "mode-2 period of a perturbed drop against Rayleigh",
-        run: Some(drop_oscillation),
+        run: drop_oscillation,
     },
     CaseDef {
         name: "dem-pair",
         about: "head-on steel-oxygen DEM pair: momentum, restitution against damping",
-        run: Some(dem_pair),
+        run: dem_pair,
     },
     CaseDef {
         name: "poiseuille",
         about: "body-force-driven flow between plates against the series solution",
-        run: Some(poiseuille),
+        run: poiseuille,
     },
     CaseDef {
         name: "density-ratio",
         about: "still gas over liquid at density ratios 1 to 7000, SPH-DEM against pure SPH",
-        run: Some(ladder::report),
+        run: ladder::report,
     },
     CaseDef {
         name: "jet-cavity",
         about: "jet cavity against Banks & Chandrasekhara",
-        run: None,
+        run: cavity::jet_cavity,
     },
 ];
 
@@ -163,40 +163,18 @@ pub fn run_cases(set: Set, only: &[String], mut progress: impl FnMut(&str)) -> V
     CASES
         .iter()
         .filter(|c| only.is_empty() || only.iter().any(|o| o == c.name))
-        .map(|c| match c.run {
-            Some(f) => {
-                progress(c.name);
-                let start = Instant::now();
-                let mut r = f(set);
-                r.seconds = start.elapsed().as_secs_f64();
-                r
-            }
-            None => not_run(c.name),
+        .map(|c| {
+            progress(c.name);
+            let start = Instant::now();
+            let mut r = (c.run)(set);
+            r.seconds = start.elapsed().as_secs_f64();
+            r
         })
         .collect()
 }
 
 pub fn case_names() -> Vec<&'static str> {
     CASES.iter().map(|c| c.name).collect()
-}
-
-fn not_run(name: &'static str) -> CaseReport {
-    let (title, why) = match name {
-        "jet-cavity" => (
-            "Jet cavity (Banks & Chandrasekhara)",
-            "Not in this report yet: the reduced-size sweep in tests/converter.rs asserts the trends, and docs/validation.md gives its depths (a third of the Banks-Chandrasekhara band, a known miss).",
-        ),
-        _ => (name, "Not implemented yet."),
-    };
-    let mut r = CaseReport::new(name, title, why);
-    r.checks.push(Check {
-        metric: "-".into(),
-        reference: "-".into(),
-        result: "-".into(),
-        tolerance: "-".into(),
-        status: Status::NotRun,
-    });
-    r
 }
 
 /// Writes `out/report.md` and `out/<case>.png`; returns the report's path.
@@ -216,10 +194,6 @@ pub fn write_report(
             .count()
     };
     let (pass, fail) = (count(Status::Pass), count(Status::Fail));
-    let not_run = reports
-        .iter()
-        .filter(|r| r.checks.iter().all(|c| c.status == Status::NotRun))
-        .count();
     writeln!(md, "# sphdem validation report\n").unwrap();
     writeln!(
         md,
@@ -230,9 +204,13 @@ pub fn write_report(
         seconds
     )
     .unwrap();
+    let info = match count(Status::Info) {
+        0 => String::new(),
+        n => format!("; {n} rows for information only (not judged)"),
+    };
     writeln!(
         md,
-        "**{pass} checks passed, {fail} failed**; {not_run} cases not run. References: `shared/reference/validation.md`.\n"
+        "**{pass} checks passed, {fail} failed**{info}. References: `shared/reference/validation.md`.\n"
     )
     .unwrap();
     if fail > 0 {
@@ -309,6 +287,11 @@ pub mod tol {
     /// Spurious speeds below sqrt(2 g dx LADDER_HOP): kinetic energy that
     /// lifts a particle less than LADDER_HOP spacings.
     pub const LADDER_HOP: f64 = 1.0;
+    /// Jet cavity: the mean depth may lie this fraction outside the
+    /// Banks-Chandrasekhara band (K = 6.4 to 7.8) on either edge.
+    pub const CAVITY_BAND: f64 = 0.25;
+    /// Jet cavity: the oscillation frequency of published water models (Hz).
+    pub const CAVITY_FREQUENCY: (f64, f64) = (3.0, 16.0);
 }
 
 fn hydrostatic(_: Set) -> CaseReport {
