@@ -74,7 +74,7 @@ fn droplet_cube_relaxes_to_a_sphere() {
 /// as the drop's Laplace pressure is about 60 % of 2 sigma / R
 /// (docs/validation.md). `cargo test --release -- --ignored` runs it.
 #[test]
-#[ignore = "known miss: mode-2 period 28 % above Rayleigh (CSF curvature underestimated)"]
+#[ignore = "known miss: mode-2 period 28 % above Rayleigh (the Laplace pressure is about 60 % of 2 sigma / R)"]
 fn drop_oscillates_at_the_rayleigh_period() {
     assert_case("drop-oscillation");
 }
