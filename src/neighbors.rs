@@ -450,15 +450,13 @@ pub(crate) fn chunk_distances(q: [f64x4; 3], pos: &Vec3s, j0: usize) -> ([f64x4;
 }
 
 /// The particles of one set within the support of a query: index,
-/// periodic image, d = x_i - x_j and r^2, stored by component so lanes load
-/// contiguously. Entries past `len`, up to the next multiple of HIT_LANES,
+/// d = x_i - x_j and r^2, stored by component so lanes load contiguously. Entries past `len`, up to the next multiple of HIT_LANES,
 /// repeat the first hit; `chunks` masks them. The buffers grow to the most
 /// hits seen and are reused, so a worker allocates only while they grow.
 #[derive(Default)]
 pub struct Hits {
     len: usize,
     j: Vec<usize>,
-    image: Vec<u8>,
     d: [Vec<Real>; 3],
     r2: Vec<Real>,
 }
@@ -494,10 +492,7 @@ impl Hits {
         let (px, py, pz) = (&pos.x[..], &pos.y[..], &pos.z[..]);
         let mut n = 0;
         for &Run {
-            start,
-            end,
-            shift,
-            image,
+            start, end, shift, ..
         } in runs.iter()
         {
             let qs = [0, 1, 2].map(|k| f64x4::splat(q[k] - shift[k]));
@@ -514,7 +509,6 @@ impl Hits {
                     mask &= mask - 1;
                     let j = first + k;
                     self.j[n] = j;
-                    self.image[n] = image;
                     self.d[0][n] = qx - px[j];
                     self.d[1][n] = qy - py[j];
                     self.d[2][n] = qz - pz[j];
@@ -546,7 +540,6 @@ impl Hits {
                 mask &= mask - 1;
                 let d = [qs[0] - px[j], qs[1] - py[j], qs[2] - pz[j]];
                 self.j[n] = j;
-                self.image[n] = image;
                 self.d[0][n] = d[0];
                 self.d[1][n] = d[1];
                 self.d[2][n] = d[2];
@@ -566,7 +559,6 @@ impl Hits {
             let padded = n.div_ceil(HIT_LANES) * HIT_LANES;
             for k in n..padded {
                 self.j[k] = self.j[0];
-                self.image[k] = self.image[0];
                 self.r2[k] = self.r2[0];
                 for a in 0..3 {
                     self.d[a][k] = self.d[a][0];
@@ -581,7 +573,6 @@ impl Hits {
         if self.j.len() < n + HIT_LANES {
             let size = (2 * self.j.len()).max(n + HIT_LANES).max(512);
             self.j.resize(size, 0);
-            self.image.resize(size, 0);
             self.r2.resize(size, 0.0);
             for d in &mut self.d {
                 d.resize(size, 0.0);
