@@ -452,6 +452,20 @@ impl Default for OutputCfg {
 }
 
 impl Case {
+    /// The case as TOML, every default filled in (the masses and the
+    /// checkpoint interval too): it reads back to the same case, bit for bit.
+    pub fn resolved_toml(&self) -> String {
+        let mut c = self.clone();
+        for p in &mut c.phases {
+            p.mass = Some(p.mass());
+        }
+        c.output.checkpoint_interval = Some(match c.checkpoint_interval() {
+            Some(t) => CheckpointInterval::Every(t),
+            None => CheckpointInterval::Off(OffTag::Off),
+        });
+        toml::to_string(&c).expect("a validated case serialises")
+    }
+
     /// The simulated time between periodic checkpoints; None: off. By
     /// default a checkpoint follows every snapshot.
     pub fn checkpoint_interval(&self) -> Option<f64> {

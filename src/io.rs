@@ -327,6 +327,31 @@ pub struct ParticleRow {
     pub pressure: Option<Real>,
 }
 
+/// Writes `rows` as a particle CSV that `read_particle_csv` reads back to
+/// the same rows: x, y, z, vx, vy, vz, and the density when every row has one.
+pub fn write_rows_csv(path: &Path, rows: &[ParticleRow]) -> io::Result<()> {
+    let density = rows.iter().all(|r| r.density.is_some());
+    write_atomic(path, |w| {
+        writeln!(w, "x,y,z,vx,vy,vz{}", if density { ",density" } else { "" })?;
+        let mut buf = ryu::Buffer::new();
+        for r in rows {
+            let values = r
+                .pos
+                .iter()
+                .chain(&r.vel)
+                .chain(r.density.iter().take(density as usize));
+            for (k, v) in values.enumerate() {
+                if k > 0 {
+                    w.write_all(b",")?;
+                }
+                w.write_all(buf.format(*v).as_bytes())?;
+            }
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })
+}
+
 /// The longest CSV line read: a file without newlines (binary, or a device
 /// such as /dev/zero) is refused, not read whole into memory.
 const MAX_LINE: usize = 1 << 16;

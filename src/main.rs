@@ -44,6 +44,10 @@ enum Command {
         /// last snapshot.
         #[arg(long)]
         no_preview: bool,
+        /// Stop after N steps with a final snapshot, as if the end time were
+        /// reached then.
+        #[arg(long, value_name = "N")]
+        max_steps: Option<u64>,
     },
     /// Draw the CSV snapshots of a run as PNG frames in RUN_DIR/render/.
     Render {
@@ -130,6 +134,10 @@ enum Command {
         cases: Vec<String>,
         #[arg(long)]
         threads: Option<usize>,
+        /// Write the case files the set runs into DIR (TOML, and CSV for
+        /// their initial particles) instead of running them.
+        #[arg(long, value_name = "DIR")]
+        export: Option<PathBuf>,
     },
 }
 
@@ -298,6 +306,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             quiet,
             force,
             no_preview,
+            max_steps,
         } => {
             set_threads(threads)?;
             let c = load(&case, &set)?;
@@ -314,6 +323,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                     out: out.clone(),
                     force,
                     progress,
+                    max_steps,
                 },
             )
             .map_err(|e| run_failure(e, &out))?;
@@ -400,9 +410,10 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
             strict,
             cases,
             threads,
+            export,
         } => {
             set_threads(threads)?;
-            validate(quick, &out, strict, &cases)
+            validate(quick, &out, strict, &cases, export.as_deref())
         }
         Command::Init { example, dir, list } => {
             if list || example.is_none() {
@@ -539,7 +550,13 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
     }
 }
 
-fn validate(quick: bool, out: &Path, strict: bool, only: &[String]) -> Result<(), Failure> {
+fn validate(
+    quick: bool,
+    out: &Path,
+    strict: bool,
+    only: &[String],
+    export: Option<&Path>,
+) -> Result<(), Failure> {
     use sphdem::validate::{self, Set, Status};
     let names = validate::case_names();
     if let Some(bad) = only.iter().find(|c| !names.contains(&c.as_str())) {
@@ -549,6 +566,12 @@ fn validate(quick: bool, out: &Path, strict: bool, only: &[String]) -> Result<()
         )));
     }
     let set = if quick { Set::Quick } else { Set::Full };
+    if let Some(dir) = export {
+        for path in validate::export(set, only, dir).map_err(Failure::Other)? {
+            println!("{}", path.display());
+        }
+        return Ok(());
+    }
     let start = std::time::Instant::now();
     let reports = validate::run_cases(set, only, |name| eprintln!("validate: {name} ..."));
     let seconds = start.elapsed().as_secs_f64();

@@ -3,7 +3,7 @@
 
 use crate::checkpoint::{self, Checkpoint};
 use crate::config::Case;
-use crate::config::{CheckpointInterval, Format, Override, TimeStep};
+use crate::config::{Format, Override, TimeStep};
 use crate::simulation::{Instability, Simulation};
 use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -63,6 +63,9 @@ pub struct RunOptions {
     pub out: PathBuf,
     pub force: bool,
     pub progress: bool,
+    /// Stop after this many steps, as if `simulation.end_time` were
+    /// reached then (a final snapshot): for trials and scripts.
+    pub max_steps: Option<u64>,
 }
 
 pub struct Summary {
@@ -322,19 +325,11 @@ fn write_boundary(sim: &Simulation, out: &Path) -> std::io::Result<()> {
 /// The resolved case, every default filled in: the thesis' settings file.
 /// Derived figures (the lances' momentum flow and number) head it as comments.
 pub fn resolved_settings(sim: &Simulation) -> String {
-    let mut c = sim.case.clone();
-    for p in &mut c.phases {
-        p.mass = Some(p.mass());
-    }
-    c.output.checkpoint_interval = Some(match c.checkpoint_interval() {
-        Some(t) => CheckpointInterval::Every(t),
-        None => CheckpointInterval::Off(crate::config::OffTag::Off),
-    });
     let mut head = String::new();
     for line in source_report(sim) {
         writeln!(head, "# {line}").unwrap();
     }
-    head + &toml::to_string(&c).expect("a validated case serialises")
+    head + &sim.case.resolved_toml()
 }
 
 /// One line per source: rate, momentum flow M and, for a lance over a bath,
@@ -431,7 +426,15 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         last_written: None,
         snapshots: 0,
     };
-    drive(sim, settings, progress, out, opts.progress, None)
+    drive(
+        sim,
+        settings,
+        progress,
+        out,
+        opts.progress,
+        None,
+        opts.max_steps,
+    )
 }
 
 /// The keys `resume --set` may change: none of them changes what the state
@@ -519,7 +522,7 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
         eprintln!("warning: {w}");
     }
     let from = (sim.step, sim.time);
-    drive(sim, settings, progress, dir, show, Some(from))
+    drive(sim, settings, progress, dir, show, Some(from), None)
 }
 
 /// Removes the particle files of steps after `step` (a run stopped later than
@@ -564,6 +567,7 @@ fn drive(
     out: &Path,
     show: bool,
     resumed_from: Option<(u64, f64)>,
+    max_steps: Option<u64>,
 ) -> Result<Summary, RunError> {
     let end = sim.case.simulation.end_time;
     let interval = sim.case.simulation.output_interval;
@@ -622,7 +626,7 @@ fn drive(
                 checkpoint: ckpt_path,
             });
         }
-        if sim.time >= end - 1e-12 * end {
+        if sim.time >= end - 1e-12 * end || max_steps.is_some_and(|n| sim.step - step0 >= n) {
             break;
         }
         let before = sim.n_fluid() as f64;

@@ -550,6 +550,48 @@ fn validate_writes_the_report_and_a_figure_per_case() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `validate --export` writes the case files the suite runs, and `run
+/// --max-steps` on one ends where the suite's own loop does: the head-on
+/// pair's rebound after 60 steps, to the bit.
+#[test]
+fn an_exported_validation_case_runs_as_the_suite_runs_it() {
+    let dir = tempdir("export");
+    let o = sphdem(
+        &[
+            "validate", "--quick", "--case", "dem-pair", "--export", "cases",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let case = dir.join("cases/dem-pair-thesis-damping-5.toml");
+    assert!(case.exists(), "{}", String::from_utf8_lossy(&o.stdout));
+    let o = sphdem(
+        &[
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            "pair",
+            "--max-steps",
+            "60",
+            "--quiet",
+            "--no-preview",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let diagnostics = std::fs::read_to_string(dir.join("pair/diagnostics.csv")).unwrap();
+    let last = diagnostics.lines().last().unwrap();
+    assert!(last.starts_with("60,"), "stops after 60 steps: {last}");
+    let vz = |phase: &str| {
+        let rows = sphdem::io::read_particle_csv(&dir.join(format!("pair/csv/{phase}_000060.csv")))
+            .unwrap();
+        rows[0].vel[2]
+    };
+    let pair = sphdem::validate::cases::head_on_pair("seed", 5.0).unwrap();
+    assert_eq!(vz("oxygen") - vz("steel"), pair.rebound_speed);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn a_read_only_output_folder_is_refused_and_left_intact() {
     use std::os::unix::fs::PermissionsExt;

@@ -57,6 +57,10 @@ max = [0.1, 0.08, 0.25]
 open_top = true
 "#;
 
+pub fn hydrostatic_case() -> Case {
+    parse("hydrostatic.toml", HYDROSTATIC_CASE, &[])
+}
+
 pub struct Hydrostatic {
     /// Mean of the per-snapshot L2 relative pressure errors.
     pub l2_mean: f64,
@@ -77,7 +81,7 @@ pub struct Hydrostatic {
 /// the L2 error is averaged over snapshots every 0.05 s from 0.7 to 1.0 s,
 /// so a residual acoustic wave is not sampled at a lucky instant.
 pub fn hydrostatic() -> Result<Hydrostatic, CaseError> {
-    let case = parse("hydrostatic.toml", HYDROSTATIC_CASE, &[]);
+    let case = hydrostatic_case();
     let rho0 = case.phases[0].rest_density;
     let half = 0.5 * case.phases[0].spacing;
     let g = -case.simulation.gravity[2];
@@ -157,9 +161,8 @@ pub struct DamBreak {
 
 /// The `dam-break` example (a = 57.15 mm, 20 particles across, periodic
 /// slab) at `across` particles across the base (spacing and h scaled
-/// together), with `scheme` ("wcsph" or "seed"). The front: the furthest
-/// particle with z < 0.2 a, plus half a spacing.
-pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
+/// together), with `scheme` ("wcsph" or "seed").
+pub fn dam_break_case(across: usize, scheme: &str) -> Case {
     let base = example("dam-break", &[]);
     let f = 20.0 / across as f64;
     let dx = base.phases[0].spacing * f;
@@ -179,7 +182,14 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
         format!("phase.0.spacing={dx}"),
         format!("kernel.h={}", base.kernel.h * f),
     ]);
-    let case = example("dam-break", &sets);
+    example("dam-break", &sets)
+}
+
+/// Runs [`dam_break_case`]. The front: the furthest particle with
+/// z < 0.2 a, plus half a spacing.
+pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
+    let case = dam_break_case(across, scheme);
+    let dx = case.phases[0].spacing;
     let a = DAM_A;
     let scale = (2.0 * 9.81 / a).sqrt();
     let mut sim = Simulation::new(case);
@@ -258,8 +268,12 @@ fn radius_p99(sim: &Simulation) -> f64 {
 
 /// The `droplet` example: a 0.1 m water cube (20^3 particles, sigma = 1 N/m,
 /// strongly viscous) in zero gravity relaxes to a sphere of the same volume.
+pub fn droplet_case() -> Case {
+    example("droplet", &[])
+}
+
 pub fn droplet() -> Result<Droplet, CaseError> {
-    let case = example("droplet", &[]);
+    let case = droplet_case();
     let end_time = case.simulation.end_time;
     let mut sim = Simulation::new(case);
     let initial = sim.fluid[0].len();
@@ -311,7 +325,9 @@ pub struct DropOscillation {
 /// volume (semi-axes R (1 + eps) and R / sqrt(1 + eps), eps = 0.1), zero
 /// gravity. The deformation s = <x^2> - (<y^2> + <z^2>) / 2 oscillates at the
 /// l = 2 frequency; half-periods from its successive zero crossings.
-pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
+/// The drop of [`drop_oscillation`] and its equal-volume radius and
+/// Rayleigh period.
+pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), CaseError> {
     let (rho, sigma, r, eps) = (1000.0f64, 1.0f64, 0.05f64, 0.1f64);
     let dx = r / 10.0;
     let ax = [
@@ -370,8 +386,14 @@ file = "drop.csv"
         h = 2.5 * dx
     );
     let case = parse(dir.join("drop.toml").to_str().unwrap(), &text, &[]);
-    let mut sim = Simulation::new(case);
     std::fs::remove_dir_all(&dir).ok();
+    Ok((case, radius, rayleigh_period))
+}
+
+pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
+    let (case, radius, rayleigh_period) = drop_case(periods)?;
+    let end = periods * rayleigh_period;
+    let mut sim = Simulation::new(case);
     let particles = sim.fluid[0].len();
     let moments = |sim: &Simulation| {
         let f = &sim.fluid[0];
@@ -496,9 +518,14 @@ pub struct Pair {
 
 /// The head-on steel (0.038 kg, at rest) - oxygen (0.00038 kg, 7 m/s) pair
 /// with the thesis' K = 5e5 and `dem.damping` = `damping`, 60 steps of 0.5 ms.
-pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, CaseError> {
+/// The head-on pair of [`head_on_pair`].
+pub fn head_on_pair_case(scheme: &str, damping: f64) -> Case {
     let extra = format!("{PAIR_BLOCKS}\n[dem]\ndamping = {damping}\n");
-    let case = parse("pair.toml", &pair_case(scheme, &extra), &[]);
+    parse("pair.toml", &pair_case(scheme, &extra), &[])
+}
+
+pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, CaseError> {
+    let case = head_on_pair_case(scheme, damping);
     let mut sim = Simulation::new(case);
     let counts = (sim.fluid[0].len(), sim.fluid[1].len());
     let p0 = momentum(&sim);
@@ -607,7 +634,7 @@ pub fn poiseuille_exact(z: f64, t: f64) -> f64 {
 /// periodic), c0 = 2.5e-3 m/s (100 x the steady centre-line speed), no
 /// artificial viscosity (Morris' laminar term alone). Layer-averaged
 /// velocity against the series at t = 0.1, 0.2, 0.5 and 1 s.
-pub fn poiseuille() -> Result<Poiseuille, CaseError> {
+pub fn poiseuille_case() -> Case {
     let (l, n) = (1.0e-3f64, 20usize);
     let dx = l / n as f64;
     let w = 10.0 * dx;
@@ -641,7 +668,13 @@ max = [{w}, {w}, {l}]
 "#,
         h = 2.5 * dx
     );
-    let case = parse("poiseuille.toml", &text, &[]);
+    parse("poiseuille.toml", &text, &[])
+}
+
+pub fn poiseuille() -> Result<Poiseuille, CaseError> {
+    let (l, n) = (1.0e-3f64, 20usize);
+    let dx = l / n as f64;
+    let case = poiseuille_case();
     let mut sim = Simulation::new(case);
     let particles = sim.fluid[0].len();
     let steady_centre = 2.0e-4 * l * l / (8.0 * 1.0e-6);

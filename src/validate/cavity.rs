@@ -358,13 +358,32 @@ pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
     Some(f)
 }
 
-/// The sweep of `set`: [`SWEEP`], each blown for `QUICK_BLOW` or `FULL_BLOW`.
-pub fn sweep(set: Set) -> Vec<Result<Blow, CaseError>> {
-    let end = match set {
+/// How long a blow of `set` lasts (s).
+fn blow_time(set: Set) -> f64 {
+    match set {
         Set::Quick => QUICK_BLOW,
         Set::Full => FULL_BLOW,
-    };
+    }
+}
+
+/// The sweep of `set`: [`SWEEP`], each blown for `QUICK_BLOW` or `FULL_BLOW`.
+pub fn sweep(set: Set) -> Vec<Result<Blow, CaseError>> {
+    let end = blow_time(set);
     SWEEP.iter().map(|&(h, u)| blow(h, u, end)).collect()
+}
+
+/// The cases of the sweep of `set`, named.
+pub fn cases(set: Set) -> Vec<(String, config::Case)> {
+    let end = blow_time(set);
+    SWEEP
+        .iter()
+        .map(|&(h, u)| {
+            (
+                format!("jet-cavity-{h}m-{u}ms"),
+                parse(&jet_case(h, u, end)),
+            )
+        })
+        .collect()
 }
 
 fn mm(x: f64) -> String {
@@ -373,10 +392,7 @@ fn mm(x: f64) -> String {
 
 /// The report of case 7.
 pub fn jet_cavity(set: Set) -> CaseReport {
-    let end = match set {
-        Set::Quick => QUICK_BLOW,
-        Set::Full => FULL_BLOW,
-    };
+    let end = blow_time(set);
     let r = CaseReport::new(
         "jet-cavity",
         "Jet cavity (Banks & Chandrasekhara 1963)",

@@ -6,6 +6,7 @@
 use super::cases::{self, CaseError};
 use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
+use crate::config::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
 
@@ -320,21 +321,26 @@ fn layer_mean(z: &[f64], n: usize, top: bool) -> f64 {
     part.iter().sum::<f64>() / n as f64
 }
 
-/// Runs one rung to its end time (or its instability) and measures it.
-pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
-    let start = Instant::now();
+/// The case of `tank`, its particles read in.
+pub fn tank_case(tank: &Tank) -> Result<Case, CaseError> {
     let dir = std::env::temp_dir().join(format!(
         "sphdem-validate-ladder-{}-{:?}",
         std::process::id(),
         std::thread::current().id()
     ));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let sim = tank.write(&dir).and_then(|text| {
+    let case = tank.write(&dir).map(|text| {
         let path = dir.join("ladder.toml");
-        Simulation::try_new(cases::parse(&path.to_string_lossy(), &text, &[]))
+        cases::parse(&path.to_string_lossy(), &text, &[])
     });
     std::fs::remove_dir_all(&dir).ok();
-    let mut sim = sim?;
+    case
+}
+
+/// Runs one rung to its end time (or its instability) and measures it.
+pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
+    let start = Instant::now();
+    let mut sim = Simulation::try_new(tank_case(tank)?)?;
     let particles = (sim.fluid[0].len(), sim.fluid[1].len());
     let (layer, dx) = (ACROSS * ACROSS, tank.dx);
     let measure = |sim: &Simulation| {
@@ -394,7 +400,7 @@ pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
 }
 
 /// The runs of a set: (ratio, liquid density, mode, simulated seconds).
-fn runs(set: Set) -> Vec<(f64, f64, Mode, f64)> {
+pub fn runs(set: Set) -> Vec<(f64, f64, Mode, f64)> {
     match set {
         Set::Quick => vec![
             (1000.0, 1000.0, Mode::SphDem, 0.5),
@@ -410,6 +416,31 @@ fn runs(set: Set) -> Vec<(f64, f64, Mode, f64)> {
 
 /// The full set's longer run of the top rung (s).
 pub const LONG_RUN: f64 = 3.0;
+
+/// The cases of `set`, named: every rung of [`runs`] and, in the full set,
+/// the long run.
+pub fn cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    let mut tanks: Vec<Tank> = runs(set)
+        .into_iter()
+        .map(|(ratio, liquid, mode, end)| Tank::new(ratio, liquid, mode, end))
+        .collect();
+    if set == Set::Full {
+        let (ratio, liquid) = RUNGS[RUNGS.len() - 1];
+        tanks.push(Tank::new(ratio, liquid, Mode::SphDem, LONG_RUN));
+    }
+    tanks
+        .iter()
+        .map(|t| {
+            let name = format!(
+                "density-ratio-{}-{}-{}s",
+                t.mode.coupling(),
+                t.ratio,
+                t.end_time
+            );
+            Ok((name, tank_case(t)?))
+        })
+        .collect()
+}
 
 fn ratio_name(r: f64) -> String {
     format!("{r}:1")

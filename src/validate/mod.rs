@@ -6,9 +6,13 @@
 
 pub mod cases;
 pub mod cavity;
+mod export;
 pub mod ladder;
 pub mod plot;
 
+use crate::config::Case;
+use cases::CaseError;
+pub use export::export;
 use plot::{Figure, Legend, Series, Style};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -111,6 +115,8 @@ pub struct CaseDef {
     pub name: &'static str,
     pub about: &'static str,
     run: fn(Set) -> CaseReport,
+    /// The case files the set runs, named (`sphdem validate --export`).
+    cases: fn(Set) -> Result<Vec<(String, Case)>, CaseError>,
 }
 
 /// Every case, in report order.
@@ -119,41 +125,49 @@ pub const CASES: &[CaseDef] = &[
         name: "hydrostatic",
         about: "tank at rest, pressure against rho g (H - z)",
         run: hydrostatic,
+        cases: hydrostatic_cases,
     },
     CaseDef {
         name: "dam-break",
         about: "Martin & Moyce surge front",
         run: dam_break,
+        cases: dam_break_cases,
     },
     CaseDef {
         name: "droplet",
         about: "cube to sphere under surface tension, zero g",
         run: droplet,
+        cases: droplet_cases,
     },
     CaseDef {
         name: "drop-oscillation",
         about: "mode-2 period of a perturbed drop against Rayleigh",
         run: drop_oscillation,
+        cases: drop_cases,
     },
     CaseDef {
         name: "dem-pair",
         about: "head-on steel-oxygen DEM pair: momentum, restitution against damping",
         run: dem_pair,
+        cases: dem_pair_cases,
     },
     CaseDef {
         name: "poiseuille",
         about: "body-force-driven flow between plates against the series solution",
         run: poiseuille,
+        cases: poiseuille_cases,
     },
     CaseDef {
         name: "density-ratio",
         about: "still gas over liquid at density ratios 1 to 7000, SPH-DEM against pure SPH",
         run: ladder::report,
+        cases: ladder::cases,
     },
     CaseDef {
         name: "jet-cavity",
         about: "jet cavity against Banks & Chandrasekhara",
         run: cavity::jet_cavity,
+        cases: jet_cavity_cases,
     },
 ];
 
@@ -171,6 +185,85 @@ pub fn run_cases(set: Set, only: &[String], mut progress: impl FnMut(&str)) -> V
             r
         })
         .collect()
+}
+
+/// The cases of `set` (all of them, or only those named in `only`) as
+/// case files, named, in report order.
+pub fn set_cases(set: Set, only: &[String]) -> Result<Vec<(String, Case)>, CaseError> {
+    let mut out = Vec::new();
+    for c in CASES
+        .iter()
+        .filter(|c| only.is_empty() || only.iter().any(|o| o == c.name))
+    {
+        out.extend((c.cases)(set)?);
+    }
+    Ok(out)
+}
+
+fn hydrostatic_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(vec![("hydrostatic".into(), cases::hydrostatic_case())])
+}
+
+/// (particles across, scheme) of the dam breaks of `set`.
+fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
+    match set {
+        Set::Quick => &[(20, "wcsph")],
+        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (20, "seed")],
+    }
+}
+
+fn dam_break_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(dam_break_runs(set)
+        .iter()
+        .map(|&(across, scheme)| {
+            let name = format!("dam-break-{}-{across}", scheme.replace("seed", "thesis"));
+            (name, cases::dam_break_case(across, scheme))
+        })
+        .collect())
+}
+
+fn droplet_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(vec![("droplet".into(), cases::droplet_case())])
+}
+
+/// Rayleigh periods the drop oscillates for in `set`.
+fn drop_periods(set: Set) -> f64 {
+    if set == Set::Quick { 2.0 } else { 3.0 }
+}
+
+fn drop_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    let (case, _, _) = cases::drop_case(drop_periods(set))?;
+    Ok(vec![("drop-oscillation".into(), case)])
+}
+
+/// (scheme, dem.damping) of the head-on pairs: the damping sweep in wcsph,
+/// the thesis' damping in the seed scheme.
+fn pair_runs() -> Vec<(&'static str, f64)> {
+    let dampings = [0.0, 1.0, 2.0, 5.0, 10.0, 20.0];
+    let mut runs: Vec<_> = dampings.iter().map(|&eta| ("wcsph", eta)).collect();
+    runs.push(("seed", 5.0));
+    runs
+}
+
+fn dem_pair_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(pair_runs()
+        .into_iter()
+        .map(|(scheme, eta)| {
+            let name = format!(
+                "dem-pair-{}-damping-{eta}",
+                scheme.replace("seed", "thesis")
+            );
+            (name, cases::head_on_pair_case(scheme, eta))
+        })
+        .collect())
+}
+
+fn poiseuille_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(vec![("poiseuille".into(), cases::poiseuille_case())])
+}
+
+fn jet_cavity_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+    Ok(cavity::cases(set))
 }
 
 pub fn case_names() -> Vec<&'static str> {
@@ -349,10 +442,7 @@ fn dam_break(set: Set) -> CaseReport {
         "Dam break (Martin & Moyce 1952)",
         "The `dam-break` example: a water column a = 57.15 mm wide and 2a high in a thin slab periodic across y, c0 = 20 m/s, alpha = 0.05. The front is the furthest particle with z < 0.2 a plus half a spacing; the error is the mean relative error of Z = x/a over the 11 experimental points with 1 <= T <= 3 (T = t sqrt(2 g / a)), without a gate-delay shift.",
     );
-    let runs: &[(usize, &str)] = match set {
-        Set::Quick => &[(20, "wcsph")],
-        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (20, "seed")],
-    };
+    let runs = dam_break_runs(set);
     let mut fig = Figure::new(
         "Dam break: surge front",
         "T = t sqrt(2 g / a)",
@@ -459,7 +549,7 @@ fn droplet(_: Set) -> CaseReport {
 }
 
 fn drop_oscillation(set: Set) -> CaseReport {
-    let periods = if set == Set::Quick { 2.0 } else { 3.0 };
+    let periods = drop_periods(set);
     let mut r = CaseReport::new(
         "drop-oscillation",
         "Oscillating drop (Rayleigh mode 2)",
@@ -526,7 +616,6 @@ fn dem_pair(_: Set) -> CaseReport {
         "DEM contact: head-on steel-oxygen pair",
         "One steel particle (0.038 kg, at rest) and one oxygen particle (0.00038 kg) approaching at 7 m/s, thesis contact K = 5e5 N/m^1.5, contact distance 25 mm, zero gravity, dt = 0.5 ms, 60 steps. Restitution: the relative speed after the contact over 7 m/s. Its reference is sphdem's contact law (Hertz with damping eta v_n delta^0.25, never attractive) integrated finely for the same pair (RK4, 20,000 steps per contact): this checks the sub-stepping, not the law. The Tsuji et al. (1992) points and the same law without the no-pull clamp are plotted for comparison.",
     );
-    let dampings = [0.0, 1.0, 2.0, 5.0, 10.0, 20.0];
     let mut worst_drift: f64 = 0.0;
     let mut worst_e: f64 = 0.0;
     let mut sph = vec![];
@@ -534,32 +623,27 @@ fn dem_pair(_: Set) -> CaseReport {
     let mut rows = vec![];
     let mut separated = true;
     let mut touched = true;
-    for scheme in ["wcsph", "seed"] {
-        for &eta in &dampings {
-            if scheme == "seed" && eta != 5.0 {
-                continue;
-            }
-            match cases::head_on_pair(scheme, eta) {
-                Ok(p) => {
-                    worst_drift = worst_drift.max(p.momentum_drift);
-                    let model = cases::contact_restitution(eta, true);
-                    worst_e = worst_e.max((p.restitution - model).abs());
-                    separated &= p.final_gap > cases::PAIR_CONTACT && p.rebound_speed > 0.0;
-                    touched &= p.closest > 0.0 && p.closest < cases::PAIR_CONTACT;
-                    rows.push(format!(
+    for (scheme, eta) in pair_runs() {
+        match cases::head_on_pair(scheme, eta) {
+            Ok(p) => {
+                worst_drift = worst_drift.max(p.momentum_drift);
+                let model = cases::contact_restitution(eta, true);
+                worst_e = worst_e.max((p.restitution - model).abs());
+                separated &= p.final_gap > cases::PAIR_CONTACT && p.rebound_speed > 0.0;
+                touched &= p.closest > 0.0 && p.closest < cases::PAIR_CONTACT;
+                rows.push(format!(
                         "{scheme}, eta = {eta}: restitution {:.3} (model {model:.3}), closest approach {:.2} mm, {} contact sub-steps per step",
                         p.restitution,
                         1e3 * p.closest,
                         p.substeps
                     ));
-                    if scheme == "wcsph" {
-                        sph.push((eta, p.restitution));
-                    } else {
-                        seed_pts.push((eta, p.restitution));
-                    }
+                if scheme == "wcsph" {
+                    sph.push((eta, p.restitution));
+                } else {
+                    seed_pts.push((eta, p.restitution));
                 }
-                Err(e) => r = r.unstable(&format!("{scheme}, eta = {eta}"), &e),
             }
+            Err(e) => r = r.unstable(&format!("{scheme}, eta = {eta}"), &e),
         }
     }
     r.checks.push(check(
