@@ -48,8 +48,10 @@ impl Case {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Scheme {
-    /// The thesis as written: Mueller kernels, p = k (rho - rho0), its integrator.
-    Seed,
+    /// The thesis as written: Mueller kernels, p = k (rho - rho0), its
+    /// integrator. "seed", its first name, is read too.
+    #[serde(alias = "seed")]
+    Thesis,
     /// Weakly compressible SPH with Wendland C2, Tait, leapfrog, adaptive dt.
     Wcsph,
 }
@@ -1305,4 +1307,22 @@ pub fn validate(c: &Case) -> Result<(), Invalid> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_thesis_scheme_is_also_read_by_its_first_name() {
+        let case = |scheme: &str| {
+            let text = crate::examples::find("dam-break")
+                .unwrap()
+                .replace("scheme = \"wcsph\"", &format!("scheme = \"{scheme}\""));
+            parse("dam-break.toml", &text, &[]).unwrap()
+        };
+        assert_eq!(case("thesis").simulation.scheme, Scheme::Thesis);
+        assert_eq!(case("seed").simulation.scheme, Scheme::Thesis);
+        assert!(case("seed").resolved_toml().contains("scheme = \"thesis\""));
+    }
 }

@@ -286,14 +286,14 @@ impl Contacts {
 
     /// Advances the participants over `dt` in `n` contact sub-steps; `slow`
     /// gives each one's constant acceleration from everything else during the
-    /// sub-steps, and `seed` picks the thesis' integrator (eqs. 5.1-5.2)
+    /// sub-steps, and `thesis` picks the thesis' integrator (eqs. 5.1-5.2)
     /// over symplectic Euler. Returns nothing: write back with `store`.
     pub fn integrate(
         &mut self,
         contact: &Contact,
         dt: Real,
         n: usize,
-        seed: bool,
+        thesis: bool,
         slow: impl Fn(usize, usize) -> [Real; 3] + Sync,
     ) {
         let h = dt / n as Real;
@@ -313,7 +313,7 @@ impl Contacts {
                 .for_each(|(((p, v), (f, m)), s)| {
                     for k in 0..3 {
                         let a = s[k] + f[k] / m;
-                        if seed {
+                        if thesis {
                             p[k] += (v[k] + 0.75 * a * h) * h;
                             v[k] += a * h;
                         } else {

@@ -6,7 +6,7 @@ use crate::Real;
 use std::f64::consts::PI;
 use wide::f64x4;
 
-/// Mueller et al. (2003) poly6, used by the seed scheme for density and by both
+/// Mueller et al. (2003) poly6, used by the thesis scheme for density and by both
 /// schemes for the colour field (surface tension).
 #[derive(Clone, Copy, Debug)]
 pub struct Poly6 {

@@ -588,7 +588,7 @@ impl Hits {
 }
 
 /// Hit lists kept from one pass for a later one over the same positions
-/// (the seed scheme's density and forces), one list per `close`, read
+/// (the thesis scheme's density and forces), one list per `close`, read
 /// back in the same order by `list`. A list is kept as the bit masks of
 /// its blocks of up to 64 candidates (with the first candidate and the
 /// periodic image of each): about 13 bytes per 20 hits.

@@ -127,7 +127,7 @@ impl PhaseParticles {
 
     /// Sizes the derived arrays to the particle count; `continuity` (the
     /// wcsph scheme) also those of the continuity pass, `drho` and
-    /// `normal`, which the seed scheme leaves empty (32 bytes a particle).
+    /// `normal`, which the thesis scheme leaves empty (32 bytes a particle).
     pub fn fit_derived(&mut self, continuity: bool) {
         let n = self.len();
         self.acc.resize(n, [0.0; 3]);

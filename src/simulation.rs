@@ -11,7 +11,7 @@ use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
 use crate::neighbors::{CellList, Grid, HitStore};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
-use crate::sph::{self, Eos, ForceParams, PhaseProps, SeedModel, Sources, WcsphModel};
+use crate::sph::{self, Eos, ForceParams, PhaseProps, Sources, ThesisModel, WcsphModel};
 use crate::vessel::{ConverterCfg, DrumAxis, DrumCfg};
 use rayon::prelude::*;
 use std::fmt;
@@ -33,7 +33,7 @@ const LOSS_FRACTION: f64 = 0.1;
 const LOSS_MIN: u64 = 100;
 
 enum AnyModel {
-    Seed(SeedModel),
+    Thesis(ThesisModel),
     Wcsph(WcsphModel),
 }
 
@@ -229,7 +229,7 @@ pub struct Simulation {
     source_speed: Real,
     order: Vec<u32>,
     scratch: Vec<Real>,
-    /// The seed scheme's hit lists, per phase, of the two z-layers of cells
+    /// The thesis scheme's hit lists, per phase, of the two z-layers of cells
     /// between their density and their forces (`evaluate`).
     kept: [Vec<Vec<HitStore>>; 2],
     /// Per phase, the particles the last deletion removed and where the first was.
@@ -254,11 +254,11 @@ impl Simulation {
             .map(|p| p.spacing)
             .fold(Real::INFINITY, Real::min);
         let wall_spacing = case.boundary.spacing.unwrap_or(min_spacing);
-        let seed = case.simulation.scheme == Scheme::Seed;
+        let thesis = case.simulation.scheme == Scheme::Thesis;
         let poly6 = Poly6::new(h);
         let wendland = WendlandC2::new(h);
         let density_w = |r2: Real| {
-            if seed {
+            if thesis {
                 poly6.w(r2)
             } else {
                 wendland.w_r(r2.sqrt())
@@ -287,7 +287,11 @@ impl Simulation {
                 };
                 // The thesis sums the raw kernel; wcsph corrects the
                 // lattice sum's bias so a uniform lattice is at rest.
-                let density_norm = if seed { 1.0 } else { 1.0 / (dx.powi(3) * full) };
+                let density_norm = if thesis {
+                    1.0
+                } else {
+                    1.0 / (dx.powi(3) * full)
+                };
                 PhaseProps {
                     name: p.name.clone(),
                     mass,
@@ -297,7 +301,7 @@ impl Simulation {
                     surface_tension: p.surface_tension,
                     // The curvature CSF needs the normals of the whole surface
                     // band; the thesis flagged only the outer layer (10 at h = 0.05).
-                    surface_threshold: p.surface_threshold.unwrap_or(if seed {
+                    surface_threshold: p.surface_threshold.unwrap_or(if thesis {
                         0.5 / h
                     } else {
                         0.25 / h
@@ -404,8 +408,8 @@ impl Simulation {
             d.rotate(&wall_reference, 0.0, &mut boundary.pos, &mut boundary.vel);
         }
 
-        let model = if seed {
-            AnyModel::Seed(SeedModel {
+        let model = if thesis {
+            AnyModel::Thesis(ThesisModel {
                 poly6,
                 spiky: Spiky::new(h),
                 visc: ViscosityKernel::new(h),
@@ -468,7 +472,7 @@ impl Simulation {
             gravity: g,
             colour: poly6,
             need_colour: true,
-            curvature_csf: !seed,
+            curvature_csf: !thesis,
             free_slip: case.boundary.slip == Slip::FreeSlip,
         };
 
@@ -678,7 +682,7 @@ impl Simulation {
         let mut pairs = 0;
         let (mut density_time, mut force_time) = (Duration::ZERO, Duration::ZERO);
         match &self.model {
-            AnyModel::Seed(m) => {
+            AnyModel::Thesis(m) => {
                 let m = m.clone();
                 let m = &m;
                 // Density and forces at the same positions, in one sweep
@@ -822,7 +826,7 @@ impl Simulation {
             let cap = BUOYANCY_CAP * rho_l * gmag;
             let liquids = &self.buoyant[a];
             match &self.model {
-                AnyModel::Seed(m) => dem::buoyancy_pass(m, &src, a, liquids, cap, &mut acc),
+                AnyModel::Thesis(m) => dem::buoyancy_pass(m, &src, a, liquids, cap, &mut acc),
                 AnyModel::Wcsph(m) => dem::buoyancy_pass(m, &src, a, liquids, cap, &mut acc),
             }
             self.fluid[a].acc = acc;
@@ -937,8 +941,8 @@ impl Simulation {
         let dt = self.dt_within(&limits);
         self.dt = dt;
         let t0 = Instant::now();
-        let seed = self.case.simulation.scheme == Scheme::Seed;
-        if !seed {
+        let thesis = self.case.simulation.scheme == Scheme::Thesis;
+        if !thesis {
             // Opening half kick; the closing one follows the force evaluation.
             self.half_kick(dt);
         }
@@ -952,7 +956,7 @@ impl Simulation {
                     return;
                 }
                 for k in 0..3 {
-                    if seed {
+                    if thesis {
                         // Thesis eqs. 5.1-5.2.
                         p[k] += (v[k] + 0.75 * acc[k] * dt) * dt;
                         v[k] += acc[k] * dt;
@@ -963,7 +967,7 @@ impl Simulation {
             });
         }
         let t_dem2 = Instant::now();
-        self.integrate_contacts(dt, seed);
+        self.integrate_contacts(dt, thesis);
         let dem_time = dem_time + t_dem2.elapsed();
         self.timers.dem += dem_time;
         self.seed_sources(self.time, dt);
@@ -974,7 +978,7 @@ impl Simulation {
         self.timers.integration += t0.elapsed() - dem_time;
         self.evaluate(dt);
         let t1 = Instant::now();
-        if !seed {
+        if !thesis {
             self.half_kick(dt);
         }
         self.timers.integration += t1.elapsed();
@@ -1030,7 +1034,7 @@ impl Simulation {
     }
 
     /// Moves the contact list's particles over `dt` in contact sub-steps.
-    fn integrate_contacts(&mut self, dt: Real, seed: bool) {
+    fn integrate_contacts(&mut self, dt: Real, thesis: bool) {
         self.dem_substeps = 0;
         let Some(contact) = self.contact else {
             return;
@@ -1046,8 +1050,8 @@ impl Simulation {
         // The SPH acceleration is constant over the step: the thesis'
         // integrator applies it in every sub-step, the leapfrog kicks apply it
         // around the drift.
-        self.contacts.integrate(&contact, dt, n, seed, |a, i| {
-            if seed { fluid[a].acc[i] } else { [0.0; 3] }
+        self.contacts.integrate(&contact, dt, n, thesis, |a, i| {
+            if thesis { fluid[a].acc[i] } else { [0.0; 3] }
         });
         self.contacts.store(&mut self.fluid);
         self.dem_substeps = n;
@@ -1373,7 +1377,7 @@ mod tests {
     use crate::sph::Model;
 
     /// Steel under oxygen, pure SPH (each phase sums over both) in the
-    /// seed scheme, in a closed box or periodic on every axis.
+    /// thesis scheme, in a closed box or periodic on every axis.
     fn two_layers(periodic: bool) -> Case {
         let (domain, boundary) = if periodic {
             ("periodic = [\"x\", \"y\", \"z\"]", "")
@@ -1386,7 +1390,7 @@ mod tests {
         let text = format!(
             r#"
 [simulation]
-scheme = "seed"
+scheme = "thesis"
 coupling = "pure-sph"
 end_time = 1.0
 output_interval = 1.0
@@ -1429,7 +1433,7 @@ max = [0.21, 0.175, 0.35]
         crate::config::parse("two-layers", &text, &[]).unwrap()
     }
 
-    /// The seed scheme sums density and forces in one sweep over z-layers,
+    /// The thesis scheme sums density and forces in one sweep over z-layers,
     /// the forces over the hit lists kept from the density pass. They must
     /// be the forces a full search gives, to the bit, and the densities the
     /// brute-force sum over every particle (and periodic image) in reach.
@@ -1440,8 +1444,8 @@ max = [0.21, 0.175, 0.35]
             for _ in 0..5 {
                 sim.step().unwrap();
             }
-            let AnyModel::Seed(m) = &sim.model else {
-                panic!("seed scheme")
+            let AnyModel::Thesis(m) = &sim.model else {
+                panic!("thesis scheme")
             };
             let src = sim.sources();
             let period = [0, 1, 2].map(|a| sim.case.domain.max[a] - sim.case.domain.min[a]);

@@ -95,13 +95,13 @@ pub trait Model: Sync {
 /// (p_i + p_j) / 2 rho_j average (eq. 2.13), viscosity Laplacian (eq. 2.14),
 /// each force per unit volume divided by rho_i.
 #[derive(Clone)]
-pub struct SeedModel {
+pub struct ThesisModel {
     pub poly6: Poly6,
     pub spiky: Spiky,
     pub visc: ViscosityKernel,
 }
 
-impl Model for SeedModel {
+impl Model for ThesisModel {
     #[inline(always)]
     fn density_w(&self, r2: Real) -> Real {
         self.poly6.w(r2)
@@ -384,7 +384,7 @@ pub struct DensityOut<'a> {
     pub pressure_term: &'a mut [Real],
 }
 
-/// Density summation (the seed scheme) of phase `a`'s particles `range`
+/// Density summation (the thesis scheme) of phase `a`'s particles `range`
 /// over its SPH sources and the walls, and their pressure. Each particle's
 /// hit lists are kept in `kept` (one store per LAYER_BLOCK particles) for
 /// `force_layer`, which then needs no search of its own. Returns the

@@ -587,7 +587,7 @@ fn an_exported_validation_case_runs_as_the_suite_runs_it() {
             .unwrap();
         rows[0].vel[2]
     };
-    let pair = sphdem::validate::cases::head_on_pair("seed", 5.0).unwrap();
+    let pair = sphdem::validate::cases::head_on_pair("thesis", 5.0).unwrap();
     assert_eq!(vz("oxygen") - vz("steel"), pair.rebound_speed);
     std::fs::remove_dir_all(&dir).ok();
 }

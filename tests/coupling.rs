@@ -10,7 +10,7 @@ use sphdem::simulation::Simulation;
 /// A steel layer at rest on a floor (periodic sideways), the thesis'
 /// steel and oxygen; `extra` adds the oxygen.
 fn bath_case(scheme: &str, coupling: &str, extra: &str) -> String {
-    let steel_eos = if scheme == "seed" {
+    let steel_eos = if scheme == "thesis" {
         "eos = \"ideal-gas\"\nstiffness = 12.0\nviscosity = 28.0"
     } else {
         "eos = \"tait\"\nsound_speed = 15.0\nviscosity = 1.0"
@@ -56,7 +56,7 @@ max = [0.21, 0.21, 0.6]
 open_top = true
 {extra}
 "#,
-        dt = if scheme == "seed" {
+        dt = if scheme == "thesis" {
             "5.0e-4"
         } else {
             "\"auto\""
@@ -71,7 +71,7 @@ fn steel_top(sim: &Simulation) -> f64 {
 
 #[test]
 fn a_gas_particle_fired_at_the_bath_does_not_pass_through() {
-    for scheme in ["wcsph", "seed"] {
+    for scheme in ["wcsph", "thesis"] {
         let one = r#"
 [[block]]
 phase = "oxygen"
@@ -100,7 +100,7 @@ velocity = [0.0, 0.0, -7.0]
 }
 
 /// Oxygen fired down onto steel as a 3 x 3 x 4 block at 7 m/s, the thesis'
-/// seed scheme: with pure SPH the oxygen passes into the steel or the run
+/// thesis scheme: with pure SPH the oxygen passes into the steel or the run
 /// blows up (thesis chapter 4); with SPH-DEM it stays above the surface.
 #[test]
 fn pure_sph_lets_oxygen_into_steel_where_sph_dem_does_not() {
@@ -113,7 +113,7 @@ velocity = [0.0, 0.0, -7.0]
 "#;
     let mut inside = Vec::new();
     for coupling in ["sph-dem", "pure-sph"] {
-        let mut sim = Simulation::new(common::case(&bath_case("seed", coupling, jet)));
+        let mut sim = Simulation::new(common::case(&bath_case("thesis", coupling, jet)));
         let n = sim.fluid[1].len();
         assert_eq!(n, 36);
         let top0 = steel_top(&sim);

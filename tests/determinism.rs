@@ -26,7 +26,7 @@ fn run(threads: usize, scheme: &str) -> Simulation {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    for scheme in ["wcsph", "seed"] {
+    for scheme in ["wcsph", "thesis"] {
         let (a, b) = (run(1, scheme), run(2, scheme));
         let (fa, fb) = (&a.fluid[0], &b.fluid[0]);
         assert_eq!(fa.pos, fb.pos, "{scheme}: positions");
@@ -62,7 +62,7 @@ fn run_jet(threads: usize, scheme: &str) -> (Simulation, usize) {
 
 #[test]
 fn sph_dem_results_do_not_depend_on_the_thread_count() {
-    for scheme in ["wcsph", "seed"] {
+    for scheme in ["wcsph", "thesis"] {
         let ((a, sub_a), (b, sub_b)) = (run_jet(1, scheme), run_jet(2, scheme));
         assert_eq!(sub_a, sub_b);
         assert!(sub_a > 100, "{scheme}: the jet reached the water");

@@ -107,7 +107,7 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
     let dir = tempdir("resume-bits");
     let cases = [
         ("jet-wcsph", jet_case("wcsph")),
-        ("jet-seed", jet_case("seed")),
+        ("jet-thesis", jet_case("thesis")),
         ("drum", DRUM.to_string()),
     ];
     for (name, text) in cases {

@@ -93,7 +93,7 @@ impl Simulation {
                 f.pressure_term.len(),
                 f.surface.len(),
             ];
-            // The continuity arrays are empty in the seed scheme.
+            // The continuity arrays are empty in the thesis scheme.
             let continuity = [f.drho.len(), f.normal.len()];
             if lens.iter().any(|&l| l != m) || continuity.iter().any(|&l| l != m && l != 0) {
                 return Err(format!(

@@ -161,7 +161,7 @@ pub struct DamBreak {
 
 /// The `dam-break` example (a = 57.15 mm, 20 particles across, periodic
 /// slab) at `across` particles across the base (spacing and h scaled
-/// together), with `scheme` ("wcsph" or "seed").
+/// together), with `scheme` ("wcsph" or "thesis").
 pub fn dam_break_case(across: usize, scheme: &str) -> Case {
     let base = example("dam-break", &[]);
     let f = 20.0 / across as f64;

@@ -108,7 +108,7 @@ impl Tank {
     }
 
     /// The summed density of a uniform lattice over its rest density: the
-    /// seed scheme sums the raw poly6 kernel (0.9954 at h = 2.5 dx).
+    /// thesis scheme sums the raw poly6 kernel (0.9954 at h = 2.5 dx).
     fn lattice_factor(&self) -> f64 {
         let poly6 = crate::kernels::Poly6::new(self.h());
         crate::geometry::lattice_sums(self.dx, self.h(), |r2| poly6.w(r2)).0 * self.dx.powi(3)
@@ -180,7 +180,7 @@ impl Tank {
         Ok(format!(
             r#"
 [simulation]
-scheme = "seed"
+scheme = "thesis"
 coupling = "{coupling}"
 end_time = {end}
 output_interval = {end}
@@ -489,7 +489,7 @@ pub fn report(set: Set) -> CaseReport {
     let mut r = CaseReport::new(
         "density-ratio",
         "Density-ratio ladder: still gas over liquid, SPH-DEM against pure SPH",
-        "A still tank, 8 x 8 particles across (periodic in x and y, the least a periodic axis allows: 3 h), 8 layers of liquid under 8 of gas between a floor and a lid (two wall layers each), dx = 0.01 m for both phases, h = 2.5 dx. Seed scheme (the thesis' Mueller kernels, p = k (rho - rho0), its integrator), c = sqrt(k) = 10 m/s for both phases (gH/c^2 under 2 %), nu = 5e-3 m^2/s for both (the seed integrator damps every mode only for nu > c^2 dt / 8 = 3.1e-3), dt = 2.5e-4 s fixed (CFL 0.2). Liquid 1000 kg/m^3 with gas at 1000, 100, 10 and 1 (ratios 1 to 1000); steel 7000 with gas at 1 (7000:1). SPH-DEM: each phase sums SPH over itself and the walls, liquid and gas meet by the DEM contact (radius h/4, the thesis' K / m* and eta / sqrt(m* K), friction 0.5, buoyancy on as in the converter examples); pure SPH: one SPH sum over both phases. Start at rest in hydrostatic balance: each layer as thick as makes its summed density that of its pressure, the liquid loaded by the gas, the gas's bottom layer 2 r above the liquid's top one. Interface: midway between the mean heights of the liquid's top layer and the gas's bottom layer; drift in spacings. Spurious speed tolerance sqrt(2 g dx) = 0.44 m/s: the speed whose kinetic energy would lift a particle one spacing. The full set runs every ratio in both modes for 1 s (and the 7000:1 SPH-DEM tank for 3 s), 176 s on this 2-core machine; the quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s), 18 s.",
+        "A still tank, 8 x 8 particles across (periodic in x and y, the least a periodic axis allows: 3 h), 8 layers of liquid under 8 of gas between a floor and a lid (two wall layers each), dx = 0.01 m for both phases, h = 2.5 dx. Thesis scheme (the thesis' Mueller kernels, p = k (rho - rho0), its integrator), c = sqrt(k) = 10 m/s for both phases (gH/c^2 under 2 %), nu = 5e-3 m^2/s for both (the thesis' integrator damps every mode only for nu > c^2 dt / 8 = 3.1e-3), dt = 2.5e-4 s fixed (CFL 0.2). Liquid 1000 kg/m^3 with gas at 1000, 100, 10 and 1 (ratios 1 to 1000); steel 7000 with gas at 1 (7000:1). SPH-DEM: each phase sums SPH over itself and the walls, liquid and gas meet by the DEM contact (radius h/4, the thesis' K / m* and eta / sqrt(m* K), friction 0.5, buoyancy on as in the converter examples); pure SPH: one SPH sum over both phases. Start at rest in hydrostatic balance: each layer as thick as makes its summed density that of its pressure, the liquid loaded by the gas, the gas's bottom layer 2 r above the liquid's top one. Interface: midway between the mean heights of the liquid's top layer and the gas's bottom layer; drift in spacings. Spurious speed tolerance sqrt(2 g dx) = 0.44 m/s: the speed whose kinetic energy would lift a particle one spacing. The full set runs every ratio in both modes for 1 s (and the 7000:1 SPH-DEM tank for 3 s), 176 s on this 2-core machine; the quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s), 18 s.",
     );
     let mut rungs: Vec<Rung> = vec![];
     for (ratio, liquid, mode, end) in runs(set) {

@@ -104,7 +104,7 @@ impl CaseReport {
 }
 
 /// Which set: `Quick` for CI (a few minutes on 2 cores), `Full` adds the
-/// dam break's second resolution and the seed scheme, and a longer drop.
+/// dam break's second resolution and the thesis scheme, and a longer drop.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Set {
     Quick,
@@ -208,7 +208,7 @@ fn hydrostatic_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
 fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
     match set {
         Set::Quick => &[(20, "wcsph")],
-        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (20, "seed")],
+        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (20, "thesis")],
     }
 }
 
@@ -216,7 +216,7 @@ fn dam_break_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
     Ok(dam_break_runs(set)
         .iter()
         .map(|&(across, scheme)| {
-            let name = format!("dam-break-{}-{across}", scheme.replace("seed", "thesis"));
+            let name = format!("dam-break-{}-{across}", scheme);
             (name, cases::dam_break_case(across, scheme))
         })
         .collect())
@@ -237,11 +237,11 @@ fn drop_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
 }
 
 /// (scheme, dem.damping) of the head-on pairs: the damping sweep in wcsph,
-/// the thesis' damping in the seed scheme.
+/// the thesis' damping in the thesis scheme.
 fn pair_runs() -> Vec<(&'static str, f64)> {
     let dampings = [0.0, 1.0, 2.0, 5.0, 10.0, 20.0];
     let mut runs: Vec<_> = dampings.iter().map(|&eta| ("wcsph", eta)).collect();
-    runs.push(("seed", 5.0));
+    runs.push(("thesis", 5.0));
     runs
 }
 
@@ -249,10 +249,7 @@ fn dem_pair_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
     Ok(pair_runs()
         .into_iter()
         .map(|(scheme, eta)| {
-            let name = format!(
-                "dem-pair-{}-damping-{eta}",
-                scheme.replace("seed", "thesis")
-            );
+            let name = format!("dem-pair-{}-damping-{eta}", scheme);
             (name, cases::head_on_pair_case(scheme, eta))
         })
         .collect())
@@ -487,7 +484,7 @@ fn dam_break(set: Set) -> CaseReport {
     }
     if set == Set::Quick {
         r.notes.push(
-            "The quick set runs one resolution; `sphdem validate` (full) adds 10 particles across and the seed scheme.".into(),
+            "The quick set runs one resolution; `sphdem validate` (full) adds 10 particles across and the thesis scheme.".into(),
         );
     }
     r.notes.push(
