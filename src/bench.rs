@@ -1,7 +1,8 @@
 //! `sphdem bench`: steps a case without output and reports throughput,
 //! the time of each stage, the time to write one snapshot and peak memory.
 
-use crate::config::{Case, Format};
+use crate::case::Case;
+use crate::io::Format;
 use crate::simulation::Simulation;
 use std::path::Path;
 use std::time::Instant;

@@ -18,7 +18,7 @@
 //! `dem_reach` keeps that within h, the reach of the cell list).
 
 use crate::Real;
-use crate::config::DemCfg;
+use crate::case::DemCfg;
 use crate::particles::PhaseParticles;
 use crate::sph::{Model, Sources};
 use rayon::prelude::*;

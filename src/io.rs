@@ -2,12 +2,65 @@
 //! written to a temporary name and renamed, so a reader never sees half a file.
 
 use crate::Real;
-use crate::config::Field;
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// A snapshot file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// XML VTK unstructured grid with a `.pvd` time series per phase.
+    Vtu,
+    Csv,
+    /// Legacy VTK 3.0 binary polydata.
+    Vtk,
+}
+
+impl Format {
+    /// The name in `output.format`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Vtu => "vtu",
+            Format::Csv => "csv",
+            Format::Vtk => "vtk",
+        }
+    }
+}
+
+/// A per-particle field of the snapshots (positions are always written).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Field {
+    Velocity,
+    Acceleration,
+    Density,
+    Pressure,
+    Surface,
+}
+
+impl Field {
+    pub const ALL: [Field; 5] = [
+        Field::Velocity,
+        Field::Acceleration,
+        Field::Density,
+        Field::Pressure,
+        Field::Surface,
+    ];
+    /// The array name in VTU and VTK files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Velocity => "velocity",
+            Field::Acceleration => "acceleration",
+            Field::Density => "density",
+            Field::Pressure => "pressure",
+            Field::Surface => "surface",
+        }
+    }
+}
 
 /// Writes `path` through `path.tmp` + rename.
 pub fn write_atomic(

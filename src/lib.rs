@@ -2,14 +2,15 @@
 //! ratios (the basic oxygen converter), after Young (2016).
 
 pub mod bench;
+pub mod case;
 pub mod checkpoint;
-pub mod config;
 pub mod dem;
 pub mod diagnostics;
 pub mod examples;
 pub mod geometry;
 pub mod io;
 pub mod kernels;
+pub mod math;
 pub mod neighbors;
 pub mod particles;
 pub mod render;

@@ -1,7 +1,7 @@
 //! The `sphdem` command line.
 
 use clap::{Parser, Subcommand};
-use sphdem::config::{self, ConfigError, Override, TimeStep};
+use sphdem::case::{self, ConfigError, Override, TimeStep};
 use sphdem::run::{self, RunError, RunOptions};
 use sphdem::simulation::Simulation;
 use sphdem::{bench, examples, render};
@@ -288,12 +288,12 @@ fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
     Ok(())
 }
 
-fn load(path: &Path, set: &[String]) -> Result<config::Case, Failure> {
+fn load(path: &Path, set: &[String]) -> Result<case::Case, Failure> {
     let overrides = set
         .iter()
         .map(|s| Override::parse(s))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(config::load(path, &overrides)?)
+    Ok(case::load(path, &overrides)?)
 }
 
 fn dispatch(cmd: Command) -> Result<(), Failure> {
@@ -470,7 +470,7 @@ fn dispatch(cmd: Command) -> Result<(), Failure> {
                         .iter()
                         .map(|s| Override::parse(s))
                         .collect::<Result<Vec<_>, _>>()?;
-                    config::parse(e, text, &parsed)?
+                    case::parse(e, text, &parsed)?
                 }
                 None if !Path::new(&name).exists() => {
                     let cases: Vec<_> = bench::CASES.iter().map(|c| c.0).collect();
@@ -608,8 +608,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         TimeStep::Fixed(dt) => Some(dt),
         TimeStep::Auto(_) => None,
     };
-    let g = c.simulation.gravity;
-    let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let gmag = c.simulation.gravity_norm();
     let sim = Simulation::try_new(c).map_err(Failure::BadInput)?;
     println!(
         "{}: valid ({:?} scheme)",

@@ -70,7 +70,7 @@ pub struct RunFiles {
 /// containing "csv").
 pub fn scan(run: &Path) -> Result<RunFiles, String> {
     let settings = run.join("settings.toml");
-    let case = crate::config::load(&settings, &[]).map_err(|e| e.to_string())?;
+    let case = crate::case::load(&settings, &[]).map_err(|e| e.to_string())?;
     let phases: Vec<String> = case.phases.iter().map(|p| p.name.clone()).collect();
     let spacing = case.phases.iter().map(|p| p.spacing).fold(0.0, Real::max);
     let csv = run.join("csv");

@@ -1,9 +1,10 @@
 //! A whole run: output folder, snapshots at the output interval, diagnostics,
 //! progress, checkpoints and resume, and the stop on instability or on a signal.
 
+use crate::case::Case;
+use crate::case::{Override, TimeStep};
 use crate::checkpoint::{self, Checkpoint};
-use crate::config::Case;
-use crate::config::{Format, Override, TimeStep};
+use crate::io::Format;
 use crate::simulation::{Instability, Simulation};
 use crate::{diagnostics, io, sources};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -336,8 +337,7 @@ pub fn resolved_settings(sim: &Simulation) -> String {
 /// the momentum number J = M / (rho_l g h^3) and the Banks-Chandrasekhara
 /// cavity depth band (K = 6.4 to 7.8).
 pub fn source_report(sim: &Simulation) -> Vec<String> {
-    let g = sim.case.simulation.gravity;
-    let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let gmag = sim.case.simulation.gravity_norm();
     let n_lances = sim.case.lances.len();
     sim.emitters
         .iter()
@@ -488,11 +488,11 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
         }
     }
     let name = settings_path.display().to_string();
-    let case = crate::config::parse_settings(&name, &c.settings, overrides)
+    let case = crate::case::parse_settings(&name, &c.settings, overrides)
         .map_err(|e| RunError::Output(e.to_string()))?;
     check_writable(dir)?;
     let old_interval = {
-        let old = crate::config::parse_settings(&name, &c.settings, &[])
+        let old = crate::case::parse_settings(&name, &c.settings, &[])
             .map_err(|e| RunError::Output(e.to_string()))?;
         old.checkpoint_interval()
     };

@@ -3,7 +3,7 @@
 //! from the force models in `sph`.
 
 use crate::Real;
-use crate::config::{Case, Coupling, PairModel, PhaseKind, Scheme, Shape, Slip, TimeStep};
+use crate::case::{Case, Coupling, PairModel, PhaseKind, Scheme, Slip, TimeStep};
 use crate::dem::{self, Contact, Contacts};
 use crate::diagnostics;
 use crate::geometry;
@@ -12,7 +12,7 @@ use crate::neighbors::{CellList, Grid, HitStore};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::sources::Emitter;
 use crate::sph::{self, Eos, ForceParams, PhaseProps, Sources, ThesisModel, WcsphModel};
-use crate::vessel::{ConverterCfg, DrumAxis, DrumCfg};
+use crate::vessel::Vessel;
 use rayon::prelude::*;
 use std::fmt;
 use std::time::{Duration, Instant};
@@ -265,8 +265,7 @@ impl Simulation {
             }
         };
 
-        let g0 = case.simulation.gravity;
-        let gmag0 = (g0[0] * g0[0] + g0[1] * g0[1] + g0[2] * g0[2]).sqrt();
+        let gmag0 = case.simulation.gravity_norm();
         let height0 = case.domain.max[2] - case.domain.min[2];
         let props: Vec<PhaseProps> = case
             .phases
@@ -462,7 +461,7 @@ impl Simulation {
             .map(|p| p.eos.sound_speed())
             .fold(0.0, Real::max);
         let g = case.simulation.gravity;
-        let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+        let gmag = case.simulation.gravity_norm();
         let height = case.domain.max[2] - case.domain.min[2];
         let max_speed = case
             .simulation
@@ -817,8 +816,7 @@ impl Simulation {
             let src = self.sources();
             // Liquid pressure gradients beyond twice the hydrostatic one
             // are taken for noise of the fit (see dem::buoyancy_pass).
-            let g = self.case.simulation.gravity;
-            let gmag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+            let gmag = self.case.simulation.gravity_norm();
             let rho_l = self.buoyant[a]
                 .iter()
                 .map(|&b| self.props[b].rest_density)
@@ -1263,114 +1261,6 @@ pub fn interaction_table(case: &Case) -> Vec<Vec<PairModel>> {
     t
 }
 
-/// The vessel the walls sample: where fills go and what counts as leakage.
-pub enum Vessel {
-    None,
-    Converter(ConverterCfg),
-    Drum(DrumCfg),
-    Box {
-        min: [Real; 3],
-        max: [Real; 3],
-        open_top: bool,
-        periodic: [bool; 3],
-    },
-}
-
-impl Vessel {
-    pub fn of(case: &Case) -> Self {
-        let b = &case.boundary;
-        match b.shape {
-            Shape::None => Vessel::None,
-            Shape::Box => Vessel::Box {
-                min: b.min,
-                max: b.max,
-                open_top: b.open_top,
-                periodic: [0, 1, 2].map(|a| case.domain.is_periodic(a)),
-            },
-            Shape::Converter => Vessel::Converter(b.converter.clone().unwrap_or_default()),
-            Shape::Drum => Vessel::Drum(b.drum.clone().expect("validated drum table")),
-        }
-    }
-
-    fn walls(&self, spacing: Real, layers: u32, periodic: [bool; 3]) -> Vec<[Real; 3]> {
-        match self {
-            Vessel::None => Vec::new(),
-            Vessel::Box {
-                min, max, open_top, ..
-            } => geometry::box_walls(*min, *max, spacing, layers, *open_top, periodic),
-            Vessel::Converter(c) => c.walls(spacing, layers),
-            Vessel::Drum(d) => d.walls(spacing, layers),
-        }
-    }
-
-    /// A lattice of spacing `dx` filling the vessel up to `height`.
-    pub fn fill(&self, dx: Real, height: Real) -> Vec<[Real; 3]> {
-        match self {
-            Vessel::None => Vec::new(),
-            Vessel::Box { min, max, .. } => {
-                if height <= min[2] {
-                    return Vec::new();
-                }
-                geometry::lattice_block(*min, [max[0], max[1], height.min(max[2])], dx)
-            }
-            Vessel::Converter(c) => c.fill(dx, height),
-            Vessel::Drum(d) => d.fill(dx, height),
-        }
-    }
-
-    /// Whether a point lies behind the wall, beyond `depth` from its inner
-    /// face: a particle there has leaked through (an open top is no wall).
-    /// The grown vessel is built once, for a test of every particle.
-    pub fn leak_test(&self, depth: Real) -> Box<dyn Fn([Real; 3]) -> bool + Sync + '_> {
-        match self {
-            Vessel::None => Box::new(|_| false),
-            Vessel::Box {
-                min,
-                max,
-                open_top,
-                periodic,
-            } => Box::new(move |p| {
-                (0..3).any(|a| {
-                    !periodic[a]
-                        && (p[a] < min[a] - depth
-                            || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
-                })
-            }),
-            // The vessel grown by `depth` all round (radii out, floor down):
-            // outside it and below the open top, a particle is in or behind the wall.
-            Vessel::Converter(c) => {
-                let inside = ConverterCfg {
-                    floor_z: c.floor_z - depth,
-                    bottom_radius: c.bottom_radius + depth,
-                    barrel_radius: c.barrel_radius + depth,
-                    mouth_radius: c.mouth_radius.map(|r| r + depth),
-                    ..c.clone()
-                }
-                .inside_test();
-                let top = c.top();
-                Box::new(move |p| p[2] < top && !inside(p))
-            }
-            Vessel::Drum(d) => {
-                let inside = DrumCfg {
-                    radius: d.radius + depth,
-                    length: d.length + if d.end_caps { 2.0 * depth } else { 0.0 },
-                    ..d.clone()
-                }
-                .inside_test();
-                let along = match d.axis {
-                    DrumAxis::X => 0,
-                    DrumAxis::Y => 1,
-                };
-                Box::new(move |p| {
-                    let open_end =
-                        !d.end_caps && (p[along] - d.centre[along]).abs() > 0.5 * d.length;
-                    !open_end && !inside(p)
-                })
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1430,7 +1320,7 @@ max = [0.21, 0.175, 0.35]
 {boundary}
 "#
         );
-        crate::config::parse("two-layers", &text, &[]).unwrap()
+        crate::case::parse("two-layers", &text, &[]).unwrap()
     }
 
     /// The thesis scheme sums density and forces in one sweep over z-layers,

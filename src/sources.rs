@@ -7,260 +7,12 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::Real;
-use crate::config::Invalid;
+use crate::case::{Invalid, LanceCfg, TuyereCfg};
+use crate::math::{add, cross, dot, scale};
 use rand_pcg::Pcg64;
 use rand_pcg::rand_core::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-/// A top-blown lance: `nozzles` exits on a circle around the lance axis.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LanceCfg {
-    /// The gas phase seeded (e.g. "oxygen").
-    pub phase: String,
-    /// x, y of the lance axis.
-    #[serde(default)]
-    pub axis: [Real; 2],
-    /// Absolute height of the nozzle exits (give this or `height`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tip_z: Option<Real>,
-    /// Height of the nozzle exits above the still bath level.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub height: Option<Real>,
-    /// The thesis uses a star of six.
-    #[serde(default = "default_nozzles")]
-    pub nozzles: u32,
-    /// Angle of each nozzle axis from the vertical, tilted outwards. The thesis
-    /// blows straight down; industrial lances use 12 to 17.5 degrees.
-    #[serde(default)]
-    pub inclination_deg: Real,
-    #[serde(default = "default_circle_radius")]
-    pub nozzle_circle_radius: Real,
-    /// Exit diameter of each nozzle (the thesis' throat, 7 mm).
-    #[serde(default = "default_nozzle_diameter")]
-    pub nozzle_diameter: Real,
-    /// Exit speed of the seeded particles (m/s, thesis about 7); default: the
-    /// real exit speed from `flow_rate`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed: Option<Real>,
-    /// Half-width of the uniform random velocity added on each axis
-    /// transverse to the nozzle (m/s).
-    #[serde(default = "default_spread")]
-    pub speed_spread: Real,
-    /// Seeded particles per second, all nozzles together.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate: Option<Real>,
-    /// Seeded gas mass per second (kg/s), all nozzles together.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_rate: Option<Real>,
-    /// Real gas volume flow of all nozzles (m^3/s at `gas_density`): the
-    /// simulation then matches the real momentum flow.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub flow_rate: Option<Real>,
-    /// Density of the real gas at the exit (kg/m^3), with `flow_rate`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gas_density: Option<Real>,
-    #[serde(default)]
-    pub start_time: Real,
-    /// Default: the lance never stops.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub end_time: Option<Real>,
-}
-
-/// Bottom stirring: a single nozzle in the floor, blowing upward by default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TuyereCfg {
-    pub phase: String,
-    /// Centre of the exit disc.
-    pub position: [Real; 3],
-    #[serde(default = "default_up")]
-    pub direction: [Real; 3],
-    pub diameter: Real,
-    pub speed: Real,
-    #[serde(default = "default_spread")]
-    pub speed_spread: Real,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate: Option<Real>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_rate: Option<Real>,
-    #[serde(default)]
-    pub start_time: Real,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub end_time: Option<Real>,
-}
-
-fn default_nozzles() -> u32 {
-    6
-}
-fn default_circle_radius() -> Real {
-    0.035
-}
-fn default_nozzle_diameter() -> Real {
-    0.007
-}
-fn default_spread() -> Real {
-    0.08
-}
-fn default_up() -> [Real; 3] {
-    [0.0, 0.0, 1.0]
-}
-
-fn bad(key: &str, message: String) -> Result<(), Invalid> {
-    Err((vec![key.to_string()], message))
-}
-
-fn positive(key: &str, v: Real) -> Result<(), Invalid> {
-    if !(v > 0.0 && v.is_finite()) {
-        return bad(key, format!("must be a positive number, got {v}"));
-    }
-    Ok(())
-}
-
-fn positive_opt(key: &str, v: Option<Real>) -> Result<(), Invalid> {
-    v.map_or(Ok(()), |v| positive(key, v))
-}
-
-/// Checks shared by lances and tuyeres.
-fn validate_common(spread: Real, start: Real, end: Option<Real>) -> Result<(), Invalid> {
-    if !(spread >= 0.0 && spread.is_finite()) {
-        return bad("speed_spread", format!("must be >= 0, got {spread}"));
-    }
-    if !(start >= 0.0 && start.is_finite()) {
-        return bad("start_time", format!("must be >= 0, got {start}"));
-    }
-    if let Some(e) = end
-        && !(e > start && e.is_finite())
-    {
-        return bad(
-            "end_time",
-            format!("must be after start_time ({start}), got {e}"),
-        );
-    }
-    Ok(())
-}
-
-/// The key of the second rate given, if more than one is.
-fn second_rate(given: &[(&str, bool)]) -> Option<String> {
-    let mut keys = given.iter().filter(|(_, g)| *g).map(|(k, _)| *k);
-    keys.next()?;
-    keys.next().map(str::to_string)
-}
-
-impl LanceCfg {
-    /// The key path (relative to the lance table) and message of the first problem.
-    pub fn validate(&self) -> Result<(), Invalid> {
-        if self.phase.trim().is_empty() {
-            return bad("phase", "must name the gas phase to seed".into());
-        }
-        if self.axis.iter().any(|a| !a.is_finite()) {
-            return bad("axis", "must be finite".into());
-        }
-        match (self.tip_z, self.height) {
-            (Some(_), Some(_)) => {
-                return bad(
-                    "height",
-                    "give either tip_z (absolute) or height (above the bath), not both".into(),
-                );
-            }
-            (None, None) => {
-                return bad(
-                    "height",
-                    "give the nozzle height: tip_z (absolute) or height (above the bath)".into(),
-                );
-            }
-            (Some(z), None) if !z.is_finite() => {
-                return bad("tip_z", format!("must be finite, got {z}"));
-            }
-            (None, Some(h)) => positive("height", h)?,
-            _ => {}
-        }
-        if self.nozzles < 1 {
-            return bad("nozzles", "a lance needs at least one nozzle".into());
-        }
-        let inc = self.inclination_deg;
-        if !(0.0..90.0).contains(&inc) {
-            return bad(
-                "inclination_deg",
-                format!("must lie in [0, 90) degrees from the vertical, got {inc}"),
-            );
-        }
-        let r = self.nozzle_circle_radius;
-        if !(r >= 0.0 && r.is_finite()) {
-            return bad("nozzle_circle_radius", format!("must be >= 0, got {r}"));
-        }
-        if self.nozzles > 1 && r == 0.0 {
-            return bad(
-                "nozzle_circle_radius",
-                "must be positive for more than one nozzle, or the exits coincide".into(),
-            );
-        }
-        positive("nozzle_diameter", self.nozzle_diameter)?;
-        positive_opt("speed", self.speed)?;
-        positive_opt("rate", self.rate)?;
-        positive_opt("mass_rate", self.mass_rate)?;
-        positive_opt("flow_rate", self.flow_rate)?;
-        positive_opt("gas_density", self.gas_density)?;
-        let physical = self.flow_rate.is_some() || self.gas_density.is_some();
-        if let Some(key) = second_rate(&[
-            ("rate", self.rate.is_some()),
-            ("mass_rate", self.mass_rate.is_some()),
-            ("flow_rate", physical),
-        ]) {
-            return bad(
-                &key,
-                "give one rate only: rate, mass_rate, or flow_rate with gas_density".into(),
-            );
-        }
-        match (self.flow_rate, self.gas_density) {
-            (Some(_), None) => {
-                return bad(
-                    "gas_density",
-                    "flow_rate needs gas_density, the real gas density at the exit".into(),
-                );
-            }
-            (None, Some(_)) => {
-                return bad(
-                    "flow_rate",
-                    "gas_density is only used with flow_rate, the real volume flow".into(),
-                );
-            }
-            _ => {}
-        }
-        if self.speed.is_none() && self.flow_rate.is_none() {
-            return bad(
-                "speed",
-                "give the jet exit speed, or flow_rate and gas_density to derive it".into(),
-            );
-        }
-        validate_common(self.speed_spread, self.start_time, self.end_time)
-    }
-}
-
-impl TuyereCfg {
-    /// The key path (relative to the tuyere table) and message of the first problem.
-    pub fn validate(&self) -> Result<(), Invalid> {
-        if self.phase.trim().is_empty() {
-            return bad("phase", "must name the gas phase to seed".into());
-        }
-        if self.position.iter().any(|a| !a.is_finite()) {
-            return bad("position", "must be finite".into());
-        }
-        let d = self.direction;
-        if !d.iter().all(|a| a.is_finite()) || dot(d, d) == 0.0 {
-            return bad("direction", "must be a finite, non-zero vector".into());
-        }
-        positive("diameter", self.diameter)?;
-        positive("speed", self.speed)?;
-        positive_opt("rate", self.rate)?;
-        positive_opt("mass_rate", self.mass_rate)?;
-        if self.rate.is_some() && self.mass_rate.is_some() {
-            return bad("mass_rate", "give one rate only: rate or mass_rate".into());
-        }
-        validate_common(self.speed_spread, self.start_time, self.end_time)
-    }
-}
 
 /// One nozzle exit: a disc perpendicular to `axis` centred on `exit`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -332,7 +84,7 @@ impl Emitter {
         seed: u64,
         index: u64,
     ) -> Result<Self, String> {
-        cfg.validate().map_err(describe)?;
+        cfg.check().map_err(describe)?;
         let tip_z = match (cfg.tip_z, cfg.height) {
             (Some(z), _) => z,
             (None, h) => bath_level + h.expect("validated: tip_z or height"),
@@ -395,7 +147,7 @@ impl Emitter {
         seed: u64,
         index: u64,
     ) -> Result<Self, String> {
-        cfg.validate().map_err(describe)?;
+        cfg.check().map_err(describe)?;
         let axis = scale(
             cfg.direction,
             1.0 / dot(cfg.direction, cfg.direction).sqrt(),
@@ -636,26 +388,6 @@ fn symmetric(rng: &mut Pcg64, half: Real) -> Real {
 
 fn describe((key, message): Invalid) -> String {
     format!("key `{}`: {message}", key.join("."))
-}
-
-fn add(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale(a: [Real; 3], s: Real) -> [Real; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn dot(a: [Real; 3], b: [Real; 3]) -> Real {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]
@@ -1011,7 +743,7 @@ mod tests {
 
     fn rejects(extra: &str, key: &str) {
         let cfg = lance_cfg(extra);
-        let (path, message) = cfg.validate().expect_err(extra);
+        let (path, message) = cfg.check().expect_err(extra);
         assert_eq!(path, vec![key.to_string()], "{extra}: {message}");
         let err = Emitter::lance(&cfg, mass(), S, 0.0, 1, 0).unwrap_err();
         assert!(err.contains(key), "{err}");
@@ -1019,7 +751,7 @@ mod tests {
 
     #[test]
     fn validation_rejects_bad_lances() {
-        lance_cfg("tip_z = 1.0\nspeed = 7.0").validate().unwrap();
+        lance_cfg("tip_z = 1.0\nspeed = 7.0").check().unwrap();
         rejects("tip_z = 1.0\nheight = 0.5\nspeed = 7.0", "height");
         rejects("speed = 7.0", "height");
         rejects("tip_z = 1.0", "speed");
@@ -1056,8 +788,8 @@ mod tests {
             ))
             .unwrap()
         };
-        tuyere("speed = 1.0").validate().unwrap();
-        let key = |extra: &str| tuyere(extra).validate().unwrap_err().0;
+        tuyere("speed = 1.0").check().unwrap();
+        let key = |extra: &str| tuyere(extra).check().unwrap_err().0;
         assert_eq!(key("speed = 0.0"), vec!["speed"]);
         assert_eq!(
             key("speed = 1.0\ndirection = [0.0, 0.0, 0.0]"),

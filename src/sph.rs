@@ -4,7 +4,7 @@
 //! depend on the thread count.
 
 use crate::Real;
-use crate::config::{EosKind, PhaseCfg};
+use crate::case::{EosKind, PhaseCfg};
 use crate::kernels::{Poly6, Spiky, ViscosityKernel, WendlandC2};
 use crate::neighbors::{CellList, Grid, HIT_LANES, HitLanes, HitStore, Hits, scan};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};

@@ -1,146 +1,126 @@
 //! Vessels sampled into wall particles and fluid lattices: the converter (a
 //! vertical body of revolution: bottom, lower cone, barrel, optional upper
 //! cone) and the rotating drum (a horizontal cylinder). Both are swept from a
-//! meridian profile, so one offset-and-sample routine serves both.
-
-// Checks are written `!(x > 0.0)` on purpose: they also reject NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
+//! meridian profile, so one offset-and-sample routine serves both. Their
+//! dimensions are the case's `[boundary.converter]` and `[boundary.drum]`
+//! tables (`crate::case`).
 
 use crate::Real;
-use crate::config::Invalid;
+use crate::case::{Bottom, Case, ConverterCfg, DrumAxis, DrumCfg, Shape};
+use crate::geometry;
+use crate::math::{cross, dot, sub};
 use crate::particles::Vec3s;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Bottom {
-    #[default]
-    Flat,
-    /// A spherical cap: rim at `floor_z`, centre `dish_depth` lower.
-    Dished,
+/// The vessel the walls sample: where fills go and what counts as leakage.
+pub enum Vessel {
+    None,
+    Converter(ConverterCfg),
+    Drum(DrumCfg),
+    Box {
+        min: [Real; 3],
+        max: [Real; 3],
+        open_top: bool,
+        periodic: [bool; 3],
+    },
 }
 
-/// The converter: a vertical body of revolution, open at the top. Lengths in
-/// m, all of the inner (fluid-side) surface. From the bottom up: the bottom
-/// (flat at `floor_z`, or a spherical cap whose rim is the circle of radius
-/// `bottom_radius` at `floor_z` and whose centre lies `dish_depth` lower),
-/// the lower cone from (`bottom_radius`, `floor_z`) to (`barrel_radius`,
-/// `cone_top_z`), the barrel up to `barrel_top_z` and, when `mouth_radius`
-/// and `top_z` are set, an upper cone narrowing to the mouth at `top_z`.
-/// An empty table is the thesis' 1:4 model.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ConverterCfg {
-    /// x, y of the vertical axis.
-    pub axis: [Real; 2],
-    pub floor_z: Real,
-    pub bottom: Bottom,
-    pub dish_depth: Real,
-    pub bottom_radius: Real,
-    pub cone_top_z: Real,
-    pub barrel_radius: Real,
-    pub barrel_top_z: Real,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mouth_radius: Option<Real>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub top_z: Option<Real>,
-}
+impl Vessel {
+    pub fn of(case: &Case) -> Self {
+        let b = &case.boundary;
+        match b.shape {
+            Shape::None => Vessel::None,
+            Shape::Box => Vessel::Box {
+                min: b.min,
+                max: b.max,
+                open_top: b.open_top,
+                periodic: [0, 1, 2].map(|a| case.domain.is_periodic(a)),
+            },
+            Shape::Converter => Vessel::Converter(b.converter.clone().unwrap_or_default()),
+            Shape::Drum => Vessel::Drum(b.drum.clone().expect("validated drum table")),
+        }
+    }
 
-impl Default for ConverterCfg {
-    fn default() -> Self {
-        Self {
-            axis: [0.0, 0.0],
-            floor_z: 0.03,
-            bottom: Bottom::Flat,
-            dish_depth: 0.05,
-            bottom_radius: 0.4125,
-            cone_top_z: 0.53,
-            barrel_radius: 0.725,
-            barrel_top_z: 1.0,
-            mouth_radius: None,
-            top_z: None,
+    pub fn walls(&self, spacing: Real, layers: u32, periodic: [bool; 3]) -> Vec<[Real; 3]> {
+        match self {
+            Vessel::None => Vec::new(),
+            Vessel::Box {
+                min, max, open_top, ..
+            } => geometry::box_walls(*min, *max, spacing, layers, *open_top, periodic),
+            Vessel::Converter(c) => c.walls(spacing, layers),
+            Vessel::Drum(d) => d.walls(spacing, layers),
+        }
+    }
+
+    /// A lattice of spacing `dx` filling the vessel up to `height`.
+    pub fn fill(&self, dx: Real, height: Real) -> Vec<[Real; 3]> {
+        match self {
+            Vessel::None => Vec::new(),
+            Vessel::Box { min, max, .. } => {
+                if height <= min[2] {
+                    return Vec::new();
+                }
+                geometry::lattice_block(*min, [max[0], max[1], height.min(max[2])], dx)
+            }
+            Vessel::Converter(c) => c.fill(dx, height),
+            Vessel::Drum(d) => d.fill(dx, height),
+        }
+    }
+
+    /// Whether a point lies behind the wall, beyond `depth` from its inner
+    /// face: a particle there has leaked through (an open top is no wall).
+    /// The grown vessel is built once, for a test of every particle.
+    pub fn leak_test(&self, depth: Real) -> Box<dyn Fn([Real; 3]) -> bool + Sync + '_> {
+        match self {
+            Vessel::None => Box::new(|_| false),
+            Vessel::Box {
+                min,
+                max,
+                open_top,
+                periodic,
+            } => Box::new(move |p| {
+                (0..3).any(|a| {
+                    !periodic[a]
+                        && (p[a] < min[a] - depth
+                            || (p[a] > max[a] + depth && !(a == 2 && *open_top)))
+                })
+            }),
+            // The vessel grown by `depth` all round (radii out, floor down):
+            // outside it and below the open top, a particle is in or behind the wall.
+            Vessel::Converter(c) => {
+                let inside = ConverterCfg {
+                    floor_z: c.floor_z - depth,
+                    bottom_radius: c.bottom_radius + depth,
+                    barrel_radius: c.barrel_radius + depth,
+                    mouth_radius: c.mouth_radius.map(|r| r + depth),
+                    ..c.clone()
+                }
+                .inside_test();
+                let top = c.top();
+                Box::new(move |p| p[2] < top && !inside(p))
+            }
+            Vessel::Drum(d) => {
+                let inside = DrumCfg {
+                    radius: d.radius + depth,
+                    length: d.length + if d.end_caps { 2.0 * depth } else { 0.0 },
+                    ..d.clone()
+                }
+                .inside_test();
+                let along = match d.axis {
+                    DrumAxis::X => 0,
+                    DrumAxis::Y => 1,
+                };
+                Box::new(move |p| {
+                    let open_end =
+                        !d.end_caps && (p[along] - d.centre[along]).abs() > 0.5 * d.length;
+                    !open_end && !inside(p)
+                })
+            }
         }
     }
 }
 
 impl ConverterCfg {
-    /// Checks the types cannot express; the key is relative to this table.
-    pub fn validate(&self) -> Result<(), Invalid> {
-        let bad = |k: &str, m: String| Err((vec![k.to_string()], m));
-        if !self.axis.iter().all(|v| v.is_finite()) {
-            return bad("axis", "must be finite".into());
-        }
-        if !self.floor_z.is_finite() {
-            return bad("floor_z", "must be finite".into());
-        }
-        for (k, v) in [
-            ("bottom_radius", self.bottom_radius),
-            ("barrel_radius", self.barrel_radius),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return bad(k, format!("must be a positive length, got {v}"));
-            }
-        }
-        if !(self.cone_top_z > self.floor_z && self.cone_top_z.is_finite()) {
-            return bad(
-                "cone_top_z",
-                format!(
-                    "must lie above floor_z = {}, got {}",
-                    self.floor_z, self.cone_top_z
-                ),
-            );
-        }
-        if !(self.barrel_top_z > self.cone_top_z && self.barrel_top_z.is_finite()) {
-            return bad(
-                "barrel_top_z",
-                format!(
-                    "must lie above cone_top_z = {}, got {}",
-                    self.cone_top_z, self.barrel_top_z
-                ),
-            );
-        }
-        // Only a dished bottom uses the depth. A cap deeper than its radius
-        // would be more than a hemisphere, overhanging the cone.
-        if self.bottom == Bottom::Dished
-            && !(self.dish_depth > 0.0 && self.dish_depth < self.bottom_radius)
-        {
-            return bad(
-                "dish_depth",
-                format!(
-                    "a dished bottom needs a depth in (0, bottom_radius = {}), got {}",
-                    self.bottom_radius, self.dish_depth
-                ),
-            );
-        }
-        match (self.mouth_radius, self.top_z) {
-            (None, None) => {}
-            (Some(_), None) => return bad("top_z", "must be given with mouth_radius".into()),
-            (None, Some(_)) => return bad("mouth_radius", "must be given with top_z".into()),
-            (Some(m), Some(t)) => {
-                if !(m > 0.0 && m < self.barrel_radius) {
-                    return bad(
-                        "mouth_radius",
-                        format!(
-                            "must lie in (0, barrel_radius = {}), got {m}",
-                            self.barrel_radius
-                        ),
-                    );
-                }
-                if !(t > self.barrel_top_z && t.is_finite()) {
-                    return bad(
-                        "top_z",
-                        format!(
-                            "must lie above barrel_top_z = {}, got {t}",
-                            self.barrel_top_z
-                        ),
-                    );
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// (mouth_radius, top_z) when the vessel has an upper cone.
     fn mouth(&self) -> Option<(Real, Real)> {
         self.mouth_radius.zip(self.top_z)
@@ -308,14 +288,6 @@ fn lattice(
     out
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum DrumAxis {
-    X,
-    #[default]
-    Y,
-}
-
 impl DrumAxis {
     /// Right-handed frame (e1, e2, axis) with the axis last.
     fn frame(self) -> [[Real; 3]; 3] {
@@ -327,46 +299,7 @@ impl DrumAxis {
     }
 }
 
-/// The rotating drum (the original code's mill): a horizontal cylinder of
-/// inner `radius` and `length` centred on `centre`, turning at
-/// `angular_velocity` (rad/s, right-handed about `axis`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DrumCfg {
-    pub centre: [Real; 3],
-    #[serde(default)]
-    pub axis: DrumAxis,
-    pub radius: Real,
-    pub length: Real,
-    #[serde(default)]
-    pub angular_velocity: Real,
-    /// Closed flat discs at both ends.
-    #[serde(default = "default_true")]
-    pub end_caps: bool,
-}
-
-fn default_true() -> bool {
-    true
-}
-
 impl DrumCfg {
-    /// Checks the types cannot express; the key is relative to this table.
-    pub fn validate(&self) -> Result<(), Invalid> {
-        let bad = |k: &str, m: String| Err((vec![k.to_string()], m));
-        if !self.centre.iter().all(|v| v.is_finite()) {
-            return bad("centre", "must be finite".into());
-        }
-        for (k, v) in [("radius", self.radius), ("length", self.length)] {
-            if !(v > 0.0 && v.is_finite()) {
-                return bad(k, format!("must be a positive length, got {v}"));
-            }
-        }
-        if !self.angular_velocity.is_finite() {
-            return bad("angular_velocity", "must be finite".into());
-        }
-        Ok(())
-    }
-
     /// The drum as a profile in (r, a), a along the axis: cap, mantle, cap.
     fn revolved(&self) -> Revolved {
         let (r, h) = (self.radius, 0.5 * self.length);
@@ -452,34 +385,17 @@ impl DrumCfg {
         let w = self.angular_velocity;
         let (s, c) = (w * t).sin_cos();
         for (i, p) in reference.iter().enumerate() {
-            let d = sub3(*p, self.centre);
-            let (kxd, kd) = (cross3(k, d), dot3(k, d));
+            let d = sub(*p, self.centre);
+            let (kxd, kd) = (cross(k, d), dot(k, d));
             // Rodrigues' formula.
             let r: [Real; 3] =
                 std::array::from_fn(|a| d[a] * c + kxd[a] * s + k[a] * kd * (1.0 - c));
             pos.set(i, std::array::from_fn(|a| self.centre[a] + r[a]));
-            vel.set(i, cross3(k, r).map(|v| w * v));
+            vel.set(i, cross(k, r).map(|v| w * v));
         }
     }
 }
 
-fn sub3(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot3(a: [Real; 3], b: [Real; 3]) -> Real {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross3(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// A point of the meridian half plane: [r, a], r the distance from the axis.
 type P2 = [Real; 2];
 
 fn dist2(p: P2, q: P2) -> Real {
@@ -702,8 +618,8 @@ struct Revolved {
 impl Revolved {
     /// [r, a] of a point.
     fn local(&self, p: [Real; 3]) -> P2 {
-        let d = sub3(p, self.origin);
-        let [x, y, a] = self.frame.map(|e| dot3(e, d));
+        let d = sub(p, self.origin);
+        let [x, y, a] = self.frame.map(|e| dot(e, d));
         [x.hypot(y), a]
     }
 
@@ -817,7 +733,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn dist3(a: [Real; 3], b: [Real; 3]) -> Real {
-        dot3(sub3(a, b), sub3(a, b)).sqrt()
+        dot(sub(a, b), sub(a, b)).sqrt()
     }
 
     /// Points binned in cubes of side `cell`, for nearest-neighbour queries.
@@ -990,7 +906,7 @@ mod tests {
 
     fn drum_local(d: &DrumCfg, p: [Real; 3]) -> P2 {
         let [along, o1, o2] = drum_axes(d);
-        let q = sub3(p, d.centre);
+        let q = sub(p, d.centre);
         [q[o1].hypot(q[o2]), q[along]]
     }
 
@@ -1144,7 +1060,7 @@ mod tests {
     fn default_is_the_thesis_model() {
         let c: ConverterCfg = toml::from_str("").unwrap();
         assert_eq!(c, ConverterCfg::default());
-        assert!(c.validate().is_ok());
+        assert!(c.check().is_ok());
         let r = |z: Real| c.radius_at(z).unwrap();
         assert!((r(0.03) - 0.4125).abs() < 1e-12);
         assert!((r(0.28) - 0.5 * (0.4125 + 0.725)).abs() < 1e-12);
@@ -1192,7 +1108,7 @@ mod tests {
     fn wall_layers_lie_half_and_one_and_a_half_spacings_out() {
         let s = 0.02;
         for (name, c) in converters() {
-            assert!(c.validate().is_ok(), "{name}");
+            assert!(c.check().is_ok(), "{name}");
             let (w, first) = (c.walls(s, 2), c.walls(s, 1));
             let hand = Hand::converter(&c);
             check_layers(
@@ -1372,87 +1288,6 @@ mod tests {
     }
 
     #[test]
-    fn validate_names_the_bad_key() {
-        for (table, key) in [
-            ("barrel_radius = -1.0", "barrel_radius"),
-            ("bottom_radius = nan", "bottom_radius"),
-            ("axis = [0.0, inf]", "axis"),
-            ("cone_top_z = 0.0", "cone_top_z"),
-            ("barrel_top_z = 0.5", "barrel_top_z"),
-            ("bottom = \"dished\"\ndish_depth = 0.5", "dish_depth"),
-            ("bottom = \"dished\"\ndish_depth = -0.01", "dish_depth"),
-            ("bottom = \"dished\"\ndish_depth = 0.0", "dish_depth"),
-            ("mouth_radius = 0.3", "top_z"),
-            ("top_z = 1.2", "mouth_radius"),
-            ("mouth_radius = 0.8\ntop_z = 1.2", "mouth_radius"),
-            ("mouth_radius = 0.3\ntop_z = 0.9", "top_z"),
-        ] {
-            let c: ConverterCfg = toml::from_str(table).unwrap();
-            let (path, msg) = c.validate().unwrap_err();
-            assert_eq!(path, vec![key.to_string()], "{table}: {msg}");
-        }
-        // A flat bottom ignores the depth, so a narrow one is fine.
-        let narrow: ConverterCfg = toml::from_str("bottom_radius = 0.04").unwrap();
-        assert!(narrow.validate().is_ok());
-        let drum = DrumCfg {
-            centre: [0.0; 3],
-            axis: DrumAxis::Y,
-            radius: 0.2,
-            length: 0.1,
-            angular_velocity: 1.0,
-            end_caps: true,
-        };
-        assert!(drum.validate().is_ok());
-        for (c, key) in [
-            (
-                DrumCfg {
-                    radius: 0.0,
-                    ..drum.clone()
-                },
-                "radius",
-            ),
-            (
-                DrumCfg {
-                    length: Real::NAN,
-                    ..drum.clone()
-                },
-                "length",
-            ),
-            (
-                DrumCfg {
-                    centre: [Real::NAN, 0.0, 0.0],
-                    ..drum.clone()
-                },
-                "centre",
-            ),
-            (
-                DrumCfg {
-                    angular_velocity: Real::INFINITY,
-                    ..drum
-                },
-                "angular_velocity",
-            ),
-        ] {
-            assert_eq!(c.validate().unwrap_err().0, vec![key.to_string()]);
-        }
-    }
-
-    #[test]
-    fn drum_table_defaults() {
-        let d: DrumCfg =
-            toml::from_str("centre = [0.0, 0.0, 0.3]\nradius = 0.2\nlength = 0.1").unwrap();
-        assert_eq!(
-            (d.axis, d.angular_velocity, d.end_caps),
-            (DrumAxis::Y, 0.0, true)
-        );
-        let x: DrumCfg =
-            toml::from_str("centre = [0.0, 0.0, 0.3]\nradius = 0.2\nlength = 0.1\naxis = \"x\"")
-                .unwrap();
-        assert_eq!(x.axis, DrumAxis::X);
-        assert!(toml::from_str::<DrumCfg>("centre = [0.0, 0.0, 0.3]\nradius = 0.2").is_err());
-    }
-
-    #[test]
     fn drum_rotation_is_rigid() {
         for d in drums() {
             let reference = d.walls(0.01, 2);
@@ -1475,7 +1310,7 @@ mod tests {
                     let [r0, a0] = drum_local(&d, reference[i]);
                     let v = vel.get(i);
                     assert!((r - r0).abs() < 1e-12 && (a - a0).abs() < 1e-12);
-                    assert!((dot3(v, v).sqrt() - w.abs() * r).abs() < 1e-12);
+                    assert!((dot(v, v).sqrt() - w.abs() * r).abs() < 1e-12);
                     assert!(v[along].abs() < 1e-15);
                 }
                 // The velocity is the rate of change of the positions.
@@ -1485,7 +1320,7 @@ mod tests {
                 d.rotate(&reference, t - h, &mut p1, &mut scratch);
                 d.rotate(&reference, t + h, &mut p2, &mut scratch);
                 for &i in &sample {
-                    let rate = sub3(p2.get(i), p1.get(i)).map(|c| c / (2.0 * h));
+                    let rate = sub(p2.get(i), p1.get(i)).map(|c| c / (2.0 * h));
                     assert!(
                         dist3(rate, vel.get(i)) < 1e-6,
                         "{rate:?} vs {:?}",

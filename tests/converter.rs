@@ -20,13 +20,12 @@ fn a_run_started_from_a_saved_csv_matches_the_state_it_was_saved_from() {
         a.step().unwrap();
     }
     let path = dir.join("water.csv");
-    sphdem::io::write_phase_csv(&path, &a.fluid[0], &sphdem::config::Field::ALL).unwrap();
+    sphdem::io::write_phase_csv(&path, &a.fluid[0], &sphdem::io::Field::ALL).unwrap();
     let restart = text.replace(
         "[[fill]]\nphase = \"water\"\nheight = 0.12",
         "[[initial]]\nphase = \"water\"\nfile = \"water.csv\"",
     );
-    let case =
-        sphdem::config::parse(dir.join("case.toml").to_str().unwrap(), &restart, &[]).unwrap();
+    let case = sphdem::case::parse(dir.join("case.toml").to_str().unwrap(), &restart, &[]).unwrap();
     let mut b = Simulation::new(case);
     let (fa, fb) = (&a.fluid[0], &b.fluid[0]);
     assert_eq!(fa.len(), fb.len());

@@ -229,7 +229,7 @@ open_top = true
     let mut risen = Vec::new();
     let mut until = 1.0;
     for buoyancy in [true, false] {
-        let case = sphdem::config::parse(
+        let case = sphdem::case::parse(
             dir.join("pocket.toml").to_str().unwrap(),
             &text(buoyancy),
             &[],
@@ -339,7 +339,7 @@ start_time = 100.0
 /// `[[interaction]]` overrides one pair.
 #[test]
 fn the_interaction_table_takes_any_number_of_fluids() {
-    use sphdem::config::PairModel::{self, Dem, Sph};
+    use sphdem::case::PairModel::{self, Dem, Sph};
     let phases = r#"
 [simulation]
 end_time = 1.0

@@ -4,7 +4,7 @@
 //! in a forked child under a timeout, which also catches a stack overflow).
 
 use proptest::prelude::*;
-use sphdem::config::{self, Override};
+use sphdem::case::{self, Override};
 use std::path::PathBuf;
 
 fn config() -> ProptestConfig {
@@ -95,7 +95,7 @@ fn example() -> impl Strategy<Value = &'static str> {
 
 /// Ok, or an error that says where and what.
 fn check_parse(text: &str, sets: &[Override]) -> Result<(), TestCaseError> {
-    if let Err(e) = config::parse("case.toml", text, sets) {
+    if let Err(e) = case::parse("case.toml", text, sets) {
         let shown = e.to_string();
         prop_assert!(!e.message.trim().is_empty(), "empty message: {shown}");
         prop_assert!(
@@ -304,7 +304,7 @@ fn named_bad_inputs_get_messages() {
         ),
     ];
     for (kind, text, want) in &configs {
-        let got = match config::parse("case.toml", text, &[]) {
+        let got = match case::parse("case.toml", text, &[]) {
             Ok(_) => "Ok".to_string(),
             Err(e) => e.to_string(),
         };
@@ -353,7 +353,7 @@ fn named_bad_inputs_get_messages() {
         (&deep_set, "invalid type: string \"[[["),
     ];
     for (arg, want) in sets {
-        let got = match Override::parse(arg).and_then(|o| config::parse("case.toml", base, &[o])) {
+        let got = match Override::parse(arg).and_then(|o| case::parse("case.toml", base, &[o])) {
             Ok(_) => "Ok".to_string(),
             Err(e) => e.to_string(),
         };

@@ -4,7 +4,8 @@
 mod common;
 
 use common::vtu::{read_pvd, read_vtu};
-use sphdem::config::{self, Field, Format, Override};
+use sphdem::case::{self, Override};
+use sphdem::io::{Field, Format};
 use sphdem::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -217,9 +218,9 @@ fn dam_break(output: &str) -> String {
     format!("{}[output]\n{output}\n", &text[..at])
 }
 
-fn parse(text: &str, sets: &[&str]) -> Result<config::Case, config::ConfigError> {
+fn parse(text: &str, sets: &[&str]) -> Result<case::Case, case::ConfigError> {
     let sets: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    config::parse("case.toml", text, &sets)
+    case::parse("case.toml", text, &sets)
 }
 
 #[test]

@@ -1,10 +1,11 @@
 //! The part of a [`Simulation`] that a step changes, for checkpoints: what
 //! `Simulation::try_new` cannot rebuild from the case alone.
 
-use super::{Simulation, Vessel};
+use super::Simulation;
 use crate::Real;
 use crate::particles::{BoundaryParticles, PhaseParticles};
 use crate::sources::Emitter;
+use crate::vessel::Vessel;
 use serde::{Deserialize, Serialize};
 
 /// Everything a step reads that an earlier step wrote. Every per-particle

@@ -3,7 +3,7 @@
 //! (tests/validate.rs, tests/coupling.rs) call the same functions.
 //! References: shared/reference/validation.md.
 
-use crate::config::{self, Case, Override};
+use crate::case::{self, Case, Override};
 use crate::simulation::Simulation;
 use std::f64::consts::PI;
 
@@ -15,7 +15,7 @@ pub(crate) fn parse(name: &str, text: &str, sets: &[String]) -> Case {
         .iter()
         .map(|s| Override::parse(s).expect("validation override"))
         .collect();
-    config::parse(name, text, &overrides).unwrap_or_else(|e| panic!("validation case {name}: {e}"))
+    case::parse(name, text, &overrides).unwrap_or_else(|e| panic!("validation case {name}: {e}"))
 }
 
 fn example(name: &str, sets: &[String]) -> Case {

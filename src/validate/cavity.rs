@@ -12,7 +12,7 @@
 use super::cases::CaseError;
 use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
-use crate::config;
+use crate::case;
 use crate::diagnostics;
 use crate::simulation::Simulation;
 use crate::sources;
@@ -173,8 +173,8 @@ impl Blow {
     }
 }
 
-fn parse(text: &str) -> config::Case {
-    config::parse("jet-cavity.toml", text, &[])
+fn parse(text: &str) -> case::Case {
+    case::parse("jet-cavity.toml", text, &[])
         .unwrap_or_else(|e| panic!("validation case jet-cavity: {e}"))
 }
 
@@ -373,7 +373,7 @@ pub fn sweep(set: Set) -> Vec<Result<Blow, CaseError>> {
 }
 
 /// The cases of the sweep of `set`, named.
-pub fn cases(set: Set) -> Vec<(String, config::Case)> {
+pub fn cases(set: Set) -> Vec<(String, case::Case)> {
     let end = blow_time(set);
     SWEEP
         .iter()

@@ -38,8 +38,8 @@ mod tests {
         let cases = set_cases(Set::Quick, &[]).unwrap();
         assert_eq!(paths.len(), cases.len());
         for (path, (name, case)) in paths.iter().zip(&cases) {
-            let back = crate::config::load(path, &[]).unwrap();
-            let settings = |c: &crate::config::Case| {
+            let back = crate::case::load(path, &[]).unwrap();
+            let settings = |c: &crate::case::Case| {
                 let mut c = c.clone();
                 for init in &mut c.initial {
                     init.file = PathBuf::new();

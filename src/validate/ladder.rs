@@ -6,7 +6,7 @@
 use super::cases::{self, CaseError};
 use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
-use crate::config::Case;
+use crate::case::Case;
 use crate::simulation::Simulation;
 use std::time::Instant;
 

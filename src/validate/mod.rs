@@ -10,7 +10,7 @@ mod export;
 pub mod ladder;
 pub mod plot;
 
-use crate::config::Case;
+use crate::case::Case;
 use cases::CaseError;
 pub use export::export;
 use plot::{Figure, Legend, Series, Style};

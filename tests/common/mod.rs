@@ -1,6 +1,6 @@
 #![allow(dead_code)]
 pub mod vtu;
-use sphdem::config::{self, Case, Override};
+use sphdem::case::{self, Case, Override};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -8,11 +8,11 @@ use std::process::{Command, Output};
 pub fn example(name: &str, sets: &[&str]) -> Case {
     let text = sphdem::examples::find(name).expect("example exists");
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    config::parse(name, text, &overrides).unwrap()
+    case::parse(name, text, &overrides).unwrap()
 }
 
 pub fn case(text: &str) -> Case {
-    config::parse("test.toml", text, &[]).unwrap()
+    case::parse("test.toml", text, &[]).unwrap()
 }
 
 /// Runs the sphdem binary in `dir`.
