@@ -58,7 +58,7 @@ pub fn scale_to(case: &mut Case, target: usize) -> Result<(), String> {
             "--particles: a case started from [[initial]] CSV rows cannot be rescaled".into(),
         );
     }
-    let now = Simulation::count_initial_particles(case) as f64;
+    let now = crate::world::World::count_initial_particles(case) as f64;
     if now == 0.0 {
         return Ok(());
     }
@@ -83,7 +83,7 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
     // One warm-up step: page faults and buffer growth are not the steady state.
     sim.step().ok();
     sim.timers = Default::default();
-    let pairs0 = sim.pair_count;
+    let pairs0 = sim.state.pair_count;
     let mut fluid_steps = 0.0;
     let mut done = 0;
     let start = Instant::now();
@@ -110,17 +110,17 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
             .case
             .phases
             .iter()
-            .zip(&sim.fluid)
+            .zip(&sim.state.fluid)
             .map(|(p, f)| (p.name.clone(), f.len()))
             .collect(),
         particles: sim.n_fluid(),
-        boundary: sim.boundary.len(),
+        boundary: sim.state.boundary.len(),
         neighbours,
         steps: done,
         seconds,
         steps_per_s: done as f64 / seconds,
         fluid_particle_steps_per_s: fluid_steps / seconds,
-        pair_interactions_per_s: (sim.pair_count - pairs0) as f64 / seconds,
+        pair_interactions_per_s: (sim.state.pair_count - pairs0) as f64 / seconds,
         stage_seconds: [t.neighbours, t.density, t.forces, t.dem, t.integration]
             .map(|d| d.as_secs_f64()),
         output_seconds,

@@ -6,7 +6,7 @@
 //! the payload: a [`Checkpoint`] in postcard's encoding.
 
 use crate::run::RunProgress;
-use crate::simulation::State;
+use crate::world::SavedState;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
@@ -25,7 +25,7 @@ pub struct Checkpoint {
     /// The run's `settings.toml`, byte for byte: the case to rebuild, and
     /// what the folder's copy must still say.
     pub settings: String,
-    pub state: State,
+    pub state: SavedState,
     pub run: RunProgress,
 }
 

@@ -1,25 +1,28 @@
 //! sphdem: SPH coupled with DEM for multiphase flows with extreme density
-//! ratios (the basic oxygen converter), after Young (2016).
+//! ratios (the basic oxygen converter), after Young (2016). ARCHITECTURE.md
+//! maps the modules; each imports only those listed before it here.
 
 pub mod bench;
 pub mod case;
 pub mod checkpoint;
-pub mod dem;
-pub mod diagnostics;
 pub mod examples;
 pub mod geometry;
+pub mod interaction;
 pub mod io;
-pub mod kernels;
 pub mod math;
+pub mod measures;
 pub mod neighbors;
 pub mod particles;
+pub mod passes;
+pub mod physics;
 pub mod render;
 pub mod run;
+pub mod scheme;
 pub mod simulation;
 pub mod sources;
-pub mod sph;
 pub mod validate;
 pub mod vessel;
+pub mod world;
 
 /// Floating-point type of the particle state.
 pub type Real = f64;

@@ -615,7 +615,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         path.display(),
         sim.case.simulation.scheme
     );
-    for (p, f) in sim.props.iter().zip(&sim.fluid) {
+    for (p, f) in sim.setup.props.iter().zip(&sim.state.fluid) {
         println!(
             "  phase {:12} {:>9} particles  mass {:.4e} kg",
             p.name,
@@ -623,13 +623,18 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
             p.mass
         );
     }
-    println!("  boundary           {:>9} particles", sim.boundary.len());
-    let n = sim.props.len();
+    println!(
+        "  boundary           {:>9} particles",
+        sim.state.boundary.len()
+    );
+    let n = sim.setup.props.len();
     for a in 0..n {
         for b in a + 1..n {
             println!(
                 "  {} - {}: {:?}",
-                sim.props[a].name, sim.props[b].name, sim.table[a][b]
+                sim.setup.props[a].name,
+                sim.setup.props[b].name,
+                sim.setup.interactions.table[a][b]
             );
         }
     }
@@ -666,7 +671,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
     println!("    force    {:.3e}", l.cfl_factor * l.force);
     println!("    viscous  {:.3e}", l.viscous);
     println!("    surface  {:.3e}", l.surface_tension);
-    if let Some(c) = &sim.contact {
+    if let Some(c) = &sim.setup.contact {
         println!(
             "    DEM reach {:.3e}  ((h - 2 r) / (2 |v|max): the contact list covers the step)",
             l.dem_reach
@@ -691,7 +696,7 @@ fn check(path: &Path, set: &[String]) -> Result<(), Failure> {
         .map(|b| b.max[2] - sim.case.domain.min[2])
         .fold(0.0, f64::max);
     let u_est = (2.0 * gmag * height).sqrt();
-    for p in &sim.props {
+    for p in &sim.setup.props {
         let c0 = p.eos.sound_speed();
         if u_est > 0.0 && c0 < 10.0 * u_est {
             println!(

@@ -140,14 +140,6 @@ impl PhaseParticles {
         self.drho.resize(m, 0.0);
         self.normal.resize(m, [0.0; 3]);
     }
-    /// Pressure from density by `eos`, and the derived per-particle terms.
-    pub fn update_pressure(&mut self, eos: &crate::sph::Eos, clamp: bool) {
-        for i in 0..self.len() {
-            (self.pressure[i], self.inv_density[i], self.pressure_term[i]) =
-                eos.state(self.density[i], clamp);
-        }
-    }
-
     pub fn retain(&mut self, keep: &[bool]) {
         self.pos.retain(keep);
         self.vel.retain(keep);

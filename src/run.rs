@@ -5,8 +5,9 @@ use crate::case::Case;
 use crate::case::{Override, TimeStep};
 use crate::checkpoint::{self, Checkpoint};
 use crate::io::Format;
-use crate::simulation::{Instability, Simulation};
-use crate::{diagnostics, io, sources};
+use crate::simulation::Simulation;
+use crate::world::Instability;
+use crate::{io, measures, sources};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -179,7 +180,11 @@ impl Diagnostics {
         per_phase(&mut text, "n_leaked");
         per_phase(&mut text, "kinetic_energy");
         text.push_str(",kinetic_energy,max_speed,dem_substeps");
-        let cavity = match (case.lances.first(), sim.bath_phase, sim.bath_level) {
+        let cavity = match (
+            case.lances.first(),
+            sim.state.bath_phase,
+            sim.state.bath_level,
+        ) {
             (Some(l), Some(a), Some(_)) => Some((a, l.axis)),
             _ => None,
         };
@@ -192,12 +197,12 @@ impl Diagnostics {
 
     fn record(&mut self, sim: &Simulation) {
         let t = &mut self.text;
-        write!(t, "{},{},{}", sim.step, sim.time, sim.dt).unwrap();
-        for f in &sim.fluid {
+        write!(t, "{},{},{}", sim.state.step, sim.state.time, sim.state.dt).unwrap();
+        for f in &sim.state.fluid {
             write!(t, ",{}", f.len()).unwrap();
         }
-        write!(t, ",{}", sim.deleted.iter().sum::<u64>()).unwrap();
-        for counts in [&sim.deleted, &sim.seeded, &sim.leaked] {
+        write!(t, ",{}", sim.state.deleted.iter().sum::<u64>()).unwrap();
+        for counts in [&sim.state.deleted, &sim.state.seeded, &sim.state.leaked] {
             for d in counts {
                 write!(t, ",{d}").unwrap();
             }
@@ -211,12 +216,12 @@ impl Diagnostics {
             ",{},{},{}",
             ke.iter().sum::<f64>(),
             sim.max_speed(),
-            sim.dem_substeps
+            sim.state.dem_substeps
         )
         .unwrap();
-        if let (Some((a, axis)), Some(level)) = (self.cavity, sim.bath_level) {
-            let c = diagnostics::cavity(
-                &sim.fluid[a],
+        if let (Some((a, axis)), Some(level)) = (self.cavity, sim.state.bath_level) {
+            let c = measures::cavity(
+                &sim.state.fluid[a],
                 axis,
                 level,
                 sim.case.phases[a].spacing,
@@ -250,7 +255,7 @@ fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Resul
         w.write_all(diag.text.as_bytes())
     })?;
     p.snapshots += 1;
-    p.last_written = Some(sim.step);
+    p.last_written = Some(sim.state.step);
     Ok(())
 }
 
@@ -265,11 +270,11 @@ pub fn write_particles_as(sim: &Simulation, out: &Path, formats: &[Format]) -> s
     let case = &sim.case;
     let o = &case.output;
     create_format_dirs(case, out)?;
-    for (p, f) in case.phases.iter().zip(&sim.fluid) {
+    for (p, f) in case.phases.iter().zip(&sim.state.fluid) {
         if !o.writes(&p.name) {
             continue;
         }
-        let stem = format!("{}_{:06}", p.name, sim.step);
+        let stem = format!("{}_{:06}", p.name, sim.state.step);
         if formats.contains(&Format::Vtu) {
             io::write_phase_vtu(&out.join("vtu").join(format!("{stem}.vtu")), f, &o.fields)?;
         }
@@ -277,7 +282,10 @@ pub fn write_particles_as(sim: &Simulation, out: &Path, formats: &[Format]) -> s
             io::write_phase_csv(&out.join("csv").join(format!("{stem}.csv")), f, &o.fields)?;
         }
         if formats.contains(&Format::Vtk) {
-            let title = format!("sphdem {} step {} time {}", p.name, sim.step, sim.time);
+            let title = format!(
+                "sphdem {} step {} time {}",
+                p.name, sim.state.step, sim.state.time
+            );
             io::write_phase_vtk(
                 &out.join("vtk").join(format!("{stem}.vtk")),
                 &title,
@@ -296,7 +304,7 @@ fn write_series(sim: &Simulation, out: &Path, series: &mut Vec<(f64, u64)>) -> s
     if !o.has(Format::Vtu) {
         return Ok(());
     }
-    series.push((sim.time, sim.step));
+    series.push((sim.state.time, sim.state.step));
     for p in sim.case.phases.iter().filter(|p| o.writes(&p.name)) {
         let datasets: Vec<(f64, String)> = series
             .iter()
@@ -315,10 +323,10 @@ fn write_boundary(sim: &Simulation, out: &Path) -> std::io::Result<()> {
     }
     create_format_dirs(&sim.case, out)?;
     if o.has(Format::Vtu) {
-        io::write_boundary_vtu(&out.join("vtu").join("boundary.vtu"), &sim.boundary)?;
+        io::write_boundary_vtu(&out.join("vtu").join("boundary.vtu"), &sim.state.boundary)?;
     }
     if o.has(Format::Csv) {
-        io::write_boundary_csv(&out.join("csv").join("boundary.csv"), &sim.boundary)?;
+        io::write_boundary_csv(&out.join("csv").join("boundary.csv"), &sim.state.boundary)?;
     }
     Ok(())
 }
@@ -339,7 +347,7 @@ pub fn resolved_settings(sim: &Simulation) -> String {
 pub fn source_report(sim: &Simulation) -> Vec<String> {
     let gmag = sim.case.simulation.gravity_norm();
     let n_lances = sim.case.lances.len();
-    sim.emitters
+    sim.state.emitters
         .iter()
         .enumerate()
         .map(|(k, (a, e))| {
@@ -356,10 +364,10 @@ pub fn source_report(sim: &Simulation) -> Vec<String> {
                 e.momentum_flow()
             );
             if k < n_lances
-                && let (Some(b), Some(level)) = (sim.bath_phase, sim.bath_level)
+                && let (Some(b), Some(level)) = (sim.state.bath_phase, sim.state.bath_level)
             {
                 let h = e.tip_z() - level;
-                let rho = sim.props[b].rest_density;
+                let rho = sim.setup.props[b].rest_density;
                 if h > 0.0 && gmag > 0.0 {
                     let j = sources::momentum_number(e.momentum_flow(), rho, gmag, h);
                     let lo = sources::banks_chandrasekhara_depth(j, 7.8, h);
@@ -502,11 +510,11 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
     let mut progress = c.run;
     let every = sim.case.checkpoint_interval();
     if every != old_interval {
-        progress.next_checkpoint = every.map(|e| (sim.time / e).floor() * e + e);
+        progress.next_checkpoint = every.map(|e| (sim.state.time / e).floor() * e + e);
     }
     // Snapshots after the checkpoint are written again (the same, unless
     // --set changed the run); a diagnosis of a stop after it is stale.
-    remove_snapshots_after(dir, sim.step)?;
+    remove_snapshots_after(dir, sim.state.step)?;
     let _ = std::fs::remove_file(dir.join("diagnosis.txt"));
     let settings = if overrides.is_empty() {
         c.settings
@@ -521,7 +529,7 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
     for w in dt_warnings(&sim) {
         eprintln!("warning: {w}");
     }
-    let from = (sim.step, sim.time);
+    let from = (sim.state.step, sim.state.time);
     drive(sim, settings, progress, dir, show, Some(from), None)
 }
 
@@ -554,7 +562,7 @@ fn encode(sim: &Simulation, settings: &str, p: &RunProgress) -> checkpoint::Enco
     checkpoint::encode(&Checkpoint {
         sphdem_version: env!("CARGO_PKG_VERSION").to_string(),
         settings: settings.to_string(),
-        state: sim.state(),
+        state: sim.save(),
         run: p.clone(),
     })
 }
@@ -584,7 +592,7 @@ fn drive(
         None
     };
     let start = Instant::now();
-    let (step0, snapshots0) = (sim.step, p.snapshots);
+    let (step0, snapshots0) = (sim.state.step, p.snapshots);
     let mut fluid_steps = 0.0;
     // The state of the last snapshot, when no checkpoint was written with
     // it: on an instability it becomes the checkpoint (the last good state).
@@ -595,14 +603,14 @@ fn drive(
     let due = |time: f64, next: f64, interval: f64| time >= next - 1e-9 * interval;
     loop {
         let mut wrote = false;
-        if due(sim.time, p.next_output, interval) {
+        if due(sim.state.time, p.next_output, interval) {
             snapshot(&sim, out, &mut p)?;
             wrote = true;
-            p.next_output = (sim.time / interval).floor() * interval + interval;
+            p.next_output = (sim.state.time / interval).floor() * interval + interval;
         }
         let periodic = match (every, p.next_checkpoint) {
-            (Some(e), Some(next)) if due(sim.time, next, e) => {
-                p.next_checkpoint = Some((sim.time / e).floor() * e + e);
+            (Some(e), Some(next)) if due(sim.state.time, next, e) => {
+                p.next_checkpoint = Some((sim.state.time / e).floor() * e + e);
                 true
             }
             _ => false,
@@ -611,27 +619,29 @@ fn drive(
         if periodic || stop {
             checkpoint::write(&ckpt_path, &encode(&sim, &settings, &p))?;
             good = None;
-            good_at = Some((sim.step, sim.time));
+            good_at = Some((sim.state.step, sim.state.time));
         } else if wrote {
             good = Some(encode(&sim, &settings, &p));
-            good_at = Some((sim.step, sim.time));
+            good_at = Some((sim.state.step, sim.state.time));
         }
         if stop {
             if let Some(b) = &bar {
                 b.abandon();
             }
             return Err(RunError::Interrupted {
-                step: sim.step,
-                time: sim.time,
+                step: sim.state.step,
+                time: sim.state.time,
                 checkpoint: ckpt_path,
             });
         }
-        if sim.time >= end - 1e-12 * end || max_steps.is_some_and(|n| sim.step - step0 >= n) {
+        if sim.state.time >= end - 1e-12 * end
+            || max_steps.is_some_and(|n| sim.state.step - step0 >= n)
+        {
             break;
         }
         let before = sim.n_fluid() as f64;
         // The surface flag is only written out, so only snapshot steps compute it.
-        let next_time = sim.time + sim.next_dt();
+        let next_time = sim.state.time + sim.next_dt();
         sim.set_need_colour(next_time >= p.next_output - 1e-9 * interval || next_time >= end);
         if let Err(e) = sim.step() {
             if let Some(b) = &bar {
@@ -667,27 +677,27 @@ fn drive(
         fluid_steps += before;
         if let Some(b) = &bar {
             let secs = start.elapsed().as_secs_f64().max(1e-9);
-            b.set_position((1000.0 * sim.time / end).min(1000.0) as u64);
+            b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
             b.set_message(format!(
                 "{:.4}/{:.4} s  step {}  particles {}  {:.0} steps/s  {:.2} M particle-steps/s",
-                sim.time,
+                sim.state.time,
                 end,
-                sim.step,
+                sim.state.step,
                 sim.n_fluid(),
-                (sim.step - step0) as f64 / secs,
+                (sim.state.step - step0) as f64 / secs,
                 fluid_steps / secs * 1e-6
             ));
         }
     }
-    if p.last_written != Some(sim.step) {
+    if p.last_written != Some(sim.state.step) {
         snapshot(&sim, out, &mut p)?;
     }
     if let Some(b) = &bar {
         b.finish();
     }
     Ok(Summary {
-        steps: sim.step,
-        steps_taken: sim.step - step0,
+        steps: sim.state.step,
+        steps_taken: sim.state.step - step0,
         snapshots: (p.snapshots - snapshots0) as usize,
         wall_seconds: start.elapsed().as_secs_f64(),
         fluid_particle_steps: fluid_steps,

@@ -20,14 +20,14 @@ fn a_run_started_from_a_saved_csv_matches_the_state_it_was_saved_from() {
         a.step().unwrap();
     }
     let path = dir.join("water.csv");
-    sphdem::io::write_phase_csv(&path, &a.fluid[0], &sphdem::io::Field::ALL).unwrap();
+    sphdem::io::write_phase_csv(&path, &a.state.fluid[0], &sphdem::io::Field::ALL).unwrap();
     let restart = text.replace(
         "[[fill]]\nphase = \"water\"\nheight = 0.12",
         "[[initial]]\nphase = \"water\"\nfile = \"water.csv\"",
     );
     let case = sphdem::case::parse(dir.join("case.toml").to_str().unwrap(), &restart, &[]).unwrap();
     let mut b = Simulation::new(case);
-    let (fa, fb) = (&a.fluid[0], &b.fluid[0]);
+    let (fa, fb) = (&a.state.fluid[0], &b.state.fluid[0]);
     assert_eq!(fa.len(), fb.len());
     // Same cells, same stable sort: the same order, bit for bit.
     assert_eq!(fa.pos, fb.pos);
@@ -37,9 +37,9 @@ fn a_run_started_from_a_saved_csv_matches_the_state_it_was_saved_from() {
         a.step().unwrap();
         b.step().unwrap();
     }
-    let worst = (0..a.fluid[0].len())
+    let worst = (0..a.state.fluid[0].len())
         .map(|i| {
-            let (p, q) = (a.fluid[0].pos.get(i), b.fluid[0].pos.get(i));
+            let (p, q) = (a.state.fluid[0].pos.get(i), b.state.fluid[0].pos.get(i));
             (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max)
         })
         .fold(0.0, f64::max);

@@ -66,7 +66,12 @@ open_top = true
 
 /// Highest steel particle centre (the top layer).
 fn steel_top(sim: &Simulation) -> f64 {
-    sim.fluid[0].pos.z.iter().cloned().fold(f64::MIN, f64::max)
+    sim.state.fluid[0]
+        .pos
+        .z
+        .iter()
+        .cloned()
+        .fold(f64::MIN, f64::max)
 }
 
 #[test]
@@ -80,22 +85,22 @@ max = [0.1218, 0.1218, 0.2218]
 velocity = [0.0, 0.0, -7.0]
 "#;
         let mut sim = Simulation::new(common::case(&bath_case(scheme, "sph-dem", one)));
-        assert_eq!(sim.fluid[1].len(), 1);
+        assert_eq!(sim.state.fluid[1].len(), 1);
         let top0 = steel_top(&sim);
         let mut lowest = f64::INFINITY;
-        while sim.time < 0.05 {
+        while sim.state.time < 0.05 {
             sim.step().unwrap();
-            lowest = lowest.min(sim.fluid[1].pos.z[0]);
+            lowest = lowest.min(sim.state.fluid[1].pos.z[0]);
         }
         println!(
             "{scheme}: steel top {top0:.4} m, lowest oxygen {lowest:.4} m, final vz {:.3} m/s",
-            sim.fluid[1].vel.z[0]
+            sim.state.fluid[1].vel.z[0]
         );
         assert!(
             lowest > top0,
             "{scheme}: the oxygen particle entered the steel"
         );
-        assert_eq!(sim.fluid[1].len(), 1);
+        assert_eq!(sim.state.fluid[1].len(), 1);
     }
 }
 
@@ -114,18 +119,18 @@ velocity = [0.0, 0.0, -7.0]
     let mut inside = Vec::new();
     for coupling in ["sph-dem", "pure-sph"] {
         let mut sim = Simulation::new(common::case(&bath_case("thesis", coupling, jet)));
-        let n = sim.fluid[1].len();
+        let n = sim.state.fluid[1].len();
         assert_eq!(n, 36);
         let top0 = steel_top(&sim);
         let mut worst: f64 = 0.0;
         let mut blew_up = false;
-        while sim.time < 0.08 {
+        while sim.state.time < 0.08 {
             if sim.step().is_err() {
                 blew_up = true;
                 break;
             }
             // Oxygen deeper than one steel spacing under the surface.
-            let below = sim.fluid[1]
+            let below = sim.state.fluid[1]
                 .pos
                 .z
                 .iter()
@@ -136,9 +141,9 @@ velocity = [0.0, 0.0, -7.0]
         println!(
             "{coupling}: max fraction of oxygen inside the steel {:.1} %, blew up: {blew_up}, deleted {}",
             100.0 * worst,
-            sim.deleted[1]
+            sim.state.deleted[1]
         );
-        inside.push((worst, blew_up || sim.deleted[1] > 0));
+        inside.push((worst, blew_up || sim.state.deleted[1] > 0));
     }
     assert!(
         inside[0].0 < 0.05 && !inside[0].1,
@@ -236,25 +241,28 @@ open_top = true
         )
         .unwrap();
         let mut sim = Simulation::new(case);
-        assert_eq!((sim.fluid[0].len(), sim.fluid[1].len()), (1024, 16));
+        assert_eq!(
+            (sim.state.fluid[0].len(), sim.state.fluid[1].len()),
+            (1024, 16)
+        );
         let mean_z = |sim: &Simulation| {
-            let z = &sim.fluid[1].pos.z;
+            let z = &sim.state.fluid[1].pos.z;
             z.iter().sum::<f64>() / z.len() as f64
         };
         let z0 = mean_z(&sim);
         // Arrived: the pocket's centre within one gas spacing of the surface.
         let arrived = surface - 0.02;
-        while sim.time < until && mean_z(&sim) < arrived {
+        while sim.state.time < until && mean_z(&sim) < arrived {
             sim.step().unwrap();
         }
-        until = sim.time;
+        until = sim.state.time;
         println!(
             "buoyancy {buoyancy}: mean air height {z0:.3} m -> {:.3} m at t = {:.3} s (surface {surface} m), air deleted {}",
             mean_z(&sim),
-            sim.time,
-            sim.deleted[1]
+            sim.state.time,
+            sim.state.deleted[1]
         );
-        assert_eq!(sim.deleted[1], 0, "no air particle leaks");
+        assert_eq!(sim.state.deleted[1], 0, "no air particle leaks");
         risen.push((mean_z(&sim) - z0) / (arrived - z0));
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -322,15 +330,15 @@ start_time = 100.0
         );
         let mut sim = Simulation::new(common::case(&text));
         let mut deepest: f64 = 0.0;
-        while sim.time < 0.03 && sim.fluid[1].len() == 1 {
+        while sim.state.time < 0.03 && sim.state.fluid[1].len() == 1 {
             sim.step().unwrap();
-            if let Some(&x) = sim.fluid[1].pos.x.first() {
+            if let Some(&x) = sim.state.fluid[1].pos.x.first() {
                 deepest = deepest.max(x);
             }
         }
         println!("air at {v} m/s: deepest x {deepest:.4} m (wall face 0.3 m)");
-        assert_eq!(sim.leaked[1], 0, "{v} m/s: crossed the wall");
-        assert!(sim.fluid[1].vel.x[0] < 0.0, "{v} m/s: rebounds");
+        assert_eq!(sim.state.leaked[1], 0, "{v} m/s: crossed the wall");
+        assert!(sim.state.fluid[1].vel.x[0] < 0.0, "{v} m/s: rebounds");
     }
 }
 
@@ -371,7 +379,7 @@ sound_speed = 20.0
 "#;
     let table = |coupling: &str, extra: &str| {
         let case = common::case(&format!("{}{extra}", phases.replace("COUPLING", coupling)));
-        sphdem::simulation::interaction_table(&case)
+        sphdem::interaction::Interactions::of(&case).table
     };
     let t = table("sph-dem", "");
     assert_eq!(t[0], vec![Sph, Sph, Dem]);

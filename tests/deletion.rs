@@ -40,25 +40,28 @@ max = [0.05, 0.1, 0.1]
 "#,
     );
     let mut sim = Simulation::new(case);
-    let start = [sim.fluid[0].len() as u64, sim.fluid[1].len() as u64];
+    let start = [
+        sim.state.fluid[0].len() as u64,
+        sim.state.fluid[1].len() as u64,
+    ];
     assert_eq!(start, [250, 200]);
     let mut seen_partial = false;
-    while sim.time < 0.1 - 1e-9 {
+    while sim.state.time < 0.1 - 1e-9 {
         sim.step().unwrap();
         for (a, &n0) in start.iter().enumerate() {
             assert_eq!(
-                sim.fluid[a].len() as u64 + sim.deleted[a],
+                sim.state.fluid[a].len() as u64 + sim.state.deleted[a],
                 n0,
                 "present + deleted = initial"
             );
         }
-        seen_partial |= sim.deleted[0] > 0 && !sim.fluid[0].is_empty();
+        seen_partial |= sim.state.deleted[0] > 0 && !sim.state.fluid[0].is_empty();
     }
     assert!(seen_partial, "the block leaves column by column");
     // Phase a has moved 0.1 m in x, clean out of the box; b stayed, and the
     // periodic y axis deleted nothing.
-    assert_eq!(sim.deleted, vec![250, 0]);
-    assert_eq!(sim.fluid[1].len(), 200);
+    assert_eq!(sim.state.deleted, vec![250, 0]);
+    assert_eq!(sim.state.fluid[1].len(), 200);
 }
 
 #[test]

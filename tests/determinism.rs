@@ -28,7 +28,7 @@ fn run(threads: usize, scheme: &str) -> Simulation {
 fn results_do_not_depend_on_the_thread_count() {
     for scheme in ["wcsph", "thesis"] {
         let (a, b) = (run(1, scheme), run(2, scheme));
-        let (fa, fb) = (&a.fluid[0], &b.fluid[0]);
+        let (fa, fb) = (&a.state.fluid[0], &b.state.fluid[0]);
         assert_eq!(fa.pos, fb.pos, "{scheme}: positions");
         assert_eq!(fa.vel, fb.vel, "{scheme}: velocities");
         assert_eq!(fa.density, fb.density, "{scheme}: densities");
@@ -54,7 +54,7 @@ fn run_jet(threads: usize, scheme: &str) -> (Simulation, usize) {
         let mut substeps = 0;
         for _ in 0..100 {
             sim.step().unwrap();
-            substeps += sim.dem_substeps;
+            substeps += sim.state.dem_substeps;
         }
         (sim, substeps)
     })
@@ -66,8 +66,8 @@ fn sph_dem_results_do_not_depend_on_the_thread_count() {
         let ((a, sub_a), (b, sub_b)) = (run_jet(1, scheme), run_jet(2, scheme));
         assert_eq!(sub_a, sub_b);
         assert!(sub_a > 100, "{scheme}: the jet reached the water");
-        assert!(a.seeded[1] > 0);
-        for (fa, fb) in a.fluid.iter().zip(&b.fluid) {
+        assert!(a.state.seeded[1] > 0);
+        for (fa, fb) in a.state.fluid.iter().zip(&b.state.fluid) {
             assert_eq!(fa.pos, fb.pos, "{scheme}: positions");
             assert_eq!(fa.vel, fb.vel, "{scheme}: velocities");
             assert_eq!(fa.density, fb.density, "{scheme}: densities");

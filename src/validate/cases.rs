@@ -86,15 +86,15 @@ pub fn hydrostatic() -> Result<Hydrostatic, CaseError> {
     let half = 0.5 * case.phases[0].spacing;
     let g = -case.simulation.gravity[2];
     let mut sim = Simulation::new(case);
-    let initial = sim.fluid[0].len();
+    let initial = sim.state.fluid[0].len();
     let (mut l2s, mut dev) = (vec![], 0.0f64);
     let mut next = 0.7;
     let mut profile = vec![];
-    while sim.time < 1.0 - 1e-9 {
+    while sim.state.time < 1.0 - 1e-9 {
         step(&mut sim)?;
-        if sim.time >= next {
+        if sim.state.time >= next {
             next += 0.05;
-            let f = &sim.fluid[0];
+            let f = &sim.state.fluid[0];
             let top = f.pos.z.iter().cloned().fold(f64::MIN, f64::max) + half;
             let (mut num, mut den) = (0.0, 0.0);
             profile.clear();
@@ -114,7 +114,7 @@ pub fn hydrostatic() -> Result<Hydrostatic, CaseError> {
         snapshots: l2s.len(),
         density_deviation: dev,
         initial,
-        particles: sim.fluid[0].len(),
+        particles: sim.state.fluid[0].len(),
         profile,
         rho_g: rho0 * g,
     })
@@ -193,17 +193,17 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
     let a = DAM_A;
     let scale = (2.0 * 9.81 / a).sqrt();
     let mut sim = Simulation::new(case);
-    let particles = sim.fluid[0].len();
+    let particles = sim.state.fluid[0].len();
     let mut track = vec![];
-    while sim.time * scale < 3.05 {
+    while sim.state.time * scale < 3.05 {
         step(&mut sim)?;
-        let f = &sim.fluid[0];
+        let f = &sim.state.fluid[0];
         let front = (0..f.len())
             .filter(|&i| f.pos.z[i] < 0.2 * a)
             .map(|i| f.pos.x[i])
             .fold(0.0, f64::max)
             + 0.5 * dx;
-        track.push((sim.time * scale, front / a));
+        track.push((sim.state.time * scale, front / a));
     }
     let mut compared = vec![];
     let mut err = 0.0;
@@ -225,7 +225,7 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
         track,
         error: err / compared.len() as f64,
         compared,
-        deleted: sim.deleted[0],
+        deleted: sim.state.deleted[0],
     })
 }
 
@@ -244,7 +244,7 @@ pub struct Droplet {
 }
 
 fn centroid(sim: &Simulation) -> [f64; 3] {
-    let f = &sim.fluid[0];
+    let f = &sim.state.fluid[0];
     let n = f.len() as f64;
     [
         f.pos.x.iter().sum::<f64>() / n,
@@ -254,7 +254,7 @@ fn centroid(sim: &Simulation) -> [f64; 3] {
 }
 
 fn radius_p99(sim: &Simulation) -> f64 {
-    let f = &sim.fluid[0];
+    let f = &sim.state.fluid[0];
     let c = centroid(sim);
     let mut r: Vec<f64> = (0..f.len())
         .map(|i| {
@@ -276,18 +276,18 @@ pub fn droplet() -> Result<Droplet, CaseError> {
     let case = droplet_case();
     let end_time = case.simulation.end_time;
     let mut sim = Simulation::new(case);
-    let initial = sim.fluid[0].len();
-    let mass_initial = initial as f64 * sim.props[0].mass;
+    let initial = sim.state.fluid[0].len();
+    let mass_initial = initial as f64 * sim.setup.props[0].mass;
     let side = 0.1;
     let radius = side * (3.0 / (4.0 * PI)).cbrt();
     let start = radius_p99(&sim) / radius;
     let mut history = vec![(0.0, start)];
     let mut next = 0.025;
-    while sim.time < end_time {
+    while sim.state.time < end_time {
         step(&mut sim)?;
-        if sim.time >= next {
+        if sim.state.time >= next {
             next += 0.025;
-            history.push((sim.time, radius_p99(&sim) / radius));
+            history.push((sim.state.time, radius_p99(&sim) / radius));
         }
     }
     Ok(Droplet {
@@ -295,9 +295,9 @@ pub fn droplet() -> Result<Droplet, CaseError> {
         end: radius_p99(&sim) / radius,
         history,
         initial,
-        particles: sim.fluid[0].len(),
+        particles: sim.state.fluid[0].len(),
         mass_initial,
-        mass_end: sim.fluid[0].len() as f64 * sim.props[0].mass,
+        mass_end: sim.state.fluid[0].len() as f64 * sim.setup.props[0].mass,
     })
 }
 
@@ -394,9 +394,9 @@ pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
     let (case, radius, rayleigh_period) = drop_case(periods)?;
     let end = periods * rayleigh_period;
     let mut sim = Simulation::new(case);
-    let particles = sim.fluid[0].len();
+    let particles = sim.state.fluid[0].len();
     let moments = |sim: &Simulation| {
-        let f = &sim.fluid[0];
+        let f = &sim.state.fluid[0];
         let c = centroid(sim);
         let n = f.len() as f64;
         let m = |v: &[f64], c: f64| v.iter().map(|x| (x - c).powi(2)).sum::<f64>() / n;
@@ -407,15 +407,15 @@ pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
     let mut crossings = vec![];
     let mut last = (0.0, signal(moments(&sim)));
     history.push((0.0, (5.0 * moments(&sim)[0]).sqrt() / radius));
-    while sim.time < end {
+    while sim.state.time < end {
         step(&mut sim)?;
         let m = moments(&sim);
         let s = signal(m);
         if (s > 0.0) != (last.1 > 0.0) {
-            crossings.push(last.0 + (sim.time - last.0) * last.1 / (last.1 - s));
+            crossings.push(last.0 + (sim.state.time - last.0) * last.1 / (last.1 - s));
         }
-        last = (sim.time, s);
-        history.push((sim.time, (5.0 * m[0]).sqrt() / radius));
+        last = (sim.state.time, s);
+        history.push((sim.state.time, (5.0 * m[0]).sqrt() / radius));
     }
     // Successive crossings are half a period apart; the first is a quarter
     // period after the release, which would bias a single interval.
@@ -491,7 +491,7 @@ pub const PAIR_STIFFNESS: f64 = 5.0e5;
 
 pub fn momentum(sim: &Simulation) -> [f64; 3] {
     let mut p = [0.0; 3];
-    for (f, props) in sim.fluid.iter().zip(&sim.props) {
+    for (f, props) in sim.state.fluid.iter().zip(&sim.setup.props) {
         for i in 0..f.len() {
             let v = f.vel.get(i);
             for k in 0..3 {
@@ -527,7 +527,7 @@ pub fn head_on_pair_case(scheme: &str, damping: f64) -> Case {
 pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, CaseError> {
     let case = head_on_pair_case(scheme, damping);
     let mut sim = Simulation::new(case);
-    let counts = (sim.fluid[0].len(), sim.fluid[1].len());
+    let counts = (sim.state.fluid[0].len(), sim.state.fluid[1].len());
     let p0 = momentum(&sim);
     let scale = PAIR_MASSES[1] * PAIR_SPEED;
     let mut closest = f64::INFINITY;
@@ -535,20 +535,20 @@ pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, CaseError> {
     let mut substeps = 0;
     for _ in 0..60 {
         step(&mut sim)?;
-        substeps = substeps.max(sim.dem_substeps);
-        closest = closest.min(sim.fluid[1].pos.z[0] - sim.fluid[0].pos.z[0]);
+        substeps = substeps.max(sim.state.dem_substeps);
+        closest = closest.min(sim.state.fluid[1].pos.z[0] - sim.state.fluid[0].pos.z[0]);
         let p = momentum(&sim);
         for k in 0..3 {
             drift = drift.max((p[k] - p0[k]).abs() / scale);
         }
     }
-    let rebound = sim.fluid[1].vel.z[0] - sim.fluid[0].vel.z[0];
+    let rebound = sim.state.fluid[1].vel.z[0] - sim.state.fluid[0].vel.z[0];
     Ok(Pair {
         scheme: scheme.to_string(),
         damping,
         momentum_drift: drift,
         closest,
-        final_gap: sim.fluid[1].pos.z[0] - sim.fluid[0].pos.z[0],
+        final_gap: sim.state.fluid[1].pos.z[0] - sim.state.fluid[0].pos.z[0],
         rebound_speed: rebound,
         restitution: rebound / PAIR_SPEED,
         substeps,
@@ -676,14 +676,14 @@ pub fn poiseuille() -> Result<Poiseuille, CaseError> {
     let dx = l / n as f64;
     let case = poiseuille_case();
     let mut sim = Simulation::new(case);
-    let particles = sim.fluid[0].len();
+    let particles = sim.state.fluid[0].len();
     let steady_centre = 2.0e-4 * l * l / (8.0 * 1.0e-6);
     let mut profiles = vec![];
     for t_sample in [0.1, 0.2, 0.5, 1.0] {
-        while sim.time < t_sample - 1e-12 {
+        while sim.state.time < t_sample - 1e-12 {
             step(&mut sim)?;
         }
-        let f = &sim.fluid[0];
+        let f = &sim.state.fluid[0];
         let (mut sum, mut cnt) = (vec![0.0; n], vec![0usize; n]);
         for i in 0..f.len() {
             let k = ((f.pos.z[i] / dx).floor().max(0.0) as usize).min(n - 1);
@@ -695,11 +695,11 @@ pub fn poiseuille() -> Result<Poiseuille, CaseError> {
         for k in 0..n {
             let z = (k as f64 + 0.5) * dx;
             let u = sum[k] / cnt[k].max(1) as f64;
-            e2 += (u - poiseuille_exact(z, sim.time)).powi(2);
+            e2 += (u - poiseuille_exact(z, sim.state.time)).powi(2);
             prof.push((z, u));
         }
         let err = (e2 / n as f64).sqrt() / steady_centre;
-        profiles.push((sim.time, prof, err));
+        profiles.push((sim.state.time, prof, err));
     }
     let worst_error = profiles.iter().map(|p| p.2).fold(0.0, f64::max);
     let last = profiles.last().unwrap();

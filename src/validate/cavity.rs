@@ -13,7 +13,7 @@ use super::cases::CaseError;
 use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
 use crate::case;
-use crate::diagnostics;
+use crate::measures;
 use crate::simulation::Simulation;
 use crate::sources;
 use std::f64::consts::PI;
@@ -189,30 +189,31 @@ pub fn blow(height: f64, speed: f64, end: f64) -> Result<Blow, CaseError> {
 /// lance's the gas.
 pub fn blow_case(text: &str, end: f64) -> Result<Blow, CaseError> {
     let mut sim = Simulation::new(parse(text));
-    let a = sim.bath_phase.ok_or("no liquid bath")?;
-    let level = sim.bath_level.ok_or("no still bath level")?;
-    let (gas, emitter) = sim.emitters.first().ok_or("no lance")?;
+    let a = sim.state.bath_phase.ok_or("no liquid bath")?;
+    let level = sim.state.bath_level.ok_or("no still bath level")?;
+    let (gas, emitter) = sim.state.emitters.first().ok_or("no lance")?;
     let gas = *gas;
     let m = emitter.momentum_flow();
     let height = emitter.tip_z() - level;
     let speed = emitter.exit_speed();
     let axis = sim.case.lances[0].axis;
     let (dx, h) = (sim.case.phases[a].spacing, sim.case.kernel.h);
-    let rho = sim.props[a].rest_density;
+    let rho = sim.setup.props[a].rest_density;
     let g = -sim.case.simulation.gravity[2];
     let mut series = vec![(0.0, 0.0)];
     let mut accounting = true;
-    while sim.time < end - 1e-9 {
+    while sim.state.time < end - 1e-9 {
         sim.step().map_err(|e| e.to_string())?;
         series.push((
-            sim.time,
-            diagnostics::cavity(&sim.fluid[a], axis, level, dx, h).depth,
+            sim.state.time,
+            measures::cavity(&sim.state.fluid[a], axis, level, dx, h).depth,
         ));
-        for (k, f) in sim.fluid.iter().enumerate() {
-            accounting &= sim.initial[k] + sim.seeded[k] - sim.deleted[k] == f.len() as u64;
+        for (k, f) in sim.state.fluid.iter().enumerate() {
+            accounting &=
+                sim.state.initial[k] + sim.state.seeded[k] - sim.state.deleted[k] == f.len() as u64;
         }
     }
-    let window = (0.5 * end, sim.time);
+    let window = (0.5 * end, sim.state.time);
     let stats = window_stats(&series, window);
     let j = sources::momentum_number(m, rho, g, height);
     Ok(Blow {
@@ -231,11 +232,11 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, CaseError> {
         series,
         window,
         accounting,
-        gas_seeded: sim.seeded[gas],
-        gas_deleted: sim.deleted[gas],
-        water_leaked: sim.leaked[a],
-        water_particles: sim.fluid[a].len(),
-        steps: sim.step,
+        gas_seeded: sim.state.seeded[gas],
+        gas_deleted: sim.state.deleted[gas],
+        water_leaked: sim.state.leaked[a],
+        water_particles: sim.state.fluid[a].len(),
+        steps: sim.state.step,
     })
 }
 

@@ -110,7 +110,7 @@ impl Tank {
     /// The summed density of a uniform lattice over its rest density: the
     /// thesis scheme sums the raw poly6 kernel (0.9954 at h = 2.5 dx).
     fn lattice_factor(&self) -> f64 {
-        let poly6 = crate::kernels::Poly6::new(self.h());
+        let poly6 = crate::physics::kernels::Poly6::new(self.h());
         crate::geometry::lattice_sums(self.dx, self.h(), |r2| poly6.w(r2)).0 * self.dx.powi(3)
     }
 
@@ -341,11 +341,11 @@ pub fn tank_case(tank: &Tank) -> Result<Case, CaseError> {
 pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
     let start = Instant::now();
     let mut sim = Simulation::try_new(tank_case(tank)?)?;
-    let particles = (sim.fluid[0].len(), sim.fluid[1].len());
+    let particles = (sim.state.fluid[0].len(), sim.state.fluid[1].len());
     let (layer, dx) = (ACROSS * ACROSS, tank.dx);
     let measure = |sim: &Simulation| {
-        let top = layer_mean(&sim.fluid[0].pos.z, layer, true);
-        let bottom = layer_mean(&sim.fluid[1].pos.z, layer, false);
+        let top = layer_mean(&sim.state.fluid[0].pos.z, layer, true);
+        let bottom = layer_mean(&sim.state.fluid[1].pos.z, layer, false);
         (0.5 * (top + bottom), (bottom - top) / dx)
     };
     let (z0, gap_start) = measure(&sim);
@@ -356,35 +356,35 @@ pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
     let (mut first_loss, mut first_fast) = (None, None);
     let mut unstable = None;
     let mut last = (z0, gap_start);
-    while sim.time < tank.end_time - 1e-9 {
+    while sim.state.time < tank.end_time - 1e-9 {
         if let Err(e) = sim.step() {
             unstable = Some(e.to_string());
             break;
         }
-        let (l, g) = (speeds(&sim.fluid[0]), speeds(&sim.fluid[1]));
+        let (l, g) = (speeds(&sim.state.fluid[0]), speeds(&sim.state.fluid[1]));
         max_speed = (max_speed.0.max(l.0), max_speed.1.max(g.0));
         rms_speed = (rms_speed.0.max(l.1), rms_speed.1.max(g.1));
         if first_fast.is_none() && l.0.max(g.0) >= v_tol {
-            first_fast = Some(sim.time);
+            first_fast = Some(sim.state.time);
         }
-        if first_loss.is_none() && sim.deleted.iter().any(|&d| d > 0) {
-            first_loss = Some(sim.time);
+        if first_loss.is_none() && sim.state.deleted.iter().any(|&d| d > 0) {
+            first_loss = Some(sim.state.time);
         }
-        if sim.fluid.iter().any(|f| f.len() < layer) {
+        if sim.state.fluid.iter().any(|f| f.len() < layer) {
             continue;
         }
         last = measure(&sim);
         drift_max = drift_max.max((last.0 - z0).abs() / dx);
         let count = |z: &[f64], f: &dyn Fn(f64) -> bool| z.iter().filter(|&&z| f(z)).count();
-        gas_below = gas_below.max(count(&sim.fluid[1].pos.z, &|z| z < z0 - dx));
-        liquid_above = liquid_above.max(count(&sim.fluid[0].pos.z, &|z| z > z0 + dx));
+        gas_below = gas_below.max(count(&sim.state.fluid[1].pos.z, &|z| z < z0 - dx));
+        liquid_above = liquid_above.max(count(&sim.state.fluid[0].pos.z, &|z| z > z0 + dx));
     }
     Ok(Rung {
         tank: tank.clone(),
         particles,
-        reached: sim.time,
+        reached: sim.state.time,
         unstable,
-        deleted: (sim.deleted[0], sim.deleted[1]),
+        deleted: (sim.state.deleted[0], sim.state.deleted[1]),
         first_loss,
         first_fast,
         drift_max,

@@ -1,0 +1,98 @@
+//! The interaction table: the one place that decides which phases meet how.
+//! Each pair of phases sums SPH, meets by DEM contact, or does not meet;
+//! a gas among a liquid it meets by DEM feels that liquid's buoyancy. The
+//! passes read their neighbour sets from here: the density and force sums
+//! over `sph`, the contact list over `dem`, the buoyancy fit over
+//! `buoyancy`. Every phase sums the walls.
+
+use crate::Real;
+use crate::case::{Case, Coupling, PairModel, PhaseKind};
+
+#[derive(Debug, Clone)]
+pub struct Interactions {
+    /// table[a][b]: how phase a meets phase b (symmetric).
+    pub table: Vec<Vec<PairModel>>,
+    /// sph[a]: the phases whose particles phase a sums by SPH, itself first.
+    pub sph: Vec<Vec<usize>>,
+    /// dem[a]: the phases phase a meets by DEM contact.
+    pub dem: Vec<Vec<usize>>,
+    /// buoyancy[a]: the liquid phases whose pressure lifts gas phase a.
+    pub buoyancy: Vec<Vec<usize>>,
+}
+
+impl Interactions {
+    /// Pure SPH puts every pair in the SPH sums; SPH-DEM keeps SPH between
+    /// phases of one kind (steel and slag) and puts DEM between a liquid and
+    /// a gas; `[[interaction]]` entries override single pairs. Buoyancy
+    /// (`dem.buoyancy`) lifts a gas by the liquids it meets by DEM.
+    pub fn of(case: &Case) -> Self {
+        let kinds: Vec<PhaseKind> = case.phases.iter().map(|p| p.kind).collect();
+        let n = kinds.len();
+        let mut table: Vec<Vec<PairModel>> = kinds
+            .iter()
+            .map(|ka| {
+                kinds
+                    .iter()
+                    .map(|kb| {
+                        if case.simulation.coupling == Coupling::SphDem && ka != kb {
+                            PairModel::Dem
+                        } else {
+                            PairModel::Sph
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        for it in &case.interactions {
+            let index = |name: &str| case.phase_index(name).expect("checked phase name");
+            let (a, b) = (index(&it.phases[0]), index(&it.phases[1]));
+            table[a][b] = it.model;
+            table[b][a] = it.model;
+        }
+        let sph = (0..n)
+            .map(|a| {
+                std::iter::once(a)
+                    .chain((0..n).filter(|&b| b != a && table[a][b] == PairModel::Sph))
+                    .collect()
+            })
+            .collect();
+        let dem: Vec<Vec<usize>> = (0..n)
+            .map(|a| (0..n).filter(|&b| table[a][b] == PairModel::Dem).collect())
+            .collect();
+        let buoyancy = (0..n)
+            .map(|a| {
+                if !case.dem.buoyancy || kinds[a] != PhaseKind::Gas {
+                    return Vec::new();
+                }
+                dem[a]
+                    .iter()
+                    .copied()
+                    .filter(|&b| kinds[b] == PhaseKind::Liquid)
+                    .collect()
+            })
+            .collect();
+        Self {
+            table,
+            sph,
+            dem,
+            buoyancy,
+        }
+    }
+
+    /// Whether any pair meets by DEM contact.
+    pub fn any_dem(&self) -> bool {
+        self.dem.iter().any(|d| !d.is_empty())
+    }
+
+    /// The smallest reduced mass m_a m_b / (m_a + m_b) of a DEM pair, of
+    /// particle masses `mass`: the shortest contact. Infinite without DEM.
+    pub fn smallest_reduced_mass(&self, mass: &[Real]) -> Real {
+        (0..self.dem.len())
+            .flat_map(|a| self.dem[a].iter().map(move |&b| (a, b)))
+            .map(|(a, b)| {
+                let (ma, mb) = (mass[a], mass[b]);
+                ma * mb / (ma + mb)
+            })
+            .fold(Real::INFINITY, Real::min)
+    }
+}

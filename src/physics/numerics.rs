@@ -1,0 +1,94 @@
+//! The method's numerical constants: every number that is neither a
+//! property of the case nor part of a formula's definition, with its
+//! default and where it comes from. One struct, after rapier's
+//! `IntegrationParameters`; the set-up and the passes read it.
+
+use crate::Real;
+
+/// The numerical constants of the method. `Numerics::default()` is what
+/// every case runs with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numerics {
+    /// Lowest continuity density (wcsph), as a fraction of the rest density:
+    /// streams crossing each other (a gas jet through its own rebound) can
+    /// drive it to zero and below; the floor keeps 1/rho finite, as
+    /// DualSPHysics' `RhopOutMin` does. Default 0.5.
+    pub density_floor: Real,
+    /// Largest liquid pressure gradient a gas particle's buoyancy takes, in
+    /// rho_l |g|: larger fitted gradients are taken for noise of the fit.
+    /// Chosen by experiment (the density-ratio ladder); the interface issue
+    /// replaces it by the displaced liquid's added mass. Default 2.
+    pub buoyancy_gradient_cap: Real,
+    /// Liquid kernel coverage sum V_j W_ij at which a gas particle's
+    /// buoyancy starts, and over which it fades in to full: a gas particle
+    /// merely touching the bath is not lifted. Chosen by experiment.
+    /// Defaults 0.3 and 0.2 (full at half immersed).
+    pub buoyancy_fade_start: Real,
+    pub buoyancy_fade_width: Real,
+    /// Cap of d_B / d_A in the no-slip wall velocity (Morris, Fox & Zhu
+    /// 1997 cap beta = 1 + d_B / d_A at 1.5, which leaves the Poiseuille
+    /// case 6.7 % fast; measured: +3.4 % at this cap). Default 1.
+    pub no_slip_ratio_cap: Real,
+    /// How much closer than nominal to the walls' centroid a particle comes
+    /// before the wall-normal force acts, in spacings: a quarter for gas;
+    /// half for liquids, whose own pressure holds a resting column (a
+    /// smaller slack disturbs it) but not a column a jet drives onto the
+    /// floor. Measured on the hydrostatic tank and the converter.
+    pub wall_normal_slack_gas: Real,
+    pub wall_normal_slack_liquid: Real,
+    /// The wall contact stiffness stops the deepest hydrostatic load: a
+    /// column the domain's height presses into the wall by under 1 / this
+    /// of a spacing (rho0 g H x this / spacing). Default 10.
+    pub wall_load_factor: Real,
+    /// ... and the fastest seeded particle within a fraction of a spacing
+    /// (rho0 v^2 x this / spacing): gas rebounding from the bath at jet
+    /// speed otherwise passes through the walls. Default 20, tested up to
+    /// 30 m/s.
+    pub wall_impact_factor: Real,
+    /// Behind the first wall layer, this many wall spacings behind the
+    /// inner face, a particle has leaked (the first layer's centre is half
+    /// a spacing behind it). Default 0.5.
+    pub leak_depth: Real,
+    /// eta^2 / h_s^2 of the viscous terms' 1 / (r^2 + eta^2) guard
+    /// (Monaghan 1992: eta = 0.1 h). Default 0.01.
+    pub viscous_guard: Real,
+    /// Default colour-field threshold (1/m, times h) above which a
+    /// particle is on the surface: the thesis scheme flags only the outer
+    /// layer (its 10 at h = 0.05), the curvature CSF of wcsph needs the
+    /// normals of the whole surface band. Defaults 0.5 and 0.25.
+    pub surface_threshold_thesis: Real,
+    pub surface_threshold_wcsph: Real,
+    /// A particle faster than this many times the largest of the sound
+    /// speeds and sqrt(2 |g| domain height) stops the run as unstable
+    /// (unless `simulation.max_speed` says otherwise). Default 10.
+    pub max_speed_factor: Real,
+    /// A step that deletes more than this fraction of a phase, and more
+    /// than `loss_min` particles, stops the run as unstable: a flow leaves
+    /// the domain gradually, an explosion throws particles out between two
+    /// checks. Defaults 0.1 and 100.
+    pub loss_fraction: f64,
+    pub loss_min: u64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            density_floor: 0.5,
+            buoyancy_gradient_cap: 2.0,
+            buoyancy_fade_start: 0.3,
+            buoyancy_fade_width: 0.2,
+            no_slip_ratio_cap: 1.0,
+            wall_normal_slack_gas: 0.25,
+            wall_normal_slack_liquid: 0.5,
+            wall_load_factor: 10.0,
+            wall_impact_factor: 20.0,
+            leak_depth: 0.5,
+            viscous_guard: 0.01,
+            surface_threshold_thesis: 0.5,
+            surface_threshold_wcsph: 0.25,
+            max_speed_factor: 10.0,
+            loss_fraction: 0.1,
+            loss_min: 100,
+        }
+    }
+}

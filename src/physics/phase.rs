@@ -1,0 +1,21 @@
+//! The constants of one phase that the passes read.
+
+use super::eos::Eos;
+use super::wall::WallProps;
+use crate::Real;
+
+/// Per-phase constants of the passes, derived from the case at set-up.
+#[derive(Clone, Debug)]
+pub struct PhaseProps {
+    pub name: String,
+    pub mass: Real,
+    pub rest_density: Real,
+    pub eos: Eos,
+    pub viscosity: Real,
+    pub surface_tension: Real,
+    /// Colour-normal magnitude (1/m) that marks a surface particle.
+    pub surface_threshold: Real,
+    /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
+    pub density_norm: Real,
+    pub wall: WallProps,
+}

@@ -1,0 +1,147 @@
+//! Particles entering and leaving: the sources' new particles, the turning
+//! drum's walls, periodic wrapping, and deletion of what left the domain or
+//! leaked through a wall (thesis 5.4).
+
+use super::World;
+use crate::Real;
+use crate::vessel::Vessel;
+use rayon::prelude::*;
+
+impl World {
+    /// Everything between moving the particles and the next evaluation: the
+    /// sources' particles of the step just integrated, the walls at the end
+    /// of the step, periodic wrapping and deletion.
+    pub fn after_move(&mut self, dt: Real) {
+        self.emit_sources(self.state.time, dt);
+        self.move_walls(self.state.time + dt);
+        self.wrap_periodic();
+        self.work.lost.fill((0, [0.0; 3]));
+        self.delete_outside();
+    }
+
+    /// Adds the particles the sources seed during the step just integrated
+    /// (except inside a liquid); they start at the phase's rest density.
+    fn emit_sources(&mut self, time: f64, dt: Real) {
+        let continuity = self.setup.continuity;
+        let mut batch = std::mem::take(&mut self.work.emitted);
+        let reach = self.setup.contact.map_or(0.0, |c| c.reach);
+        let h = self.case.kernel.h;
+        let (grid, cells) = (&self.setup.grid, &self.work.cells);
+        let partners = &self.setup.interactions.dem;
+        for (a, e) in &mut self.state.emitters {
+            batch.clear();
+            e.emit(time, dt, &mut batch);
+            // A seed point inside a DEM partner's contact (a splash over the
+            // nozzle) is skipped: the Hertz energy of the overlap would fire
+            // the new particle off at hundreds of m/s.
+            let fluid = &self.state.fluid;
+            batch.retain(|&(p, _)| {
+                !partners[*a].iter().any(|&b| {
+                    let mut hit = false;
+                    // Searched over h, not just the reach: the cell list is
+                    // from the start of the step, and particles have moved.
+                    let start = &cells[b].cell_start;
+                    grid.for_each_within(
+                        grid.coords(p),
+                        p,
+                        h,
+                        start,
+                        &fluid[b].pos,
+                        |_, _, r2, _| {
+                            hit |= r2 < reach * reach;
+                        },
+                    );
+                    hit
+                })
+            });
+            let f = &mut self.state.fluid[*a];
+            let start = f.len();
+            for &(p, v) in &batch {
+                f.push(p, v);
+            }
+            f.fit_derived(continuity);
+            for rho in &mut f.density[start..] {
+                *rho = self.setup.props[*a].rest_density;
+            }
+            self.state.seeded[*a] += batch.len() as u64;
+        }
+        self.work.emitted = batch;
+    }
+
+    /// Places a rotating drum at time `t` and re-sorts its particles.
+    fn move_walls(&mut self, t: f64) {
+        let Vessel::Drum(d) = &self.setup.vessel else {
+            return;
+        };
+        if d.angular_velocity == 0.0 {
+            return;
+        }
+        let (s, work) = (&mut self.state, &mut self.work);
+        let b = &mut s.boundary;
+        d.rotate(&s.wall_reference, t, &mut b.pos, &mut b.vel);
+        work.wall_cells
+            .build(&self.setup.grid, &b.pos, &mut work.order);
+        b.pos.permute(&work.order, &mut work.scratch);
+        b.vel.permute(&work.order, &mut work.scratch);
+        let reference = std::mem::take(&mut s.wall_reference);
+        s.wall_reference = work.order.iter().map(|&o| reference[o as usize]).collect();
+    }
+
+    fn wrap_periodic(&mut self) {
+        let d = &self.case.domain;
+        for a in 0..3 {
+            if !d.is_periodic(a) {
+                continue;
+            }
+            let (lo, len) = (d.min[a], d.max[a] - d.min[a]);
+            for f in &mut self.state.fluid {
+                let coord = match a {
+                    0 => &mut f.pos.x,
+                    1 => &mut f.pos.y,
+                    _ => &mut f.pos.z,
+                };
+                for c in coord.iter_mut() {
+                    if *c < lo || *c >= lo + len {
+                        *c = lo + (*c - lo).rem_euclid(len);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Deletes particles that left the domain box (thesis 5.4) or leaked
+    /// through a wall, counted per phase.
+    pub(super) fn delete_outside(&mut self) {
+        let d = &self.case.domain;
+        let periodic = [0, 1, 2].map(|a| d.is_periodic(a));
+        let leaks = self.setup.vessel.leak_test(self.setup.leak_depth);
+        let s = &mut self.state;
+        for (a, f) in s.fluid.iter_mut().enumerate() {
+            // NaN positions are kept so that the stability check reports them.
+            let inside = |i: usize| {
+                let p = f.pos.get(i);
+                (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
+            };
+            let leaked = |i: usize| leaks(f.pos.get(i));
+            // Most steps delete nothing: look before allocating the mask.
+            if (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .all(|i| inside(i) && !leaked(i))
+            {
+                continue;
+            }
+            let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
+            let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
+            let gone = keep.iter().filter(|k| !**k).count();
+            let first = keep
+                .iter()
+                .position(|k| !*k)
+                .map_or([0.0; 3], |i| f.pos.get(i));
+            self.work.lost[a] = (gone as u64, first);
+            f.retain(&keep);
+            s.deleted[a] += gone as u64;
+            s.leaked[a] += through_wall as u64;
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! The world a time-step scheme advances: the case, what the set-up derived
+//! from it ([`Setup`]), the evolving state a checkpoint saves ([`State`]),
+//! the scratch buffers ([`Workspace`]), and the operations every scheme's
+//! step is made of (moving particles, the DEM sub-steps, sources, walls,
+//! deletion, the time-step limits, the stability check). The order of a
+//! step is the scheme's (`crate::scheme`).
+
+mod domain;
+mod limits;
+mod motion;
+mod setup;
+mod stability;
+mod state;
+
+pub use limits::StepLimits;
+pub use setup::Discretisation;
+pub use stability::Instability;
+pub use state::{SavedState, State};
+
+use crate::Real;
+use crate::case::Case;
+use crate::interaction::Interactions;
+use crate::neighbors::{CellList, Grid, HitStore};
+use crate::passes::ParticleSets;
+use crate::passes::contacts::Contacts;
+use crate::physics::contact::Contact;
+use crate::physics::numerics::Numerics;
+use crate::physics::phase::PhaseProps;
+use crate::vessel::Vessel;
+use std::time::Duration;
+
+/// What the set-up derives from the case, constant over the run.
+pub struct Setup {
+    pub props: Vec<PhaseProps>,
+    pub interactions: Interactions,
+    pub grid: Grid,
+    /// The DEM contact law, when a pair of phases meets by DEM.
+    pub contact: Option<Contact>,
+    /// Smallest reduced mass of a DEM phase pair: the shortest contact.
+    pub m_eff: Real,
+    pub numerics: Numerics,
+    /// h_s = h / 2, the smoothing length of the time-step limits.
+    pub hs: Real,
+    /// A particle faster than this (m/s) stops the run.
+    pub max_speed: Real,
+    /// Behind the first wall layer, this far behind the inner face, a
+    /// particle has leaked.
+    pub leak_depth: Real,
+    pub vessel: Vessel,
+    /// Whether particles carry the continuity arrays (wcsph).
+    pub continuity: bool,
+}
+
+/// Scratch of the passes, rebuilt from the state: nothing to save.
+#[derive(Default)]
+pub struct Workspace {
+    /// Per phase, and of the walls: the cell lists of the last search.
+    pub cells: Vec<CellList>,
+    pub wall_cells: CellList,
+    order: Vec<u32>,
+    scratch: Vec<Real>,
+    /// The thesis scheme's hit lists, per phase, of the two z-layers of
+    /// cells between their density and their forces.
+    pub kept: [Vec<Vec<HitStore>>; 2],
+    emitted: Vec<([Real; 3], [Real; 3])>,
+    contacts: Contacts,
+    /// Per phase, the particles the last deletion removed and where the
+    /// first was.
+    lost: Vec<(u64, [Real; 3])>,
+    /// Compute the colour field (surface flag) without surface tension:
+    /// off outside output steps saves time.
+    pub need_colour: bool,
+}
+
+/// Wall-clock time spent per stage, for `bench` and the run summary.
+#[derive(Debug, Default, Clone)]
+pub struct StageTimes {
+    pub neighbours: Duration,
+    pub density: Duration,
+    pub forces: Duration,
+    /// Contact list and sub-steps of the DEM interface.
+    pub dem: Duration,
+    pub integration: Duration,
+}
+
+pub struct World {
+    pub case: Case,
+    pub setup: Setup,
+    pub state: State,
+    pub work: Workspace,
+    pub timers: StageTimes,
+}
+
+impl World {
+    /// Every particle set the passes gather from.
+    pub fn sets(&self) -> ParticleSets<'_> {
+        ParticleSets {
+            grid: &self.setup.grid,
+            h: self.case.kernel.h,
+            h2: self.case.kernel.h * self.case.kernel.h,
+            phases: &self.setup.props,
+            fluid: &self.state.fluid,
+            cells: &self.work.cells,
+            walls: &self.state.boundary,
+            wall_cells: &self.work.wall_cells,
+            interactions: &self.setup.interactions,
+        }
+    }
+
+    pub fn n_fluid(&self) -> usize {
+        self.state.fluid.iter().map(|f| f.len()).sum()
+    }
+
+    /// Whether the next evaluation computes the colour field (surface flag)
+    /// for phases without surface tension.
+    pub fn set_need_colour(&mut self, on: bool) {
+        self.work.need_colour = on;
+    }
+
+    /// Fastest particle the sources seed (m/s): the limits see the jet
+    /// before its first particle.
+    pub fn source_speed(&self) -> Real {
+        self.state
+            .emitters
+            .iter()
+            .map(|(_, e)| e.speed_limit())
+            .fold(0.0, Real::max)
+    }
+
+    /// Kinetic energy of each phase (J), summed in storage order.
+    pub fn kinetic_energy(&self) -> Vec<f64> {
+        self.state
+            .fluid
+            .iter()
+            .zip(&self.setup.props)
+            .map(|(f, p)| {
+                let mut s = 0.0;
+                for i in 0..f.len() {
+                    let v = f.vel.get(i);
+                    s += v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                }
+                0.5 * p.mass * s
+            })
+            .collect()
+    }
+
+    pub fn max_speed(&self) -> Real {
+        let mut m: Real = 0.0;
+        for f in &self.state.fluid {
+            for i in 0..f.len() {
+                let v = f.vel.get(i);
+                m = m.max(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            }
+        }
+        m.sqrt()
+    }
+
+    /// Mean number of neighbours within the support per fluid particle (all
+    /// sets, self included).
+    pub fn mean_neighbours(&self) -> f64 {
+        let n = self.n_fluid();
+        if n == 0 {
+            return 0.0;
+        }
+        let (src, grid) = (self.sets(), &self.setup.grid);
+        let mut total = 0u64;
+        for (a, f) in self.state.fluid.iter().enumerate() {
+            for i in 0..f.len() {
+                let cell = self.work.cells[a].coords(grid, i);
+                let q = f.pos.get(i);
+                let mut count = |pos: &crate::particles::Vec3s, cells: &CellList| {
+                    let start = &cells.cell_start;
+                    grid.for_each_within(cell, q, src.h, start, pos, |_, _, _, _| total += 1);
+                };
+                for &b in src.sph(a) {
+                    count(&self.state.fluid[b].pos, &self.work.cells[b]);
+                }
+                count(&self.state.boundary.pos, &self.work.wall_cells);
+            }
+        }
+        total as f64 / n as f64
+    }
+}

@@ -1,0 +1,107 @@
+//! Moving particles: the integrator's loops over every particle, the DEM
+//! contact list and its sub-steps, the neighbour search that sorts the
+//! particles into their cells, and the buoyancy pass.
+
+use super::World;
+use crate::Real;
+use crate::particles::{self, PhaseParticles};
+use crate::passes::buoyancy::buoyancy_pass;
+use crate::physics::pair::PairTerms;
+
+impl World {
+    /// v += h a, every fluid particle (a leapfrog kick).
+    pub fn kick(&mut self, h: Real, kick: impl Fn(&mut [Real; 3], [Real; 3], Real) + Sync) {
+        for f in &mut self.state.fluid {
+            f.for_each_state(|_, _, v, a| kick(v, a, h));
+        }
+    }
+
+    /// `advance(x, v, a)` for every fluid particle the DEM sub-steps do not
+    /// move.
+    pub fn advance_free(
+        &mut self,
+        advance: impl Fn(&mut [Real; 3], &mut [Real; 3], [Real; 3]) + Sync,
+    ) {
+        let contacts = &self.work.contacts;
+        for (a, f) in self.state.fluid.iter_mut().enumerate() {
+            f.for_each_state(|i, x, v, acc| {
+                if !contacts.is_member(a, i) {
+                    advance(x, v, acc);
+                }
+            });
+        }
+    }
+
+    /// Lists the particles with a DEM partner in reach this step, from the
+    /// arrays and cell lists the last evaluation sorted.
+    pub fn list_contacts(&mut self, dt: Real) {
+        let Some(contact) = self.setup.contact else {
+            return;
+        };
+        let mut contacts = std::mem::take(&mut self.work.contacts);
+        contacts.build(&self.sets(), &contact, dt);
+        self.work.contacts = contacts;
+    }
+
+    /// Moves the contact list's particles over `dt` in contact sub-steps of
+    /// the scheme's integrator `advance(x, v, a, h)`, each under its
+    /// constant acceleration `slow(phase, particle)` from everything else
+    /// and the contact forces.
+    pub fn substep_contacts(
+        &mut self,
+        dt: Real,
+        slow: impl Fn(&[PhaseParticles], usize, usize) -> [Real; 3] + Sync,
+        advance: impl Fn(&mut [Real; 3], &mut [Real; 3], [Real; 3], Real) + Sync,
+    ) {
+        self.state.dem_substeps = 0;
+        let Some(contact) = self.setup.contact else {
+            return;
+        };
+        let contacts = &mut self.work.contacts;
+        if contacts.is_empty() {
+            return;
+        }
+        let sub = contacts.sub_dt(&contact, self.setup.m_eff, self.case.dem.steps_per_contact);
+        let n = ((dt / sub).ceil() as usize).max(1);
+        let fluid = &self.state.fluid;
+        contacts.integrate(&contact, dt, n, |a, i| slow(fluid, a, i), advance);
+        contacts.store(&mut self.state.fluid);
+        self.state.dem_substeps = n;
+    }
+
+    /// The neighbour search: each phase's cell list, its particle arrays
+    /// sorted into it.
+    pub fn sort_by_cells(&mut self) {
+        let (grid, work) = (&self.setup.grid, &mut self.work);
+        for (a, f) in self.state.fluid.iter_mut().enumerate() {
+            work.cells[a].build(grid, &f.pos, &mut work.order);
+            f.pos.permute(&work.order, &mut work.scratch);
+            f.vel.permute(&work.order, &mut work.scratch);
+            particles::permute(&mut f.density, &work.order, &mut work.scratch);
+            // The continuity pass reads the neighbours' 1/rho before the
+            // pressure update refreshes it: it must follow the new order.
+            particles::permute(&mut f.inv_density, &work.order, &mut work.scratch);
+            f.fit_derived(self.setup.continuity);
+        }
+    }
+
+    /// Adds the buoyancy of every gas phase among the liquids the
+    /// interaction table lifts it by, with the scheme's density kernel.
+    pub fn buoyancy(&mut self, model: &impl PairTerms) {
+        let numerics = self.setup.numerics;
+        for a in 0..self.state.fluid.len() {
+            let liquids = &self.setup.interactions.buoyancy[a];
+            if liquids.is_empty() {
+                continue;
+            }
+            let rho_l = liquids
+                .iter()
+                .map(|&b| self.setup.props[b].rest_density)
+                .fold(0.0, Real::max);
+            let cap = numerics.buoyancy_gradient_cap * rho_l * self.case.simulation.gravity_norm();
+            let mut acc = std::mem::take(&mut self.state.fluid[a].acc);
+            buoyancy_pass(model, &self.sets(), a, liquids, cap, &numerics, &mut acc);
+            self.state.fluid[a].acc = acc;
+        }
+    }
+}

@@ -1,0 +1,354 @@
+//! Building the world from a case: each phase's constants (the wall
+//! calibration among them), the particles of the blocks, fills and CSV
+//! rows in hydrostatic balance, the walls, the sources.
+
+use super::{Setup, State, Workspace, World};
+use crate::Real;
+use crate::case::{Case, PhaseCfg, PhaseKind};
+use crate::geometry;
+use crate::interaction::Interactions;
+use crate::measures;
+use crate::neighbors::{CellList, Grid};
+use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
+use crate::physics::contact::Contact;
+use crate::physics::eos::Eos;
+use crate::physics::numerics::Numerics;
+use crate::physics::pair::PairTerms;
+use crate::physics::phase::PhaseProps;
+use crate::physics::wall::WallProps;
+use crate::sources::Emitter;
+use crate::vessel::Vessel;
+
+/// What the set-up takes from the time-step scheme.
+pub struct Discretisation<'a> {
+    /// The scheme's pair terms: their density kernel is the wall
+    /// calibration's.
+    pub pairs: &'a dyn PairTerms,
+    /// Divide the density sums by a perfect lattice's, so that a lattice
+    /// is at rest (wcsph), or sum the raw kernel (the thesis).
+    pub normalise_density: bool,
+    /// The default surface threshold, times h.
+    pub surface_threshold: Real,
+    /// Particles carry the continuity arrays (drho and the colour normal).
+    pub continuity: bool,
+}
+
+impl World {
+    /// The world at t = 0, or the reason the case cannot be realised (a
+    /// lance that does not fit its nozzles). The forces are not evaluated:
+    /// the scheme does that.
+    pub fn build(case: Case, disc: &Discretisation, numerics: Numerics) -> Result<Self, String> {
+        let h = case.kernel.h;
+        let periodic = [0, 1, 2].map(|a| case.domain.is_periodic(a));
+        let grid = Grid::new(case.domain.min, case.domain.max, h, periodic);
+        let min_spacing = case
+            .phases
+            .iter()
+            .map(|p| p.spacing)
+            .fold(Real::INFINITY, Real::min);
+        let wall_spacing = case.boundary.spacing.unwrap_or(min_spacing);
+        let props: Vec<PhaseProps> = case
+            .phases
+            .iter()
+            .map(|p| phase_props(&case, p, disc, &numerics, wall_spacing))
+            .collect();
+        let vessel = Vessel::of(&case);
+        let fluid = initial_particles(&case, &props, &vessel, disc.continuity);
+        let (boundary, wall_cells, wall_reference) =
+            walls(&case, &vessel, &grid, wall_spacing, periodic);
+        let n = case.phases.len();
+        let interactions = Interactions::of(&case);
+        let contact = interactions.any_dem().then(|| Contact::new(&case.dem, h));
+        let masses: Vec<Real> = props.iter().map(|p| p.mass).collect();
+        let m_eff = interactions.smallest_reduced_mass(&masses);
+        let c_max = props
+            .iter()
+            .map(|p| p.eos.sound_speed())
+            .fold(0.0, Real::max);
+        let height = case.domain.max[2] - case.domain.min[2];
+        let max_speed = case.simulation.max_speed.unwrap_or(
+            numerics.max_speed_factor
+                * c_max.max((2.0 * case.simulation.gravity_norm() * height).sqrt()),
+        );
+        let state = State {
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            fluid,
+            boundary,
+            wall_reference,
+            deleted: vec![0; n],
+            leaked: vec![0; n],
+            seeded: vec![0; n],
+            initial: Vec::new(),
+            emitters: Vec::new(),
+            bath_phase: None,
+            bath_level: None,
+            level_time: None,
+            dem_substeps: 0,
+            pair_count: 0,
+        };
+        let work = Workspace {
+            cells: vec![CellList::default(); n],
+            wall_cells,
+            lost: vec![(0, [0.0; 3]); n],
+            need_colour: true,
+            ..Workspace::default()
+        };
+        let setup = Setup {
+            props,
+            interactions,
+            grid,
+            contact,
+            m_eff,
+            numerics,
+            hs: 0.5 * h,
+            max_speed,
+            leak_depth: numerics.leak_depth * wall_spacing,
+            vessel,
+            continuity: disc.continuity,
+        };
+        let mut world = World {
+            case,
+            setup,
+            state,
+            work,
+            timers: Default::default(),
+        };
+        // The CSV rows now live in the particle arrays: a restarted bath is
+        // not held twice.
+        for init in &mut world.case.initial {
+            init.rows = Vec::new();
+        }
+        world.delete_outside();
+        world.start_sources()?;
+        Ok(world)
+    }
+
+    /// The particle counts at the start, the still bath level, the sources,
+    /// and the walls stiffened against the fastest particle they seed.
+    fn start_sources(&mut self) -> Result<(), String> {
+        let s = &mut self.state;
+        s.initial = s
+            .fluid
+            .iter()
+            .zip(&s.deleted)
+            .map(|(f, d)| f.len() as u64 + d)
+            .collect();
+        let phases = &self.case.phases;
+        s.bath_phase = (0..phases.len())
+            .find(|&a| phases[a].kind == PhaseKind::Liquid && !s.fluid[a].is_empty());
+        s.bath_level = s
+            .bath_phase
+            .and_then(|a| measures::still_level(&s.fluid[a], phases[a].spacing));
+        s.emitters = emitters(&self.case, &self.setup.props, s.bath_level.unwrap_or(0.0))?;
+        s.level_time = self
+            .case
+            .lances
+            .first()
+            .map(|l| l.start_time)
+            .filter(|&t| t > 0.0);
+        // Walls also stop the fastest seeded particle within a fraction of
+        // a spacing: gas rebounding from the bath at jet speed otherwise
+        // passes through them (its own rho0 c^2 is tiny).
+        let v = self.source_speed();
+        let factor = self.setup.numerics.wall_impact_factor;
+        for (p, cfg) in self.setup.props.iter_mut().zip(&self.case.phases) {
+            let impact = factor * p.rest_density * v * v / cfg.spacing;
+            p.wall.contact_stiffness = p.wall.contact_stiffness.max(impact);
+        }
+        Ok(())
+    }
+
+    /// Fluid particles the case starts with: blocks, fills, CSV rows.
+    pub fn count_initial_particles(case: &Case) -> usize {
+        let spacing = |phase: &str| {
+            let a = case.phase_index(phase).expect("checked phase name");
+            case.phases[a].spacing
+        };
+        let blocks: usize = case
+            .blocks
+            .iter()
+            .map(|b| geometry::lattice_count(b.min, b.max, spacing(&b.phase)))
+            .sum();
+        let vessel = Vessel::of(case);
+        let fills: usize = case
+            .fills
+            .iter()
+            .map(|f| vessel.fill(spacing(&f.phase), f.height).len())
+            .sum();
+        blocks + fills + case.initial.iter().map(|i| i.rows.len()).sum::<usize>()
+    }
+}
+
+/// The constants of phase `p`: its equation of state, surface threshold,
+/// density normalisation and wall calibration.
+fn phase_props(
+    case: &Case,
+    p: &PhaseCfg,
+    disc: &Discretisation,
+    numerics: &Numerics,
+    wall_spacing: Real,
+) -> PhaseProps {
+    let h = case.kernel.h;
+    let mass = p.mass();
+    let dx = p.spacing;
+    let eos = Eos::from_cfg(p);
+    let density_w = |r2: Real| disc.pairs.density_w(r2);
+    let sums = geometry::lattice_sums(dx, h, density_w);
+    let slack = match p.kind {
+        PhaseKind::Gas => numerics.wall_normal_slack_gas,
+        PhaseKind::Liquid => numerics.wall_normal_slack_liquid,
+    };
+    // Stiff against impacts (rho0 c^2) and against the deepest hydrostatic
+    // load: a column the domain's height presses into the wall by under a
+    // tenth of a spacing.
+    let height = case.domain.max[2] - case.domain.min[2];
+    let stiffness = (p.rest_density * eos.sound_speed().powi(2))
+        .max(numerics.wall_load_factor * p.rest_density * case.simulation.gravity_norm() * height)
+        / dx;
+    let wall = WallProps::calibrate(
+        dx,
+        mass,
+        h,
+        sums,
+        wall_spacing,
+        case.boundary.layers,
+        density_w,
+        slack * dx,
+        stiffness,
+    );
+    PhaseProps {
+        name: p.name.clone(),
+        mass,
+        rest_density: p.rest_density,
+        eos,
+        viscosity: p.viscosity,
+        surface_tension: p.surface_tension,
+        surface_threshold: p.surface_threshold.unwrap_or(disc.surface_threshold / h),
+        density_norm: if disc.normalise_density {
+            1.0 / (dx.powi(3) * sums.0)
+        } else {
+            1.0
+        },
+        wall,
+    }
+}
+
+/// The particles of the blocks, fills and CSV rows, at rest in hydrostatic
+/// balance below their top (a saved state keeps its density).
+fn initial_particles(
+    case: &Case,
+    props: &[PhaseProps],
+    vessel: &Vessel,
+    continuity: bool,
+) -> Vec<PhaseParticles> {
+    let mut fluid: Vec<PhaseParticles> = case
+        .phases
+        .iter()
+        .map(|_| PhaseParticles::default())
+        .collect();
+    let hydrostatic = |f: &mut PhaseParticles, a: usize, start: usize, top: Real| {
+        f.fit_derived(continuity);
+        let (eos, rho0, g) = (
+            props[a].eos,
+            props[a].rest_density,
+            -case.simulation.gravity[2],
+        );
+        for i in start..f.len() {
+            f.density[i] = eos.density(rho0 * g * (top - f.pos.z[i]).max(0.0));
+        }
+    };
+    let index = |phase: &str| case.phase_index(phase).expect("checked phase name");
+    for b in &case.blocks {
+        let a = index(&b.phase);
+        let f = &mut fluid[a];
+        let start = f.len();
+        for p in geometry::lattice_block(b.min, b.max, case.phases[a].spacing) {
+            f.push(p, b.velocity);
+        }
+        hydrostatic(f, a, start, b.max[2]);
+    }
+    for fill in &case.fills {
+        let a = index(&fill.phase);
+        let f = &mut fluid[a];
+        let start = f.len();
+        for p in vessel.fill(case.phases[a].spacing, fill.height) {
+            f.push(p, [0.0; 3]);
+        }
+        hydrostatic(f, a, start, fill.height);
+    }
+    for init in &case.initial {
+        let a = index(&init.phase);
+        let f = &mut fluid[a];
+        let start = f.len();
+        for row in &init.rows {
+            f.push(row.pos, row.vel);
+        }
+        // A saved state carries its density; a bare point set starts hydrostatic.
+        let top = init
+            .rows
+            .iter()
+            .map(|r| r.pos[2])
+            .fold(Real::MIN, Real::max)
+            + 0.5 * case.phases[a].spacing;
+        hydrostatic(f, a, start, top);
+        for (k, row) in init.rows.iter().enumerate() {
+            if let Some(rho) = row.density {
+                f.density[start + k] = rho;
+            }
+        }
+    }
+    fluid
+}
+
+/// The wall particles in cell order, their cell list, and their positions
+/// at t = 0 (a turning drum is placed from them).
+fn walls(
+    case: &Case,
+    vessel: &Vessel,
+    grid: &Grid,
+    wall_spacing: Real,
+    periodic: [bool; 3],
+) -> (BoundaryParticles, CellList, Vec<[Real; 3]>) {
+    let mut boundary = BoundaryParticles::default();
+    for p in vessel.walls(wall_spacing, case.boundary.layers, periodic) {
+        boundary.pos.push(p);
+    }
+    boundary.vel = Vec3s::zeros(boundary.len());
+    let mut cells = CellList::default();
+    let mut order = Vec::new();
+    cells.build(grid, &boundary.pos, &mut order);
+    boundary.pos.permute(&order, &mut Vec::new());
+    let reference: Vec<[Real; 3]> = (0..boundary.len()).map(|i| boundary.pos.get(i)).collect();
+    if let Vessel::Drum(d) = vessel {
+        d.rotate(&reference, 0.0, &mut boundary.pos, &mut boundary.vel);
+    }
+    (boundary, cells, reference)
+}
+
+/// The lances, then the tuyeres, each with the phase it seeds; a lance
+/// given a height above the bath is placed over `bath_level`.
+fn emitters(
+    case: &Case,
+    props: &[PhaseProps],
+    bath_level: Real,
+) -> Result<Vec<(usize, Emitter)>, String> {
+    let seed = case.simulation.seed;
+    let mut out = Vec::new();
+    for (k, l) in case.lances.iter().enumerate() {
+        let a = case.phase_index(&l.phase).expect("checked phase name");
+        let (m, dx) = (props[a].mass, case.phases[a].spacing);
+        let e = Emitter::lance(l, m, dx, bath_level, seed, out.len() as u64)
+            .map_err(|e| format!("lance.{k}: {e}"))?;
+        out.push((a, e));
+    }
+    for (k, t) in case.tuyeres.iter().enumerate() {
+        let a = case.phase_index(&t.phase).expect("checked phase name");
+        let (m, dx) = (props[a].mass, case.phases[a].spacing);
+        let e = Emitter::tuyere(t, m, dx, seed, out.len() as u64)
+            .map_err(|e| format!("tuyere.{k}: {e}"))?;
+        out.push((a, e));
+    }
+    Ok(out)
+}
