@@ -131,7 +131,7 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
 
 fn time_snapshot(sim: &Simulation, scratch: &Path, formats: &[Format]) -> std::io::Result<f64> {
     let start = Instant::now();
-    let result = crate::run::write_particles_as(sim, scratch, formats);
+    let result = crate::output::write_particles_as(sim, scratch, formats);
     let seconds = start.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(scratch);
     result.map(|_| seconds)

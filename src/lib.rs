@@ -1,10 +1,9 @@
 //! sphdem: SPH coupled with DEM for multiphase flows with extreme density
 //! ratios (the basic oxygen converter), after Young (2016). ARCHITECTURE.md
-//! maps the modules; each imports only those listed before it here.
+//! maps the modules and the order in which they may import each other.
 
 pub mod bench;
 pub mod case;
-pub mod checkpoint;
 pub mod examples;
 pub mod geometry;
 pub mod interaction;
@@ -12,9 +11,11 @@ pub mod io;
 pub mod math;
 pub mod measures;
 pub mod neighbors;
+pub mod output;
 pub mod particles;
 pub mod passes;
 pub mod physics;
+pub mod plot;
 pub mod render;
 pub mod run;
 pub mod scheme;

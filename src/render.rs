@@ -4,7 +4,7 @@
 
 use crate::Real;
 use crate::io::{ParticleRow, read_particle_csv};
-use crate::validate::plot::{self, FAMILY, Figure, Legend, Series, Style};
+use crate::plot::{self, FAMILY, Figure, Legend, Series, Style};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;

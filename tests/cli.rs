@@ -346,7 +346,7 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
         assert!(diagnosis.contains(want), "`{want}` in {diagnosis}");
     }
     // The last good state is a checkpoint: resume it with the suggested dt.
-    let ck = sphdem::checkpoint::read(&dir.join("runs/dam-break/checkpoint.bin")).unwrap();
+    let ck = sphdem::run::checkpoint::read(&dir.join("runs/dam-break/checkpoint.bin")).unwrap();
     assert_eq!(ck.state.step, 0);
     let resume = diagnosis
         .lines()

@@ -125,7 +125,7 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
             &dir,
         );
         assert!(o.status.success(), "{name}: {}", stderr(&o));
-        let ck = sphdem::checkpoint::read(&whole.join("checkpoint.bin")).unwrap();
+        let ck = sphdem::run::checkpoint::read(&whole.join("checkpoint.bin")).unwrap();
         let last = std::fs::read_to_string(whole.join("diagnostics.csv")).unwrap();
         let last_step: u64 = last
             .lines()
@@ -286,7 +286,7 @@ fn sigint_stops_at_the_end_of_a_step_with_a_checkpoint_to_resume() {
     let msg = stderr(&o);
     assert_eq!(o.status.code(), Some(130), "{msg}");
     assert!(msg.contains("sphdem resume"), "{msg}");
-    let ck = sphdem::checkpoint::read(&dir.join("stopped/checkpoint.bin")).unwrap();
+    let ck = sphdem::run::checkpoint::read(&dir.join("stopped/checkpoint.bin")).unwrap();
     assert!(
         msg.contains(&format!("interrupted at step {} ", ck.state.step)),
         "{msg}"

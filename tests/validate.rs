@@ -205,7 +205,7 @@ fn the_report_lists_every_check_and_writes_the_figures() {
 /// A figure with a panel below renders both into one PNG, taller.
 #[test]
 fn a_figure_with_a_panel_below_renders_into_one_taller_png() {
-    use validate::plot::{Figure, Series, Style, render};
+    use sphdem::plot::{Figure, Series, Style, render};
     let dir = std::env::temp_dir().join(format!("sphdem-validate-panels-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut top = Figure::new("top", "x", "y");

@@ -10,10 +10,10 @@
 //! case too. References: shared/reference/validation.md, section 6.
 
 use super::cases::CaseError;
-use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
 use crate::case;
 use crate::measures;
+use crate::plot::{Figure, Legend, Series, Style};
 use crate::simulation::Simulation;
 use crate::sources;
 use std::f64::consts::PI;

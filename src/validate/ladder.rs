@@ -4,9 +4,9 @@
 //! The set-up and measurement ([`rung`]) and the report ([`report`]).
 
 use super::cases::{self, CaseError};
-use super::plot::{Figure, Legend, Series, Style};
 use super::{CaseReport, Check, Set, Status, check, tol};
 use crate::case::Case;
+use crate::plot::{Figure, Legend, Series, Style};
 use crate::simulation::Simulation;
 use std::time::Instant;
 

@@ -8,12 +8,11 @@ pub mod cases;
 pub mod cavity;
 mod export;
 pub mod ladder;
-pub mod plot;
 
 use crate::case::Case;
+use crate::plot::{self, Figure, Legend, Series, Style};
 use cases::CaseError;
 pub use export::export;
-use plot::{Figure, Legend, Series, Style};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;

@@ -5,7 +5,7 @@
 //! version (u32), the payload length (u64), the payload's CRC-32 (u32), then
 //! the payload: a [`Checkpoint`] in postcard's encoding.
 
-use crate::run::RunProgress;
+use super::RunProgress;
 use crate::world::SavedState;
 use serde::{Deserialize, Serialize};
 use std::io::Write;

@@ -1,4 +1,5 @@
-//! PNG figures for the validation report: plotters' bitmap backend with the
+//! PNG figures (the validation report, `sphdem plot`, the colour bars of
+//! `sphdem render`): plotters' bitmap backend with the
 //! DejaVu Sans font embedded in the binary (assets/fonts, Bitstream Vera
 //! licence), so text renders without system fonts.
 
@@ -7,7 +8,7 @@ use plotters::style::FontStyle;
 use std::path::Path;
 use std::sync::Once;
 
-const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 pub(crate) const FAMILY: &str = "sans-serif";
 
 #[derive(Clone, Copy, Debug, PartialEq)]

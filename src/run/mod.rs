@@ -1,0 +1,385 @@
+//! A whole run: the output folder, snapshots at the output interval,
+//! diagnostics, progress, checkpoints and resume, and the stop on
+//! instability or on a signal.
+
+pub mod checkpoint;
+mod folder;
+mod progress;
+mod report;
+
+pub use folder::{check_writable, prepare_output};
+pub use progress::{DiagnosticsCsv, RunProgress};
+pub use report::{dt_warnings, resolved_settings, source_report};
+
+use crate::case::{Case, Override};
+use crate::io;
+use crate::output::{write_boundary, write_particles, write_series};
+use crate::simulation::Simulation;
+use crate::world::Instability;
+use checkpoint::Checkpoint;
+use folder::remove_snapshots_after;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Set (by the binary's SIGINT/SIGTERM handler) to stop a run at the end of
+/// the current step with a checkpoint.
+pub static STOP: AtomicBool = AtomicBool::new(false);
+
+#[derive(Debug)]
+pub enum RunError {
+    /// The output folder cannot be used, the case cannot be set up, or
+    /// there is no usable checkpoint to resume (exit 2).
+    Output(String),
+    Io(std::io::Error),
+    /// The instability, and where the last good state was kept.
+    Unstable(Box<Instability>, String),
+    /// Stopped by a signal after writing a checkpoint (exit 130).
+    Interrupted {
+        step: u64,
+        time: f64,
+        checkpoint: PathBuf,
+    },
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Output(m) => write!(f, "{m}"),
+            RunError::Io(e) => write!(f, "{e}"),
+            RunError::Unstable(i, note) => write!(f, "{i}\n{note}"),
+            RunError::Interrupted {
+                step,
+                time,
+                checkpoint,
+            } => write!(
+                f,
+                "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
+                checkpoint.display()
+            ),
+        }
+    }
+}
+
+impl From<std::io::Error> for RunError {
+    fn from(e: std::io::Error) -> Self {
+        RunError::Io(e)
+    }
+}
+
+pub struct RunOptions {
+    pub out: PathBuf,
+    pub force: bool,
+    pub progress: bool,
+    /// Stop after this many steps, as if `simulation.end_time` were
+    /// reached then (a final snapshot): for trials and scripts.
+    pub max_steps: Option<u64>,
+}
+
+pub struct Summary {
+    /// The step reached (counted from t = 0, across resumes).
+    pub steps: u64,
+    /// Steps and snapshots of this invocation.
+    pub steps_taken: u64,
+    pub snapshots: usize,
+    pub wall_seconds: f64,
+    pub fluid_particle_steps: f64,
+    /// The step and time a resumed run started from.
+    pub resumed_from: Option<(u64, f64)>,
+}
+
+fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
+    write_particles(sim, out)?;
+    write_series(sim, out, &mut p.series)?;
+    let diag = &mut p.diagnostics;
+    diag.record(sim);
+    io::write_atomic(&out.join("diagnostics.csv"), |w| {
+        w.write_all(diag.text.as_bytes())
+    })?;
+    p.snapshots += 1;
+    p.last_written = Some(sim.state.step);
+    Ok(())
+}
+
+pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
+    let sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    prepare_output(&opts.out, opts.force)?;
+    let out = &opts.out;
+    let settings = resolved_settings(&sim);
+    io::write_atomic(&out.join("settings.toml"), |w| {
+        w.write_all(settings.as_bytes())
+    })?;
+    write_boundary(&sim, out)?;
+    for w in dt_warnings(&sim) {
+        eprintln!("warning: {w}");
+    }
+    let progress = RunProgress {
+        diagnostics: DiagnosticsCsv::new(&sim),
+        series: Vec::new(),
+        next_output: 0.0,
+        next_checkpoint: sim.case.checkpoint_interval().map(|_| 0.0),
+        last_written: None,
+        snapshots: 0,
+    };
+    drive(
+        sim,
+        settings,
+        progress,
+        out,
+        opts.progress,
+        None,
+        opts.max_steps,
+    )
+}
+
+/// The keys `resume --set` may change: none of them changes what the state
+/// holds or what has been written.
+pub const RESUME_KEYS: [&str; 5] = [
+    "simulation.end_time",
+    "simulation.dt",
+    "simulation.cfl",
+    "simulation.max_speed",
+    "output.checkpoint_interval",
+];
+
+/// Continues the run in `dir` from its `checkpoint.bin`; the outputs are
+/// those of an uninterrupted run. `overrides` may change the keys of
+/// [`RESUME_KEYS`] (a smaller dt after an instability, a later end).
+pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary, RunError> {
+    if let Some(o) = overrides
+        .iter()
+        .find(|o| !RESUME_KEYS.contains(&o.key.as_str()))
+    {
+        return Err(RunError::Output(format!(
+            "--set {}: resume can only change {}; start a new run for other changes",
+            o.key,
+            RESUME_KEYS.join(", ")
+        )));
+    }
+    let path = dir.join(checkpoint::FILE);
+    if !path.exists() {
+        return Err(RunError::Output(format!(
+            "{}: no checkpoint to resume from (is {} a run folder? checkpoints follow output.checkpoint_interval, Ctrl-C and an instability)",
+            path.display(),
+            dir.display()
+        )));
+    }
+    let c = checkpoint::read(&path).map_err(RunError::Output)?;
+    let settings_path = dir.join("settings.toml");
+    match std::fs::read_to_string(&settings_path) {
+        Ok(text) if text == c.settings => {}
+        Ok(_) => {
+            return Err(RunError::Output(format!(
+                "{}: differs from the case the checkpoint was taken with; a resumed run continues that case (resume --set changes {}); restore the file or start a new run",
+                settings_path.display(),
+                RESUME_KEYS.join(", ")
+            )));
+        }
+        Err(e) => {
+            return Err(RunError::Output(format!(
+                "{}: {e}: a run folder holds the settings its checkpoint was taken with",
+                settings_path.display()
+            )));
+        }
+    }
+    let name = settings_path.display().to_string();
+    let case = crate::case::parse_settings(&name, &c.settings, overrides)
+        .map_err(|e| RunError::Output(e.to_string()))?;
+    check_writable(dir)?;
+    let old_interval = {
+        let old = crate::case::parse_settings(&name, &c.settings, &[])
+            .map_err(|e| RunError::Output(e.to_string()))?;
+        old.checkpoint_interval()
+    };
+    let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    sim.restore(c.state)
+        .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))?;
+    let mut progress = c.run;
+    let every = sim.case.checkpoint_interval();
+    if every != old_interval {
+        progress.next_checkpoint = every.map(|e| (sim.state.time / e).floor() * e + e);
+    }
+    // Snapshots after the checkpoint are written again (the same, unless
+    // --set changed the run); a diagnosis of a stop after it is stale.
+    remove_snapshots_after(dir, sim.state.step)?;
+    let _ = std::fs::remove_file(dir.join("diagnosis.txt"));
+    let settings = if overrides.is_empty() {
+        c.settings
+    } else {
+        // The checkpoint first, then the settings it now names: a resume
+        // stopped between the two renames finds them differing and says so.
+        let s = resolved_settings(&sim);
+        checkpoint::write(&path, &encode(&sim, &s, &progress))?;
+        io::write_atomic(&settings_path, |w| w.write_all(s.as_bytes()))?;
+        s
+    };
+    for w in dt_warnings(&sim) {
+        eprintln!("warning: {w}");
+    }
+    let from = (sim.state.step, sim.state.time);
+    drive(sim, settings, progress, dir, show, Some(from), None)
+}
+
+fn encode(sim: &Simulation, settings: &str, p: &RunProgress) -> checkpoint::Encoded {
+    checkpoint::encode(&Checkpoint {
+        sphdem_version: env!("CARGO_PKG_VERSION").to_string(),
+        settings: settings.to_string(),
+        state: sim.save(),
+        run: p.clone(),
+    })
+}
+
+/// The run loop, from a fresh start or a checkpoint.
+fn drive(
+    mut sim: Simulation,
+    settings: String,
+    mut p: RunProgress,
+    out: &Path,
+    show: bool,
+    resumed_from: Option<(u64, f64)>,
+    max_steps: Option<u64>,
+) -> Result<Summary, RunError> {
+    let end = sim.case.simulation.end_time;
+    let interval = sim.case.simulation.output_interval;
+    let every = sim.case.checkpoint_interval();
+    let ckpt_path = out.join(checkpoint::FILE);
+    let bar = show.then(progress_bar);
+    let start = Instant::now();
+    let (step0, snapshots0) = (sim.state.step, p.snapshots);
+    let mut fluid_steps = 0.0;
+    // The state of the last snapshot, when no checkpoint was written with
+    // it: on an instability it becomes the checkpoint (the last good state).
+    let mut good: Option<checkpoint::Encoded> = None;
+    // (step, time) of the last good state on disk or in `good`.
+    let mut good_at = resumed_from;
+    // Half a step of slack so a snapshot is not skipped by rounding.
+    let due = |time: f64, next: f64, interval: f64| time >= next - 1e-9 * interval;
+    loop {
+        let mut wrote = false;
+        if due(sim.state.time, p.next_output, interval) {
+            snapshot(&sim, out, &mut p)?;
+            wrote = true;
+            p.next_output = (sim.state.time / interval).floor() * interval + interval;
+        }
+        let periodic = match (every, p.next_checkpoint) {
+            (Some(e), Some(next)) if due(sim.state.time, next, e) => {
+                p.next_checkpoint = Some((sim.state.time / e).floor() * e + e);
+                true
+            }
+            _ => false,
+        };
+        let stop = STOP.load(Ordering::SeqCst);
+        if periodic || stop {
+            checkpoint::write(&ckpt_path, &encode(&sim, &settings, &p))?;
+            good = None;
+            good_at = Some((sim.state.step, sim.state.time));
+        } else if wrote {
+            good = Some(encode(&sim, &settings, &p));
+            good_at = Some((sim.state.step, sim.state.time));
+        }
+        if stop {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            return Err(RunError::Interrupted {
+                step: sim.state.step,
+                time: sim.state.time,
+                checkpoint: ckpt_path,
+            });
+        }
+        if sim.state.time >= end - 1e-12 * end
+            || max_steps.is_some_and(|n| sim.state.step - step0 >= n)
+        {
+            break;
+        }
+        let before = sim.n_fluid() as f64;
+        // The surface flag is only written out, so only snapshot steps compute it.
+        let next_time = sim.state.time + sim.next_dt();
+        sim.set_need_colour(next_time >= p.next_output - 1e-9 * interval || next_time >= end);
+        if let Err(e) = sim.step() {
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            return Err(diagnose(e, good.take(), good_at, &ckpt_path, out)?);
+        }
+        fluid_steps += before;
+        if let Some(b) = &bar {
+            let secs = start.elapsed().as_secs_f64().max(1e-9);
+            b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
+            b.set_message(format!(
+                "{:.4}/{:.4} s  step {}  particles {}  {:.0} steps/s  {:.2} M particle-steps/s",
+                sim.state.time,
+                end,
+                sim.state.step,
+                sim.n_fluid(),
+                (sim.state.step - step0) as f64 / secs,
+                fluid_steps / secs * 1e-6
+            ));
+        }
+    }
+    if p.last_written != Some(sim.state.step) {
+        snapshot(&sim, out, &mut p)?;
+    }
+    if let Some(b) = &bar {
+        b.finish();
+    }
+    Ok(Summary {
+        steps: sim.state.step,
+        steps_taken: sim.state.step - step0,
+        snapshots: (p.snapshots - snapshots0) as usize,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        fluid_particle_steps: fluid_steps,
+        resumed_from,
+    })
+}
+
+/// The progress bar of a run: simulated time, step, particles, rates, ETA.
+fn progress_bar() -> ProgressBar {
+    let b = ProgressBar::new(1000);
+    b.set_style(
+        ProgressStyle::with_template("{bar:30} t={msg} [{elapsed_precise} < {eta_precise}]")
+            .expect("valid template"),
+    );
+    b
+}
+
+/// A run stopped by the instability `e`: the last good state `good` (not
+/// yet on disk) becomes the checkpoint, `diagnosis.txt` says what happened
+/// and how to continue from the last good state, at `good_at`.
+fn diagnose(
+    e: Box<Instability>,
+    good: Option<checkpoint::Encoded>,
+    good_at: Option<(u64, f64)>,
+    ckpt_path: &Path,
+    out: &Path,
+) -> Result<RunError, RunError> {
+    let mut note = String::new();
+    if let Some(g) = good {
+        checkpoint::write(ckpt_path, &g)?;
+    }
+    if let Some((step, time)) = good_at {
+        let dt = if e.dt > e.stable_dt {
+            0.5 * e.stable_dt
+        } else {
+            0.5 * e.dt
+        };
+        write!(
+            note,
+            "  the last good state (step {step}, t = {time:.6} s) is in {}: continue from it with\n    sphdem resume {} --set simulation.dt={dt:.2e}",
+            ckpt_path.display(),
+            out.display()
+        )
+        .unwrap();
+    }
+    let report = format!(
+        "{e}\n{note}\n  last snapshot: see {}/diagnostics.csv\n",
+        out.display()
+    );
+    io::write_atomic(&out.join("diagnosis.txt"), |w| {
+        w.write_all(report.as_bytes())
+    })?;
+    Ok(RunError::Unstable(e, note))
+}

@@ -1,0 +1,97 @@
+//! Where the run loop stands, as a checkpoint keeps it: `diagnostics.csv`
+//! as written so far, the snapshot series and what is due next.
+
+use crate::measures;
+use crate::simulation::Simulation;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// `diagnostics.csv` as written so far.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DiagnosticsCsv {
+    pub text: String,
+    /// The cavity columns: under the first lance, in the bath phase.
+    cavity: Option<(usize, [f64; 2])>,
+}
+
+impl DiagnosticsCsv {
+    pub fn new(sim: &Simulation) -> Self {
+        let case = &sim.case;
+        let mut text = String::from("step,time,dt");
+        let per_phase = |text: &mut String, what: &str| {
+            for p in &case.phases {
+                write!(text, ",{what}_{}", p.name).unwrap();
+            }
+        };
+        per_phase(&mut text, "n");
+        text.push_str(",n_deleted");
+        per_phase(&mut text, "n_deleted");
+        per_phase(&mut text, "n_seeded");
+        per_phase(&mut text, "n_leaked");
+        per_phase(&mut text, "kinetic_energy");
+        text.push_str(",kinetic_energy,max_speed,dem_substeps");
+        let cavity = match (
+            case.lances.first(),
+            sim.state.bath_phase,
+            sim.state.bath_level,
+        ) {
+            (Some(l), Some(a), Some(_)) => Some((a, l.axis)),
+            _ => None,
+        };
+        if cavity.is_some() {
+            text.push_str(",still_level,cavity_depth,cavity_radius,splash");
+        }
+        text.push('\n');
+        Self { text, cavity }
+    }
+
+    pub fn record(&mut self, sim: &Simulation) {
+        let t = &mut self.text;
+        write!(t, "{},{},{}", sim.state.step, sim.state.time, sim.state.dt).unwrap();
+        for f in &sim.state.fluid {
+            write!(t, ",{}", f.len()).unwrap();
+        }
+        write!(t, ",{}", sim.state.deleted.iter().sum::<u64>()).unwrap();
+        for counts in [&sim.state.deleted, &sim.state.seeded, &sim.state.leaked] {
+            for d in counts {
+                write!(t, ",{d}").unwrap();
+            }
+        }
+        let ke = sim.kinetic_energy();
+        for e in &ke {
+            write!(t, ",{e}").unwrap();
+        }
+        write!(
+            t,
+            ",{},{},{}",
+            ke.iter().sum::<f64>(),
+            sim.max_speed(),
+            sim.state.dem_substeps
+        )
+        .unwrap();
+        if let (Some((a, axis)), Some(level)) = (self.cavity, sim.state.bath_level) {
+            let c = measures::cavity(
+                &sim.state.fluid[a],
+                axis,
+                level,
+                sim.case.phases[a].spacing,
+                sim.case.kernel.h,
+            );
+            write!(t, ",{level},{},{},{}", c.depth, c.radius, c.splash).unwrap();
+        }
+        t.push('\n');
+    }
+}
+
+/// Where the run loop stands: what has been written and what is due next.
+/// A checkpoint keeps it with the state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunProgress {
+    pub diagnostics: DiagnosticsCsv,
+    /// (time, step) of every snapshot, for the `.pvd` series.
+    pub series: Vec<(f64, u64)>,
+    pub next_output: f64,
+    pub next_checkpoint: Option<f64>,
+    pub last_written: Option<u64>,
+    pub snapshots: u64,
+}
