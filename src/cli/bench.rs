@@ -1,0 +1,147 @@
+//! `sphdem bench`: throughput on a named case, an example or a case file.
+
+use super::{Failure, load, set_threads};
+use clap::Args;
+use sphdem::case::{self, Override};
+use sphdem::{bench, examples};
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Bench case, example name or case file (default converter-steel).
+    case: Option<String>,
+    /// Override a key, as for `run`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    #[arg(long, default_value_t = 50)]
+    steps: u64,
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Rescale the resolution to about this many fluid particles.
+    #[arg(long)]
+    particles: Option<usize>,
+    /// Append the result row to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+}
+
+pub fn bench(a: BenchArgs) -> Result<(), Failure> {
+    let BenchArgs {
+        case,
+        set,
+        steps,
+        threads,
+        particles,
+        csv,
+    } = a;
+    set_threads(threads)?;
+    let name = case.unwrap_or_else(|| "converter-steel".into());
+    let named = bench::CASES.iter().find(|c| c.0 == name);
+    let (example, scale, mut overrides) = match named {
+        Some(&(_, example, scale, sets)) => (
+            Some(example),
+            scale,
+            sets.iter().map(|s| s.to_string()).collect(),
+        ),
+        None => (
+            examples::find(&name).map(|_| name.as_str()),
+            None,
+            Vec::new(),
+        ),
+    };
+    overrides.extend(set);
+    let mut c = match example {
+        Some(e) => {
+            let text = examples::find(e).expect("bench cases name examples");
+            let parsed = overrides
+                .iter()
+                .map(|s| Override::parse(s))
+                .collect::<Result<Vec<_>, _>>()?;
+            case::parse(e, text, &parsed)?
+        }
+        None if !Path::new(&name).exists() => {
+            let cases: Vec<_> = bench::CASES.iter().map(|c| c.0).collect();
+            let names: Vec<_> = examples::EXAMPLES.iter().map(|e| e.0).collect();
+            return Err(Failure::BadInput(format!(
+                "`{name}` is no bench case ({}), example ({}) or case file",
+                cases.join(", "),
+                names.join(", ")
+            )));
+        }
+        None => load(Path::new(&name), &overrides)?,
+    };
+    if let Some(n) = particles.or(scale) {
+        bench::scale_to(&mut c, n).map_err(Failure::BadInput)?;
+    }
+    let scratch = std::env::temp_dir().join(format!("sphdem-bench-{}", std::process::id()));
+    let r = bench::run(&name, c, steps, &scratch).map_err(Failure::BadInput)?;
+    print_result(&r);
+    if let Some(path) = csv {
+        append_row(&path, &r)?;
+    }
+    Ok(())
+}
+
+/// The result of a bench run, as `sphdem bench` prints it.
+fn print_result(r: &bench::BenchResult) {
+    println!(
+        "case {}  threads {}  build {}  fluid particles {} ({})  boundary particles {}  neighbours/particle {:.1}",
+        r.case,
+        r.threads,
+        if cfg!(target_feature = "avx2") {
+            "avx2"
+        } else {
+            "baseline"
+        },
+        r.particles,
+        r.phase_list(),
+        r.boundary,
+        r.neighbours
+    );
+    println!(
+        "{} steps in {:.2} s: {:.2} steps/s, {:.3} M fluid-particle-steps/s, {:.1} M pair interactions/s",
+        r.steps,
+        r.seconds,
+        r.steps_per_s,
+        r.fluid_particle_steps_per_s * 1e-6,
+        r.pair_interactions_per_s * 1e-6
+    );
+    let s = r.stage_seconds;
+    println!(
+        "stages (s): neighbours {:.3}  density {:.3}  forces {:.3}  DEM {:.3}  integration {:.3}",
+        s[0], s[1], s[2], s[3], s[4]
+    );
+    let formats: Vec<String> = r
+        .output_by_format
+        .iter()
+        .map(|(f, s)| format!("{} {s:.3} s", f.name()))
+        .collect();
+    println!(
+        "one snapshot written in {:.3} s: {} (not in the step rate)",
+        r.output_seconds,
+        formats.join(", ")
+    );
+    match (r.peak_bytes, r.bytes_per_particle()) {
+        (Some(b), Some(per)) => println!(
+            "peak memory {:.1} MiB, {:.0} bytes per particle (fluid and boundary)",
+            b as f64 / (1024.0 * 1024.0),
+            per
+        ),
+        _ => println!("peak memory: not measured on this system"),
+    }
+}
+
+/// Appends the result row to the CSV file `path` (its header first when new).
+fn append_row(path: &Path, r: &bench::BenchResult) -> Result<(), Failure> {
+    let exists = path.exists();
+    let mut text = if exists {
+        std::fs::read_to_string(path).map_err(|e| Failure::Other(e.to_string()))?
+    } else {
+        format!("{}\n", bench::CSV_HEADER)
+    };
+    text.push_str(&r.csv_row());
+    text.push('\n');
+    sphdem::io::write_atomic(path, |w| std::io::Write::write_all(w, text.as_bytes()))
+        .map_err(|e| Failure::Other(e.to_string()))?;
+    Ok(())
+}

@@ -1,0 +1,152 @@
+//! `sphdem check`: a case's particles, interactions, sources and time-step
+//! limits, without running it.
+
+use super::{Failure, load};
+use clap::Args;
+use sphdem::case::TimeStep;
+use sphdem::run;
+use sphdem::simulation::Simulation;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct CheckArgs {
+    case: PathBuf,
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+pub fn check(a: CheckArgs) -> Result<(), Failure> {
+    report(&a.case, &a.set)
+}
+
+fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
+    let c = load(path, set)?;
+    let fixed = match c.simulation.dt {
+        TimeStep::Fixed(dt) => Some(dt),
+        TimeStep::Auto(_) => None,
+    };
+    let gmag = c.simulation.gravity_norm();
+    let sim = Simulation::try_new(c).map_err(Failure::BadInput)?;
+    println!(
+        "{}: valid ({:?} scheme)",
+        path.display(),
+        sim.case.simulation.scheme
+    );
+    for (p, f) in sim.setup.props.iter().zip(&sim.state.fluid) {
+        println!(
+            "  phase {:12} {:>9} particles  mass {:.4e} kg",
+            p.name,
+            f.len(),
+            p.mass
+        );
+    }
+    println!(
+        "  boundary           {:>9} particles",
+        sim.state.boundary.len()
+    );
+    let n = sim.setup.props.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            println!(
+                "  {} - {}: {:?}",
+                sim.setup.props[a].name,
+                sim.setup.props[b].name,
+                sim.setup.interactions.table[a][b]
+            );
+        }
+    }
+    for line in run::source_report(&sim) {
+        println!("  {line}");
+    }
+    println!(
+        "  neighbours per fluid particle: {:.1}",
+        sim.mean_neighbours()
+    );
+    let stable = print_limits(&sim, fixed);
+    print_warnings(&sim, fixed, stable, gmag);
+    Ok(())
+}
+
+/// The time-step limits at t = 0 and the one that binds; returns it. With a
+/// fixed dt, the DEM sub-steps it takes.
+fn print_limits(sim: &Simulation, fixed: Option<f64>) -> f64 {
+    let l = sim.limits();
+    let (stable, binding) = l.stable_dt();
+    println!("  time-step limits at t = 0 (s):");
+    println!(
+        "    CFL      {:.3e}  (cfl {} x h_s / (c + |v|max), h_s = {:.4e} m, c = {:.4} m/s, |v|max = {:.4} m/s with the jets)",
+        l.cfl_factor * l.cfl,
+        l.cfl_factor,
+        l.hs,
+        l.sound_speed,
+        l.flow_speed
+    );
+    let part = |v: f64| {
+        if v > 0.0 {
+            format!("{:.3e}", l.cfl_factor * l.hs / v)
+        } else {
+            "none".to_string()
+        }
+    };
+    println!(
+        "      of which sound speed {}  (cfl x h_s / c), jet and flow speed {}  (cfl x h_s / |v|max)",
+        part(l.sound_speed),
+        part(l.flow_speed)
+    );
+    println!("    force    {:.3e}", l.cfl_factor * l.force);
+    println!("    viscous  {:.3e}", l.viscous);
+    println!("    surface  {:.3e}", l.surface_tension);
+    if let Some(c) = &sim.setup.contact {
+        println!(
+            "    DEM reach {:.3e}  ((h - 2 r) / (2 |v|max): the contact list covers the step)",
+            l.dem_reach
+        );
+        let step = fixed.unwrap_or(stable);
+        let sub = l.dem_contact / sim.case.dem.steps_per_contact;
+        println!(
+            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m; sub-stepped, it does not limit dt): {} sub-steps of {:.3e} s per step",
+            l.dem_contact,
+            c.stiffness,
+            c.reach,
+            (step / sub).ceil().max(1.0),
+            sub
+        );
+    }
+    println!("    binding: {binding}, {stable:.3e}");
+    stable
+}
+
+/// A sound speed too low for the flow, and a fixed dt above a limit.
+fn print_warnings(sim: &Simulation, fixed: Option<f64>, stable: f64, gmag: f64) {
+    // Flow speeds the weakly compressible model must stay well below.
+    let height: f64 = sim
+        .case
+        .blocks
+        .iter()
+        .map(|b| b.max[2] - sim.case.domain.min[2])
+        .fold(0.0, f64::max);
+    let u_est = (2.0 * gmag * height).sqrt();
+    for p in &sim.setup.props {
+        let c0 = p.eos.sound_speed();
+        if u_est > 0.0 && c0 < 10.0 * u_est {
+            println!(
+                "  warning: phase {} sound speed {c0:.3} m/s is below 10 x the free-fall speed {u_est:.3} m/s: density errors above 1 %",
+                p.name
+            );
+        }
+    }
+    let warnings = run::dt_warnings(&sim);
+    for w in &warnings {
+        println!("  warning: {w}");
+    }
+    match fixed {
+        Some(dt) if warnings.is_empty() => {
+            println!(
+                "  fixed dt = {dt:.3e} s respects every limit ({:.2}x the binding one)",
+                dt / stable
+            )
+        }
+        Some(_) => {}
+        None => println!("  dt = \"auto\": each step takes the binding limit"),
+    }
+}

@@ -1,0 +1,59 @@
+//! The subcommands of the `sphdem` binary, one file each: their arguments
+//! and what they print. The work is the library's.
+
+pub mod bench;
+pub mod check;
+pub mod init;
+pub mod render;
+pub mod run;
+pub mod validate;
+
+use sphdem::case::{self, ConfigError, Override};
+use std::path::Path;
+
+/// How a command failed, and so its exit code.
+pub enum Failure {
+    /// Bad input: case file, `--set`, command line, output folder (exit 2).
+    BadInput(String),
+    /// `validate --strict`: the report is written, a check failed (exit 4).
+    ChecksFailed(String),
+    /// The simulation became unstable (exit 3).
+    Unstable(String),
+    /// Anything else, e.g. I/O (exit 1).
+    Other(String),
+    /// Stopped by SIGINT or SIGTERM with a checkpoint (exit 130).
+    Interrupted(String),
+}
+
+impl From<ConfigError> for Failure {
+    fn from(e: ConfigError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+/// `--threads N`: the global worker pool (default: all cores).
+pub fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(Failure::BadInput("--threads must be at least 1".into()));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| Failure::Other(e.to_string()))?;
+    }
+    Ok(())
+}
+
+/// `--set KEY=VALUE` arguments as overrides.
+pub fn overrides(set: &[String]) -> Result<Vec<Override>, Failure> {
+    Ok(set
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>, _>>()?)
+}
+
+/// A case file with its overrides.
+pub fn load(path: &Path, set: &[String]) -> Result<case::Case, Failure> {
+    Ok(case::load(path, &overrides(set)?)?)
+}

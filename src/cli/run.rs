@@ -1,0 +1,150 @@
+//! `sphdem run` and `sphdem resume`.
+
+use super::{Failure, load, overrides, set_threads};
+use clap::Args;
+use sphdem::render;
+use sphdem::run::{self, RunError, RunOptions};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct RunArgs {
+    case: PathBuf,
+    /// Output folder (default runs/<case name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a key, e.g. simulation.end_time=0.2 or phase.0.viscosity=0.01.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar or summary.
+    #[arg(long)]
+    quiet: bool,
+    /// Overwrite a non-empty output folder.
+    #[arg(long)]
+    force: bool,
+    /// Do not draw OUT/preview.png (a cut through the vessel axis) of the
+    /// last snapshot.
+    #[arg(long)]
+    no_preview: bool,
+    /// Stop after N steps with a final snapshot, as if the end time were
+    /// reached then.
+    #[arg(long, value_name = "N")]
+    max_steps: Option<u64>,
+}
+
+#[derive(Args)]
+pub struct ResumeArgs {
+    /// The run folder.
+    dir: PathBuf,
+    /// Change simulation.end_time, simulation.dt, simulation.cfl,
+    /// simulation.max_speed or output.checkpoint_interval.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    #[arg(long)]
+    threads: Option<usize>,
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(a: RunArgs) -> Result<(), Failure> {
+    set_threads(a.threads)?;
+    let c = load(&a.case, &a.set)?;
+    let stem = a
+        .case
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "case".into());
+    let out = a.out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
+    let progress = !a.quiet && std::io::stderr().is_terminal();
+    catch_signals()?;
+    let options = RunOptions {
+        out: out.clone(),
+        force: a.force,
+        progress,
+        max_steps: a.max_steps,
+    };
+    let summary = run::run(c, &options).map_err(|e| run_failure(e, &out))?;
+    if !a.quiet {
+        print_summary(&summary, &out);
+    }
+    if !a.no_preview {
+        draw_preview(&out);
+    }
+    Ok(())
+}
+
+pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
+    set_threads(a.threads)?;
+    let overrides = overrides(&a.set)?;
+    let progress = !a.quiet && std::io::stderr().is_terminal();
+    catch_signals()?;
+    let summary = run::resume(&a.dir, &overrides, progress).map_err(|e| run_failure(e, &a.dir))?;
+    if !a.quiet {
+        print_summary(&summary, &a.dir);
+    }
+    draw_preview(&a.dir);
+    Ok(())
+}
+
+/// A picture is a convenience: failing to draw one does not fail the run.
+fn draw_preview(out: &Path) {
+    if let Err(m) = preview(out) {
+        eprintln!("warning: no preview: {m}");
+    }
+}
+
+/// OUT/preview.png: the last snapshot, cut through the vessel axis, by phase.
+fn preview(out: &Path) -> Result<(), String> {
+    let files = render::scan(out)?;
+    let last = files.snapshots.last().ok_or("no snapshots")?;
+    render::render_png(
+        &files,
+        last,
+        &render::Options::default(),
+        &out.join("preview.png"),
+    )
+}
+
+/// SIGINT and SIGTERM stop a run at the end of the current step with a
+/// checkpoint; a second one exits at once (130).
+fn catch_signals() -> Result<(), Failure> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for sig in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(sig, 130, &run::STOP)
+            .and_then(|_| signal_hook::flag::register(sig, &run::STOP))
+            .map_err(|e| Failure::Other(format!("cannot handle signals: {e}")))?;
+    }
+    Ok(())
+}
+
+fn run_failure(e: RunError, out: &Path) -> Failure {
+    match e {
+        RunError::Output(m) => Failure::BadInput(m),
+        RunError::Io(e) => Failure::Other(e.to_string()),
+        RunError::Unstable(i, note) => Failure::Unstable(format!(
+            "{i}\n{note}\n  diagnosis written to {}",
+            out.join("diagnosis.txt").display()
+        )),
+        e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
+            "{e}\n  continue with: sphdem resume {}",
+            out.display()
+        )),
+    }
+}
+
+fn print_summary(summary: &run::Summary, out: &Path) {
+    if let Some((step, time)) = summary.resumed_from {
+        eprintln!("resumed at step {step} (t = {time:.6} s)");
+    }
+    eprintln!(
+        "done: {} steps, {} snapshots in {} ({:.1} s, {:.3} M fluid-particle-steps/s)",
+        summary.steps_taken,
+        summary.snapshots,
+        out.display(),
+        summary.wall_seconds,
+        summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
+    );
+}
