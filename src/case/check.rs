@@ -34,6 +34,43 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
     let h = c.kernel.h;
     c.kernel.check()?;
     c.domain.check(h)?;
+    check_phases(c, h)?;
+    for (i, b) in c.blocks.iter().enumerate() {
+        known(c, &["block", &i.to_string(), "phase"], &b.phase)?;
+        b.check(i, &c.domain)?;
+    }
+    c.dem.check()?;
+    for (i, it) in c.interactions.iter().enumerate() {
+        let path = ["interaction", &i.to_string(), "phases"];
+        for name in &it.phases {
+            known(c, &path, name)?;
+        }
+        if it.phases[0] == it.phases[1] {
+            return bad(
+                &path,
+                "a phase always sums itself by SPH: name two different phases".into(),
+            );
+        }
+    }
+    check_starts(c)?;
+    check_sources(c)?;
+    c.boundary.check(h)?;
+    for name in c.output.phases.iter().flatten() {
+        if name != "boundary" && c.phase_index(name).is_none() {
+            return bad(
+                &["output", "phases"],
+                format!(
+                    "unknown phase `{name}` (phases: {}, boundary)",
+                    phase_names(c)
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// At least one phase, each with a usable name of its own, each checked.
+fn check_phases(c: &Case, h: f64) -> Result<(), Invalid> {
     if c.phases.is_empty() {
         return bad(&["phase"], "at least one [[phase]] is needed".into());
     }
@@ -47,44 +84,17 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
         }
         p.check(i, h)?;
     }
-    let known = |name: &str| c.phases.iter().any(|p| p.name == name);
-    let unknown = |path: &[&str], name: &str| {
-        let names: Vec<_> = c.phases.iter().map(|p| p.name.as_str()).collect();
-        bad(
-            path,
-            format!("unknown phase `{name}` (phases: {})", names.join(", ")),
-        )
-    };
-    for (i, b) in c.blocks.iter().enumerate() {
-        let idx = i.to_string();
-        if !known(&b.phase) {
-            return unknown(&["block", &idx, "phase"], &b.phase);
-        }
-        b.check(i, &c.domain)?;
-    }
-    c.dem.check()?;
-    for (i, it) in c.interactions.iter().enumerate() {
-        let idx = i.to_string();
-        if let Some(name) = it.phases.iter().find(|n| !known(n)) {
-            return unknown(&["interaction", &idx, "phases"], name);
-        }
-        if it.phases[0] == it.phases[1] {
-            return bad(
-                &["interaction", &idx, "phases"],
-                "a phase always sums itself by SPH: name two different phases".into(),
-            );
-        }
-    }
+    Ok(())
+}
+
+/// `[[initial]]` and `[[fill]]` name known phases; a fill needs a vessel.
+fn check_starts(c: &Case) -> Result<(), Invalid> {
     for (i, init) in c.initial.iter().enumerate() {
-        if !known(&init.phase) {
-            return unknown(&["initial", &i.to_string(), "phase"], &init.phase);
-        }
+        known(c, &["initial", &i.to_string(), "phase"], &init.phase)?;
     }
     for (i, f) in c.fills.iter().enumerate() {
         let idx = i.to_string();
-        if !known(&f.phase) {
-            return unknown(&["fill", &idx, "phase"], &f.phase);
-        }
+        known(c, &["fill", &idx, "phase"], &f.phase)?;
         if !f.height.is_finite() {
             return bad(&["fill", &idx, "height"], "must be finite".into());
         }
@@ -96,19 +106,21 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
             );
         }
     }
+    Ok(())
+}
+
+/// Each lance and tuyere checked and seeding a known phase; a lance height
+/// above the bath needs a liquid.
+fn check_sources(c: &Case) -> Result<(), Invalid> {
     for (i, l) in c.lances.iter().enumerate() {
         let idx = i.to_string();
         within(&["lance", &idx], l.check())?;
-        if !known(&l.phase) {
-            return unknown(&["lance", &idx, "phase"], &l.phase);
-        }
+        known(c, &["lance", &idx, "phase"], &l.phase)?;
     }
     for (i, t) in c.tuyeres.iter().enumerate() {
         let idx = i.to_string();
         within(&["tuyere", &idx], t.check())?;
-        if !known(&t.phase) {
-            return unknown(&["tuyere", &idx, "phase"], &t.phase);
-        }
+        known(c, &["tuyere", &idx, "phase"], &t.phase)?;
     }
     if c.lances.iter().any(|l| l.height.is_some())
         && !c.phases.iter().any(|p| p.kind == PhaseKind::Liquid)
@@ -118,18 +130,170 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
             "a height above the still bath needs a liquid phase: give tip_z instead".into(),
         );
     }
-    c.boundary.check(h)?;
-    for name in c.output.phases.iter().flatten() {
-        if !known(name) && name != "boundary" {
-            let names: Vec<_> = c.phases.iter().map(|p| p.name.as_str()).collect();
-            return bad(
-                &["output", "phases"],
-                format!(
-                    "unknown phase `{name}` (phases: {}, boundary)",
-                    names.join(", ")
-                ),
-            );
-        }
+    Ok(())
+}
+
+/// The phase `name`, at key `path`, is one of the case's.
+fn known(c: &Case, path: &[&str], name: &str) -> Result<(), Invalid> {
+    if c.phase_index(name).is_none() {
+        return bad(
+            path,
+            format!("unknown phase `{name}` (phases: {})", phase_names(c)),
+        );
     }
     Ok(())
+}
+
+fn phase_names(c: &Case) -> String {
+    let names: Vec<_> = c.phases.iter().map(|p| p.name.as_str()).collect();
+    names.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::case::{Override, parse_settings};
+
+    /// Every table in use: two phases, a block, a fill of a box, a lance, a
+    /// tuyere, an interaction override, the output's phases.
+    const CASE: &str = r#"
+[simulation]
+end_time = 0.1
+output_interval = 0.05
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.4]
+periodic = ["x"]
+[[phase]]
+name = "water"
+rest_density = 1000.0
+spacing = 0.01
+sound_speed = 20.0
+[[phase]]
+name = "air"
+kind = "gas"
+rest_density = 1.2
+spacing = 0.01
+eos = "ideal-gas"
+stiffness = 400.0
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.05]
+[[fill]]
+phase = "water"
+height = 0.1
+[[interaction]]
+phases = ["water", "air"]
+model = "dem"
+[[lance]]
+phase = "air"
+height = 0.1
+nozzles = 1
+nozzle_circle_radius = 0.0
+nozzle_diameter = 0.01
+speed = 10.0
+[[tuyere]]
+phase = "air"
+position = [0.1, 0.1, 0.0]
+diameter = 0.01
+speed = 1.0
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.4]
+[output]
+phases = ["water", "boundary"]
+"#;
+
+    /// The key the check names for the case with `set` applied, if any.
+    fn fault(set: &str) -> Option<String> {
+        let overrides = [Override::parse(set).unwrap()];
+        parse_settings("case.toml", CASE, &overrides)
+            .err()
+            .map(|e| e.key)
+    }
+
+    #[test]
+    fn a_complete_case_passes() {
+        parse_settings("case.toml", CASE, &[]).unwrap();
+    }
+
+    /// Each check names the key at fault, table by table.
+    #[test]
+    fn each_check_names_its_key() {
+        for (set, key) in [
+            ("simulation.end_time=0.0", "simulation.end_time"),
+            (
+                "simulation.output_interval=-1.0",
+                "simulation.output_interval",
+            ),
+            ("simulation.cfl=1.5", "simulation.cfl"),
+            ("simulation.dt=0.0", "simulation.dt"),
+            ("simulation.gravity=[0.0, 0.0, nan]", "simulation.gravity"),
+            (
+                "simulation.density_diffusion=2.0",
+                "simulation.density_diffusion",
+            ),
+            (
+                "simulation.artificial_viscosity=-0.1",
+                "simulation.artificial_viscosity",
+            ),
+            ("simulation.max_speed=0.0", "simulation.max_speed"),
+            (
+                "output.checkpoint_interval=-1.0",
+                "output.checkpoint_interval",
+            ),
+            ("kernel.h=0.0", "kernel.h"),
+            ("domain.max=[0.2, 0.2, -1.0]", "domain.max"),
+            ("domain.max=[0.06, 0.2, 0.4]", "domain.periodic"),
+            ("phase.1.name=\"water\"", "phase.1.name"),
+            ("phase.0.name=\"boundary\"", "phase.0.name"),
+            ("phase.0.rest_density=0.0", "phase.0.rest_density"),
+            ("phase.0.spacing=-0.01", "phase.0.spacing"),
+            ("phase.0.spacing=0.03", "kernel.h"),
+            ("phase.0.mass=0.0", "phase.0.mass"),
+            ("phase.0.sound_speed=0.0", "phase.0.sound_speed"),
+            ("phase.0.gamma=0.5", "phase.0.gamma"),
+            ("phase.1.stiffness=0.0", "phase.1.stiffness"),
+            ("phase.0.viscosity=-1.0", "phase.0.viscosity"),
+            ("phase.0.surface_tension=-1.0", "phase.0.surface_tension"),
+            (
+                "phase.0.surface_threshold=-1.0",
+                "phase.0.surface_threshold",
+            ),
+            ("block.0.phase=\"oil\"", "block.0.phase"),
+            ("block.0.max=[0.2, 0.2, 0.0]", "block.0.max"),
+            ("block.0.min=[-0.1, 0.0, 0.0]", "block.0.min"),
+            ("dem.radius_factor=0.6", "dem.radius_factor"),
+            ("dem.stiffness=0.0", "dem.stiffness"),
+            ("dem.damping=-1.0", "dem.damping"),
+            ("dem.friction=-1.0", "dem.friction"),
+            ("dem.steps_per_contact=0.5", "dem.steps_per_contact"),
+            (
+                "interaction.0.phases=[\"water\", \"oil\"]",
+                "interaction.0.phases",
+            ),
+            (
+                "interaction.0.phases=[\"air\", \"air\"]",
+                "interaction.0.phases",
+            ),
+            ("fill.0.phase=\"oil\"", "fill.0.phase"),
+            ("fill.0.height=inf", "fill.0.height"),
+            ("boundary.shape=\"none\"", "fill.0"),
+            ("lance.0.speed=-1.0", "lance.0.speed"),
+            ("lance.0.phase=\"oil\"", "lance.0.phase"),
+            ("tuyere.0.diameter=0.0", "tuyere.0.diameter"),
+            ("tuyere.0.phase=\"oil\"", "tuyere.0.phase"),
+            ("phase.0.kind=\"gas\"", "lance.0.height"),
+            ("boundary.spacing=0.03", "boundary.spacing"),
+            ("boundary.layers=0", "boundary.layers"),
+            ("boundary.max=[0.2, 0.0, 0.4]", "boundary.max"),
+            ("boundary.shape=\"drum\"", "boundary.drum"),
+            ("output.phases=[\"oil\"]", "output.phases"),
+        ] {
+            assert_eq!(fault(set).as_deref(), Some(key), "--set {set}");
+        }
+    }
 }

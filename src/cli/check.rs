@@ -135,7 +135,7 @@ fn print_warnings(sim: &Simulation, fixed: Option<f64>, stable: f64, gmag: f64) 
             );
         }
     }
-    let warnings = run::dt_warnings(&sim);
+    let warnings = run::dt_warnings(sim);
     for w in &warnings {
         println!("  warning: {w}");
     }

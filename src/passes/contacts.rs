@@ -23,6 +23,29 @@ struct Partner {
     shift: [Real; 3],
 }
 
+/// The fastest a particle of a phase with DEM partners can move within a
+/// step `dt` under its SPH acceleration (buoyancy lifts gas by up to 2
+/// rho_l g / rho_g).
+fn top_speed(src: &ParticleSets, dt: Real) -> Real {
+    let mut vmax: Real = 0.0;
+    for (a, f) in src.fluid.iter().enumerate() {
+        if src.interactions.dem[a].is_empty() {
+            continue;
+        }
+        let top = (0..f.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| {
+                let (v, a) = (f.vel.get(i), f.acc[i]);
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+                    + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt
+            })
+            .reduce(|| 0.0, Real::max);
+        vmax = vmax.max(top);
+    }
+    vmax
+}
+
 /// Particles with a DEM partner within h, their partners, and the state
 /// integrated by the contact sub-steps.
 #[derive(Debug, Default)]
@@ -71,25 +94,7 @@ impl Contacts {
             self.max_overlap = 0.0;
             return;
         }
-        let mut vmax: Real = 0.0;
-        for (a, f) in src.fluid.iter().enumerate() {
-            if src.interactions.dem[a].is_empty() {
-                continue;
-            }
-            // The speed a particle can reach within the step under its SPH
-            // acceleration (buoyancy lifts gas by up to 2 rho_l g / rho_g).
-            let top = (0..f.len())
-                .into_par_iter()
-                .with_min_len(4096)
-                .map(|i| {
-                    let (v, a) = (f.vel.get(i), f.acc[i]);
-                    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-                        + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt
-                })
-                .reduce(|| 0.0, Real::max);
-            vmax = vmax.max(top);
-        }
-        let list_reach = (contact.reach + 2.0 * vmax * dt).min(src.h2.sqrt());
+        let list_reach = (contact.reach + 2.0 * top_speed(src, dt) * dt).min(src.h2.sqrt());
         self.local.resize(n_phases, Vec::new());
         // Per phase, (particle, partner) in a fixed order: particle, then
         // partner phase, then cell order; and each member's run of it.
@@ -132,13 +137,26 @@ impl Contacts {
             }
             lists.push(found);
         }
+        self.gather_partners(src, contact, &lists, &runs_of);
+    }
+
+    /// The participants' state and their partners, each member's run of
+    /// `lists[phase]` in `runs_of`, and the largest relative speed and
+    /// overlap among them.
+    fn gather_partners(
+        &mut self,
+        src: &ParticleSets,
+        contact: &Contact,
+        lists: &[Vec<(u32, Found)>],
+        runs_of: &[std::ops::Range<usize>],
+    ) {
         self.start.clear();
         self.partners.clear();
         self.pos.clear();
         self.vel.clear();
         self.mass.clear();
         let (mut vrel2, mut overlap) = (0.0 as Real, 0.0 as Real);
-        for (&(a, i), run) in self.members.iter().zip(&runs_of) {
+        for (&(a, i), run) in self.members.iter().zip(runs_of) {
             let (a, i) = (a as usize, i as usize);
             self.start.push(self.partners.len() as u32);
             let me = &src.fluid[a];

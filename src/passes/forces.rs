@@ -114,7 +114,9 @@ pub fn force_layer<M: PairTerms>(
 
 /// The acceleration of particle `i` of phase `a`, its surface flag and its
 /// pair count; `fill(k, hits)` puts its hits in set k
-/// (`ParticleSets::set`) into `hits`.
+/// (`ParticleSets::set`) into `hits`. The SPH sets' and the walls' pair
+/// terms sum into the same lanes; gravity, the wall-normal push and surface
+/// tension are added per particle.
 #[inline(always)]
 fn particle_force<M: PairTerms>(
     model: &M,
@@ -129,10 +131,6 @@ fn particle_force<M: PairTerms>(
     let props = &src.phases[a];
     let sigma = props.surface_tension;
     let colour = fp.need_colour || sigma > 0.0;
-    let c_a = props.eos.sound_speed();
-    let g = fp.gravity;
-    let q = me.pos.get(i);
-    let cell = src.cells[a].coords(src.grid, i);
     let si = side(me, props, i);
     let thr = props.surface_threshold;
     // Curvature CSF: normals from the rate pass, unit where reliable.
@@ -141,8 +139,75 @@ fn particle_force<M: PairTerms>(
     } else {
         None
     };
-    let mut pairs = 0u64;
     let mut acc = [f64x4::ZERO; 3];
+    let (colour_field, curvature, sph_pairs) = sph_terms(
+        model, src, a, fp, i, &si, unit_i, colour, scratch, &mut fill, &mut acc,
+    );
+    let (push, wall_pairs) = wall_terms(model, src, a, fp, &si, scratch, &mut fill, &mut acc);
+    let mut acc_i = fp.gravity;
+    if let Some(push) = push {
+        for k in 0..3 {
+            acc_i[k] += push[k];
+        }
+    }
+    for k in 0..3 {
+        acc_i[k] += lane_sum(acc[k]);
+    }
+    let rho_i = si.density;
+    let mut surf = 0;
+    let mut add = |f: [Real; 3]| {
+        for k in 0..3 {
+            acc_i[k] += f[k];
+        }
+    };
+    if fp.curvature_csf {
+        if unit_i.is_some() {
+            surf = 1;
+            if sigma > 0.0
+                && let Some(f) = curvature.force(sigma, me.normal[i], rho_i)
+            {
+                add(f);
+            }
+        }
+    } else if colour {
+        let (n, lap) = colour_field.sums(lane_sum);
+        let n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if n2 > thr * thr {
+            surf = 1;
+            if sigma > 0.0 {
+                // Thesis eq. 2.20.
+                add(ColourField::thesis_force(sigma, n, n2, lap, rho_i));
+            }
+        }
+    }
+    (acc_i, surf, sph_pairs + wall_pairs)
+}
+
+/// The pair terms of particle `i` (`si`) with its SPH sets, added to the
+/// lanes `acc`; the thesis' colour field of its own phase (when `colour`
+/// asks for it) and the curvature of the unit normals around it (when it
+/// has one, `unit_i`, and feels surface tension); the pair count.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn sph_terms<M: PairTerms>(
+    model: &M,
+    src: &ParticleSets,
+    a: usize,
+    fp: &ForceParams,
+    i: usize,
+    si: &Side,
+    unit_i: Option<[Real; 3]>,
+    colour: bool,
+    scratch: &mut Scratch,
+    fill: &mut impl FnMut(usize, &mut Hits),
+    acc: &mut [f64x4; 3],
+) -> (ColourField, Curvature, u64) {
+    let props = &src.phases[a];
+    let (sigma, thr) = (props.surface_tension, props.surface_threshold);
+    let c_a = props.eos.sound_speed();
+    let q = src.fluid[a].pos.get(i);
+    let cell = src.cells[a].coords(src.grid, i);
+    let mut pairs = 0u64;
     let mut colour_field = ColourField::default();
     let mut curvature = Curvature::default();
     // Keeps r above zero in the lanes: the r = 0 terms are masked.
@@ -165,8 +230,8 @@ fn particle_force<M: PairTerms>(
                 colour_field.add(&fp.colour, vol, lanes.d, lanes.r2);
             }
             let r = lanes.r2.fast_max(tiny).sqrt();
-            let f = model.pair(&si, &nb, c, lanes.d, lanes.r2, r);
-            add_pairs(&mut acc, f, &lanes);
+            let f = model.pair(si, &nb, c, lanes.d, lanes.r2, r);
+            add_pairs(acc, f, &lanes);
         }
         if own && fp.curvature_csf && sigma > 0.0 {
             let Some(ni) = unit_i else { continue };
@@ -178,39 +243,52 @@ fn particle_force<M: PairTerms>(
             });
         }
     }
-    // The walls: the nearest wall particle and the kernel-weighted
-    // centroid of those in view, for the contact pressure and the push
-    // along the wall normal.
+    (colour_field, curvature, pairs)
+}
+
+/// The wall model for particle `si` of phase `a` (`crate::physics::wall`):
+/// the pair terms with the mirrored walls, added to the lanes `acc`; the
+/// push along the wall normal, if any; the pair count.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn wall_terms<M: PairTerms>(
+    model: &M,
+    src: &ParticleSets,
+    a: usize,
+    fp: &ForceParams,
+    si: &Side,
+    scratch: &mut Scratch,
+    fill: &mut impl FnMut(usize, &mut Hits),
+    acc: &mut [f64x4; 3],
+) -> (Option<[Real; 3]>, u64) {
+    let props = &src.phases[a];
     let wall = &props.wall;
-    let rho_i = si.density;
+    let (rho_i, c_a, g) = (si.density, props.eos.sound_speed(), fp.gravity);
     let walls = &src.walls;
+    let tiny = f64x4::splat(1e-24 * src.h2);
+    // The nearest wall particle and the kernel-weighted centroid of those
+    // in view, for the contact pressure and the push along the wall normal.
     let (mut near, mut sw, mut swd) = (f64x4::splat(Real::INFINITY), f64x4::ZERO, [f64x4::ZERO; 3]);
     let wall_hits = &mut scratch.walls;
     fill(src.sph(a).len(), wall_hits);
-    pairs += wall_hits.len() as u64;
+    let pairs = wall_hits.len() as u64;
     for lanes in wall_hits.chunks() {
         near = near.fast_min(lanes.masked_r2);
         let w = model.density_w4(lanes.masked_r2);
         sw += w;
-        for k in 0..3 {
-            swd[k] += w * lanes.d[k];
+        for (s, d) in swd.iter_mut().zip(lanes.d) {
+            *s += w * d;
         }
     }
     let nearest2 = near.to_array().into_iter().fold(Real::INFINITY, Real::min);
     let (sw, swd) = (lane_sum(sw), swd.map(lane_sum));
-    let mut acc_i = g;
     let (push, wall_normal) = wall.normal_push(sw, swd, rho_i);
-    if let Some(push) = push {
-        for k in 0..3 {
-            acc_i[k] += push[k];
-        }
-    }
     let p_own = wall.contact_pressure(si.pressure, nearest2);
     let p_i = p_own.max(0.0);
     let i_side = Side {
         pressure: p_i,
         pressure_term: p_i * si.inv_density * si.inv_density,
-        ..si
+        ..*si
     };
     let wall_viscosity = if fp.free_slip { 0.0 } else { props.viscosity };
     let splat = f64x4::splat;
@@ -244,39 +322,10 @@ fn particle_force<M: PairTerms>(
             let v_w = [lane(&walls.vel.x), lane(&walls.vel.y), lane(&walls.vel.z)];
             no_slip_velocity(v_w, si.vel, d, n_hat, d_a, cap)
         };
-        let nb = wall::mirror(&si, wall.mass, wall_viscosity, wall_pressure, vel);
+        let nb = wall::mirror(si, wall.mass, wall_viscosity, wall_pressure, vel);
         let r = lanes.r2.fast_max(tiny).sqrt();
         let f = model.pair(&i_side, &nb, c_a, d, lanes.r2, r);
-        add_pairs(&mut acc, f, &lanes);
+        add_pairs(acc, f, &lanes);
     }
-    for k in 0..3 {
-        acc_i[k] += lane_sum(acc[k]);
-    }
-    let mut surf = 0;
-    let mut add = |f: [Real; 3]| {
-        for k in 0..3 {
-            acc_i[k] += f[k];
-        }
-    };
-    if fp.curvature_csf {
-        if unit_i.is_some() {
-            surf = 1;
-            if sigma > 0.0
-                && let Some(f) = curvature.force(sigma, me.normal[i], rho_i)
-            {
-                add(f);
-            }
-        }
-    } else if colour {
-        let (n, lap) = colour_field.sums(lane_sum);
-        let n2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-        if n2 > thr * thr {
-            surf = 1;
-            if sigma > 0.0 {
-                // Thesis eq. 2.20.
-                add(ColourField::thesis_force(sigma, n, n2, lap, rho_i));
-            }
-        }
-    }
-    (acc_i, surf, pairs)
+    (push, pairs)
 }

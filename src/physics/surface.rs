@@ -53,8 +53,8 @@ impl ColourField {
     pub fn add(&mut self, colour: &Poly6, vol: f64x4, d: [f64x4; 3], r2: f64x4) {
         let (gf, lp) = colour.grad_and_laplacian_inside4(r2);
         let gfc = vol * gf;
-        for k in 0..3 {
-            self.normal[k] += gfc * d[k];
+        for (n, d) in self.normal.iter_mut().zip(d) {
+            *n += gfc * d;
         }
         self.laplacian += vol * lp;
     }

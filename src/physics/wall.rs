@@ -13,6 +13,7 @@
 //! * no slip at the wall face (Morris, Fox & Zhu 1997): the wall particle's
 //!   velocity continues the fluid's linearly through the face
 //!   ([`no_slip_velocity`]).
+//!
 //! The force pass (`crate::passes::forces`) applies these per particle.
 
 // Checks are written `!(x > 0.0)` on purpose: they also reject NaN.

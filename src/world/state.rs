@@ -108,50 +108,7 @@ impl World {
     /// Replaces the evolving state of a simulation built from the same case
     /// by `state`, and rebuilds the cell lists from it.
     pub fn restore(&mut self, state: SavedState) -> Result<(), String> {
-        let n = self.state.fluid.len();
-        if state.fluid.len() != n
-            || [&state.deleted, &state.leaked, &state.seeded, &state.initial]
-                .iter()
-                .any(|c| c.len() != n)
-        {
-            return Err(format!(
-                "the checkpoint holds {} phases, the case {n}",
-                state.fluid.len()
-            ));
-        }
-        for (f, p) in state.fluid.iter().zip(&self.setup.props) {
-            let m = f.len();
-            let lens = [
-                f.vel.len(),
-                f.vel.y.len(),
-                f.vel.z.len(),
-                f.pos.y.len(),
-                f.pos.z.len(),
-                f.acc.len(),
-                f.density.len(),
-                f.pressure.len(),
-                f.inv_density.len(),
-                f.pressure_term.len(),
-                f.surface.len(),
-            ];
-            // The continuity arrays are empty in the thesis scheme.
-            let continuity = [f.drho.len(), f.normal.len()];
-            if lens.iter().any(|&l| l != m) || continuity.iter().any(|&l| l != m && l != 0) {
-                return Err(format!(
-                    "phase {}: the checkpoint's particle arrays differ in length",
-                    p.name
-                ));
-            }
-        }
-        if state.emitters.len() != self.state.emitters.len()
-            || state
-                .emitters
-                .iter()
-                .zip(&self.state.emitters)
-                .any(|((a, e), (b, _))| *a as usize != *b || e.phase() != self.setup.props[*b].name)
-        {
-            return Err("the checkpoint's lances and tuyeres differ from the case's".into());
-        }
+        self.check_saved(&state)?;
         let moving = self.walls_move();
         let live = &mut self.state;
         match state.moving_walls {
@@ -214,6 +171,56 @@ impl World {
             .build(grid, &self.state.boundary.pos, &mut work.order);
         if !identity(&work.order) {
             return Err("the checkpoint's walls are not in cell order".into());
+        }
+        Ok(())
+    }
+
+    /// Whether `state` fits this world's case: its phases, their particle
+    /// arrays, its sources (the walls are checked as they are restored).
+    fn check_saved(&self, state: &SavedState) -> Result<(), String> {
+        let n = self.state.fluid.len();
+        if state.fluid.len() != n
+            || [&state.deleted, &state.leaked, &state.seeded, &state.initial]
+                .iter()
+                .any(|c| c.len() != n)
+        {
+            return Err(format!(
+                "the checkpoint holds {} phases, the case {n}",
+                state.fluid.len()
+            ));
+        }
+        for (f, p) in state.fluid.iter().zip(&self.setup.props) {
+            let m = f.len();
+            let lens = [
+                f.vel.len(),
+                f.vel.y.len(),
+                f.vel.z.len(),
+                f.pos.y.len(),
+                f.pos.z.len(),
+                f.acc.len(),
+                f.density.len(),
+                f.pressure.len(),
+                f.inv_density.len(),
+                f.pressure_term.len(),
+                f.surface.len(),
+            ];
+            // The continuity arrays are empty in the thesis scheme.
+            let continuity = [f.drho.len(), f.normal.len()];
+            if lens.iter().any(|&l| l != m) || continuity.iter().any(|&l| l != m && l != 0) {
+                return Err(format!(
+                    "phase {}: the checkpoint's particle arrays differ in length",
+                    p.name
+                ));
+            }
+        }
+        if state.emitters.len() != self.state.emitters.len()
+            || state
+                .emitters
+                .iter()
+                .zip(&self.state.emitters)
+                .any(|((a, e), (b, _))| *a as usize != *b || e.phase() != self.setup.props[*b].name)
+        {
+            return Err("the checkpoint's lances and tuyeres differ from the case's".into());
         }
         Ok(())
     }
