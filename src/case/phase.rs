@@ -141,13 +141,6 @@ impl PhaseCfg {
         self.mass
             .unwrap_or(self.rest_density * self.spacing.powi(3))
     }
-    /// Speed of sound of the equation of state (sqrt(k) for p = k (rho - rho0)).
-    pub fn sound_speed(&self) -> f64 {
-        match self.eos {
-            EosKind::Tait => self.sound_speed.unwrap_or(0.0),
-            EosKind::IdealGas => self.stiffness.unwrap_or(0.0).sqrt(),
-        }
-    }
 }
 
 fn default_kind() -> PhaseKind {
