@@ -306,3 +306,43 @@ fn sigint_stops_at_the_end_of_a_step_with_a_checkpoint_to_resume() {
         f.starts_with("csv") || f.starts_with("vtu") || f == Path::new("diagnostics.csv")
     });
 }
+
+/// A checkpoint written before the redesign (by 2d21794, the head-on
+/// steel-oxygen pair of the validation suite in the thesis scheme, then
+/// called "seed", stopped at step 20) still loads, and the resumed run ends
+/// where this sphdem's own uninterrupted run of the same case ends, to the
+/// byte.
+#[test]
+fn a_checkpoint_from_before_the_redesign_resumes_to_the_same_result() {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/checkpoint-2d21794");
+    let dir = tempdir("old-checkpoint");
+    copy_tree(&fixture, &dir.join("old"));
+    let end = "simulation.end_time=0.02";
+    let o = sphdem(&["resume", "old", "--set", end, "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let case = fixture.join("settings.toml");
+    let o = sphdem(
+        &[
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            "new",
+            "--set",
+            end,
+            "--quiet",
+            "--no-preview",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for phase in ["steel", "oxygen"] {
+        let file = format!("csv/{phase}_000040.csv");
+        let (old, new) = (dir.join("old").join(&file), dir.join("new").join(&file));
+        assert_eq!(
+            std::fs::read(&old).unwrap(),
+            std::fs::read(&new).unwrap(),
+            "{file}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
