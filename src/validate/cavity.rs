@@ -10,7 +10,8 @@
 //! case too. References: shared/reference/validation.md, section 6.
 
 use super::cases::CaseError;
-use super::{CaseReport, Check, Set, Status, check, tol};
+use super::report::{CaseReport, Check, Status, check};
+use super::{Set, tol};
 use crate::case;
 use crate::measures;
 use crate::plot::{Figure, Legend, Series, Style};

@@ -4,7 +4,8 @@
 //! The set-up and measurement ([`rung`]) and the report ([`report`]).
 
 use super::cases::{self, CaseError};
-use super::{CaseReport, Check, Set, Status, check, tol};
+use super::report::{CaseReport, Check, Status, check};
+use super::{Set, tol};
 use crate::case::Case;
 use crate::plot::{Figure, Legend, Series, Style};
 use crate::simulation::Simulation;

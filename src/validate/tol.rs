@@ -1,0 +1,21 @@
+pub const HYDROSTATIC_L2: f64 = 0.03;
+pub const HYDROSTATIC_DENSITY: f64 = 0.01;
+pub const DAM_BREAK_FRONT: f64 = 0.10;
+pub const DROPLET_RADIUS: f64 = 0.10;
+pub const DROPLET_START: f64 = 1.15;
+pub const RAYLEIGH_PERIOD: f64 = 0.10;
+pub const MOMENTUM: f64 = 1e-12;
+/// |e_sphdem - e_model| for the restitution against the finely
+/// integrated contact law.
+pub const RESTITUTION: f64 = 0.03;
+pub const POISEUILLE: f64 = 0.05;
+/// Density-ratio ladder: largest interface drift, in spacings.
+pub const LADDER_DRIFT: f64 = 1.0;
+/// Spurious speeds below sqrt(2 g dx LADDER_HOP): kinetic energy that
+/// lifts a particle less than LADDER_HOP spacings.
+pub const LADDER_HOP: f64 = 1.0;
+/// Jet cavity: the mean depth may lie this fraction outside the
+/// Banks-Chandrasekhara band (K = 6.4 to 7.8) on either edge.
+pub const CAVITY_BAND: f64 = 0.25;
+/// Jet cavity: the oscillation frequency of published water models (Hz).
+pub const CAVITY_FREQUENCY: (f64, f64) = (3.0, 16.0);
