@@ -1,0 +1,205 @@
+//! Drops under surface tension: the cube that relaxes to a sphere, and the
+//! ellipsoid that oscillates at Rayleigh's mode-2 period.
+
+use super::{CaseError, example, parse, step};
+use crate::case::Case;
+use crate::simulation::Simulation;
+use std::f64::consts::PI;
+
+pub struct Droplet {
+    /// 99th-percentile radius / equal-volume R at the start and the end.
+    pub start: f64,
+    pub end: f64,
+    /// (t, radius / R) every 0.025 s.
+    pub history: Vec<(f64, f64)>,
+    pub initial: usize,
+    pub particles: usize,
+    pub mass_initial: f64,
+    pub mass_end: f64,
+}
+
+fn centroid(sim: &Simulation) -> [f64; 3] {
+    let f = &sim.state.fluid[0];
+    let n = f.len() as f64;
+    [
+        f.pos.x.iter().sum::<f64>() / n,
+        f.pos.y.iter().sum::<f64>() / n,
+        f.pos.z.iter().sum::<f64>() / n,
+    ]
+}
+
+fn radius_p99(sim: &Simulation) -> f64 {
+    let f = &sim.state.fluid[0];
+    let c = centroid(sim);
+    let mut r: Vec<f64> = (0..f.len())
+        .map(|i| {
+            let p = f.pos.get(i);
+            ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt()
+        })
+        .collect();
+    r.sort_by(f64::total_cmp);
+    r[(0.99 * (r.len() - 1) as f64) as usize]
+}
+
+/// The `droplet` example: a 0.1 m water cube (20^3 particles, sigma = 1 N/m,
+/// strongly viscous) in zero gravity relaxes to a sphere of the same volume.
+pub fn droplet_case() -> Case {
+    example("droplet", &[])
+}
+
+pub fn droplet() -> Result<Droplet, CaseError> {
+    let case = droplet_case();
+    let end_time = case.simulation.end_time;
+    let mut sim = Simulation::new(case);
+    let initial = sim.state.fluid[0].len();
+    let mass_initial = initial as f64 * sim.setup.props[0].mass;
+    let side = 0.1;
+    let radius = side * (3.0 / (4.0 * PI)).cbrt();
+    let start = radius_p99(&sim) / radius;
+    let mut history = vec![(0.0, start)];
+    let mut next = 0.025;
+    while sim.state.time < end_time {
+        step(&mut sim)?;
+        if sim.state.time >= next {
+            next += 0.025;
+            history.push((sim.state.time, radius_p99(&sim) / radius));
+        }
+    }
+    Ok(Droplet {
+        start,
+        end: radius_p99(&sim) / radius,
+        history,
+        initial,
+        particles: sim.state.fluid[0].len(),
+        mass_initial,
+        mass_end: sim.state.fluid[0].len() as f64 * sim.setup.props[0].mass,
+    })
+}
+pub struct DropOscillation {
+    pub radius: f64,
+    pub particles: usize,
+    /// Rayleigh's mode-2 period 2 pi / sqrt(8 sigma / (rho R^3)).
+    pub rayleigh_period: f64,
+    /// Measured from the zero crossings of the deformation signal; `None`
+    /// when fewer than two were seen.
+    pub period: Option<f64>,
+    /// (t, a_x / R) with a_x = sqrt(5 <x^2>) the x semi-axis of the
+    /// equivalent uniform ellipsoid.
+    pub history: Vec<(f64, f64)>,
+    /// Times where the deformation signal crossed zero.
+    pub crossings: Vec<f64>,
+}
+
+/// A drop (rho 1000, sigma 1 N/m, R = 0.05 m, 10 spacings per radius,
+/// mu = 0.1 Pa s: the viscous decay 5 nu / R^2 = 0.2 /s shifts the
+/// frequency by 0.03 %; at mu = 1e-3 the deformation grows without bound
+/// after the first half period, see docs/validation.md) released at rest as a prolate ellipsoid of equal
+/// volume (semi-axes R (1 + eps) and R / sqrt(1 + eps), eps = 0.1), zero
+/// gravity. The deformation s = <x^2> - (<y^2> + <z^2>) / 2 oscillates at the
+/// l = 2 frequency; half-periods from its successive zero crossings.
+/// The drop of [`drop_oscillation`] and its equal-volume radius and
+/// Rayleigh period.
+pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), CaseError> {
+    let (rho, sigma, r, eps) = (1000.0f64, 1.0f64, 0.05f64, 0.1f64);
+    let dx = r / 10.0;
+    let ax = [
+        r * (1.0 + eps),
+        r / (1.0 + eps).sqrt(),
+        r / (1.0 + eps).sqrt(),
+    ];
+    let n = (ax[0] / dx).ceil() as i64 + 1;
+    let mut csv = String::from("x,y,z\n");
+    let mut count = 0;
+    for i in -n..=n {
+        for j in -n..=n {
+            for k in -n..=n {
+                let p = [i as f64 * dx, j as f64 * dx, k as f64 * dx];
+                let q: f64 = (0..3).map(|a| (p[a] / ax[a]).powi(2)).sum();
+                if q <= 1.0 {
+                    csv.push_str(&format!("{},{},{}\n", p[0], p[1], p[2]));
+                    count += 1;
+                }
+            }
+        }
+    }
+    // The lattice's volume, count dx^3, sets the radius the drop relaxes to.
+    let radius = (count as f64 * dx.powi(3) * 3.0 / (4.0 * PI)).cbrt();
+    let rayleigh_period = 2.0 * PI / (8.0 * sigma / (rho * radius.powi(3))).sqrt();
+    let end = periods * rayleigh_period;
+    let dir = std::env::temp_dir().join(format!(
+        "sphdem-validate-drop-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("drop.csv"), csv).map_err(|e| e.to_string())?;
+    let text = format!(
+        r#"
+[simulation]
+end_time = {end}
+output_interval = {end}
+gravity = [0.0, 0.0, 0.0]
+[kernel]
+h = {h}
+[domain]
+min = [-0.2, -0.2, -0.2]
+max = [0.2, 0.2, 0.2]
+[[phase]]
+name = "liquid"
+rest_density = {rho}
+spacing = {dx}
+sound_speed = 3.0
+viscosity = 0.1
+surface_tension = {sigma}
+[[initial]]
+phase = "liquid"
+file = "drop.csv"
+"#,
+        h = 2.5 * dx
+    );
+    let case = parse(dir.join("drop.toml").to_str().unwrap(), &text, &[]);
+    std::fs::remove_dir_all(&dir).ok();
+    Ok((case, radius, rayleigh_period))
+}
+
+pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
+    let (case, radius, rayleigh_period) = drop_case(periods)?;
+    let end = periods * rayleigh_period;
+    let mut sim = Simulation::new(case);
+    let particles = sim.state.fluid[0].len();
+    let moments = |sim: &Simulation| {
+        let f = &sim.state.fluid[0];
+        let c = centroid(sim);
+        let n = f.len() as f64;
+        let m = |v: &[f64], c: f64| v.iter().map(|x| (x - c).powi(2)).sum::<f64>() / n;
+        [m(&f.pos.x, c[0]), m(&f.pos.y, c[1]), m(&f.pos.z, c[2])]
+    };
+    let signal = |m: [f64; 3]| m[0] - 0.5 * (m[1] + m[2]);
+    let mut history = vec![];
+    let mut crossings = vec![];
+    let mut last = (0.0, signal(moments(&sim)));
+    history.push((0.0, (5.0 * moments(&sim)[0]).sqrt() / radius));
+    while sim.state.time < end {
+        step(&mut sim)?;
+        let m = moments(&sim);
+        let s = signal(m);
+        if (s > 0.0) != (last.1 > 0.0) {
+            crossings.push(last.0 + (sim.state.time - last.0) * last.1 / (last.1 - s));
+        }
+        last = (sim.state.time, s);
+        history.push((sim.state.time, (5.0 * m[0]).sqrt() / radius));
+    }
+    // Successive crossings are half a period apart; the first is a quarter
+    // period after the release, which would bias a single interval.
+    let period = (crossings.len() >= 2).then(|| {
+        2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64
+    });
+    Ok(DropOscillation {
+        radius,
+        particles,
+        rayleigh_period,
+        period,
+        history,
+        crossings,
+    })
+}
