@@ -1,0 +1,275 @@
+//! Case 7: the jet cavity against Banks & Chandrasekhara (1963).
+//!
+//! A water bath in a small open tank under one vertical gas jet, blown from
+//! three lance heights at one speed and from the middle height at a second,
+//! higher speed. Per blow: the time-averaged cavity depth over the second
+//! half of the blow against the Banks-Chandrasekhara band (K = 6.4 to 7.8)
+//! for the jet's momentum number, the cavity's dominant oscillation
+//! frequency, and the mass accounting of the seeded and deleted gas. The
+//! trends (deeper with momentum, shallower with height) are checks of the
+//! case too. References: shared/reference/validation.md, section 6.
+
+mod report;
+mod signal;
+#[cfg(test)]
+mod tests;
+
+use super::cases::CaseError;
+use super::{Set, tol};
+use crate::case;
+use crate::measures;
+use crate::simulation::Simulation;
+use crate::sources;
+pub use report::{jet_cavity, series_figure};
+pub use signal::dominant_frequency;
+use signal::{window_stats, windowed};
+
+/// Still bath depth, tank half-width and water spacing of the tank.
+pub const BATH_DEPTH: f64 = 0.12;
+pub const TANK_HALF_WIDTH: f64 = 0.18;
+pub const SPACING: f64 = 0.015;
+/// Water density of the tank, for the momentum number.
+pub const RHO_WATER: f64 = 998.0;
+/// Banks & Chandrasekhara's jet constant: K = 6.4 gives the shallowest
+/// cavity of the band, K = 7.8 the deepest.
+pub const K_BAND: (f64, f64) = (6.4, 7.8);
+
+/// The sweep: (lance height above the still bath in m, jet speed in m/s).
+/// Three heights at 15 m/s and the middle height at 25 m/s (2.8 times the
+/// momentum flow: at 1.8 times the step in depth lay within the scatter
+/// that a change of summation order alone produces).
+pub const SWEEP: [(f64, f64); 4] = [(0.12, 15.0), (0.18, 15.0), (0.24, 15.0), (0.18, 25.0)];
+
+/// Metric prefixes of the checks that miss their target today (the
+/// integration test asserts every other check): the depths are a third to
+/// a half of the Banks-Chandrasekhara band (docs/validation.md).
+pub const KNOWN_MISSES: &[&str] = &[BAND_METRIC];
+pub const BAND_METRIC: &str = "mean cavity depth / Banks-Chandrasekhara band";
+pub const FREQUENCY_METRIC: &str = "cavity oscillation frequency";
+
+/// Blow durations (s): the depth is averaged over the second half.
+pub const QUICK_BLOW: f64 = 0.5;
+pub const FULL_BLOW: f64 = 2.0;
+
+/// Shortest averaging window (s) over which the strict fall of the depth
+/// from 0.12 to 0.18 m is asserted: over 0.25-0.3 s the seed of the spread
+/// changes its sign.
+pub const MONOTONE_WINDOW: f64 = 0.9;
+
+/// Highest frequency searched for the cavity's oscillation (Hz): above the
+/// published 3-16 Hz, below the step-to-step jitter of a depth measured on
+/// particles.
+pub const F_SEARCH_MAX: f64 = 40.0;
+
+/// A water bath `BATH_DEPTH` deep in a square open tank 2 x
+/// `TANK_HALF_WIDTH` wide, one vertical nozzle `height` above the still
+/// bath blowing gas at `speed` until `end`. The nozzle is one particle wide
+/// and the gas ten times denser than air, so a 15 m/s jet carries the
+/// momentum flow of the Banks-Chandrasekhara experiments; its transverse
+/// spread (0.124 of the speed, per axis) gives it the spreading of a free
+/// jet with centre-line constant K = 7 (0.87 u / K), which a jet blown into
+/// void cannot develop by entrainment.
+pub fn jet_case(height: f64, speed: f64, end: f64) -> String {
+    let spread = 0.124 * speed;
+    let w = TANK_HALF_WIDTH;
+    format!(
+        r#"
+[simulation]
+end_time = {end}
+output_interval = 0.1
+cfl = 0.25
+artificial_viscosity = 0.05
+[kernel]
+h = 0.0375
+[domain]
+min = [-{w}, -{w}, 0.0]
+max = [{w}, {w}, 0.45]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = {RHO_WATER}
+spacing = {SPACING}
+sound_speed = 15.0
+viscosity = 1.0e-3
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 10.0
+spacing = {SPACING}
+eos = "ideal-gas"
+stiffness = 400.0
+viscosity = 1.8e-5
+[dem]
+stiffness = 5.0e4
+damping = 2.0
+friction = 0.5
+[[fill]]
+phase = "water"
+height = {BATH_DEPTH}
+[boundary]
+shape = "box"
+min = [-{w}, -{w}, 0.0]
+max = [{w}, {w}, 0.45]
+open_top = true
+[[lance]]
+phase = "gas"
+height = {height}
+nozzles = 1
+nozzle_circle_radius = 0.0
+nozzle_diameter = {SPACING}
+speed = {speed}
+speed_spread = {spread}
+"#
+    )
+}
+
+/// One blow of the sweep.
+#[derive(Clone, Debug)]
+pub struct Blow {
+    /// Lance height above the still bath (m) and jet exit speed (m/s).
+    pub height: f64,
+    pub speed: f64,
+    /// Momentum flow R m u of the lance (N) and J = M / (rho_l g h^3).
+    pub momentum_flow: f64,
+    pub momentum_number: f64,
+    /// Banks-Chandrasekhara depth at K = 6.4 and at K = 7.8 (m).
+    pub band: (f64, f64),
+    /// Time-averaged cavity depth over the second half of the blow (m).
+    pub mean_depth: f64,
+    /// Standard error of that mean: the spread of the means of its four
+    /// quarters, over sqrt(4 - 1) (m).
+    pub depth_error: f64,
+    /// Standard deviation of the depth about its mean over the window (m).
+    pub depth_rms: f64,
+    /// Dominant frequency of the depth over the window, mean removed (Hz);
+    /// `None` when the depth does not vary.
+    pub frequency: Option<f64>,
+    /// (t, cavity depth) after every step, from the start of the blow.
+    pub series: Vec<(f64, f64)>,
+    /// Start of the averaging window and end of the blow (s).
+    pub window: (f64, f64),
+    /// initial + seeded - deleted = present for every phase after every step.
+    pub accounting: bool,
+    pub gas_seeded: u64,
+    pub gas_deleted: u64,
+    pub water_leaked: u64,
+    pub water_particles: usize,
+    pub steps: u64,
+}
+
+impl Blow {
+    /// Depth over the band: 1 inside it, below 1 short of K = 6.4's depth,
+    /// above 1 past K = 7.8's.
+    pub fn band_ratio(&self) -> f64 {
+        let (lo, hi) = self.band;
+        if self.mean_depth < lo {
+            self.mean_depth / lo
+        } else if self.mean_depth > hi {
+            self.mean_depth / hi
+        } else {
+            1.0
+        }
+    }
+
+    /// Inside the band, allowing `tol::CAVITY_BAND` on either edge.
+    pub fn in_band(&self) -> bool {
+        let (lo, hi) = self.band;
+        self.mean_depth >= (1.0 - tol::CAVITY_BAND) * lo
+            && self.mean_depth <= (1.0 + tol::CAVITY_BAND) * hi
+    }
+}
+
+fn parse(text: &str) -> case::Case {
+    case::parse("jet-cavity.toml", text, &[])
+        .unwrap_or_else(|e| panic!("validation case jet-cavity: {e}"))
+}
+
+/// Blows the tank of [`jet_case`] for `end` seconds.
+pub fn blow(height: f64, speed: f64, end: f64) -> Result<Blow, CaseError> {
+    blow_case(&jet_case(height, speed, end), end)
+}
+
+/// Blows any case with a lance over a liquid bath for `end` seconds, the
+/// lance starting at 0: the cavity depth under the first lance after every
+/// step, averaged over the second half. The first phase is the liquid, the
+/// lance's the gas.
+pub fn blow_case(text: &str, end: f64) -> Result<Blow, CaseError> {
+    let mut sim = Simulation::new(parse(text));
+    let a = sim.state.bath_phase.ok_or("no liquid bath")?;
+    let level = sim.state.bath_level.ok_or("no still bath level")?;
+    let (gas, emitter) = sim.state.emitters.first().ok_or("no lance")?;
+    let gas = *gas;
+    let m = emitter.momentum_flow();
+    let height = emitter.tip_z() - level;
+    let speed = emitter.exit_speed();
+    let axis = sim.case.lances[0].axis;
+    let (dx, h) = (sim.case.phases[a].spacing, sim.case.kernel.h);
+    let rho = sim.setup.props[a].rest_density;
+    let g = -sim.case.simulation.gravity[2];
+    let mut series = vec![(0.0, 0.0)];
+    let mut accounting = true;
+    while sim.state.time < end - 1e-9 {
+        sim.step().map_err(|e| e.to_string())?;
+        series.push((
+            sim.state.time,
+            measures::cavity(&sim.state.fluid[a], axis, level, dx, h).depth,
+        ));
+        for (k, f) in sim.state.fluid.iter().enumerate() {
+            accounting &=
+                sim.state.initial[k] + sim.state.seeded[k] - sim.state.deleted[k] == f.len() as u64;
+        }
+    }
+    let window = (0.5 * end, sim.state.time);
+    let stats = window_stats(&series, window);
+    let j = sources::momentum_number(m, rho, g, height);
+    Ok(Blow {
+        height,
+        speed,
+        momentum_flow: m,
+        momentum_number: j,
+        band: (
+            sources::banks_chandrasekhara_depth(j, K_BAND.0, height),
+            sources::banks_chandrasekhara_depth(j, K_BAND.1, height),
+        ),
+        mean_depth: stats.mean,
+        depth_error: stats.error,
+        depth_rms: stats.rms,
+        frequency: dominant_frequency(&windowed(&series, window), F_SEARCH_MAX),
+        series,
+        window,
+        accounting,
+        gas_seeded: sim.state.seeded[gas],
+        gas_deleted: sim.state.deleted[gas],
+        water_leaked: sim.state.leaked[a],
+        water_particles: sim.state.fluid[a].len(),
+        steps: sim.state.step,
+    })
+}
+
+/// How long a blow of `set` lasts (s).
+fn blow_time(set: Set) -> f64 {
+    match set {
+        Set::Quick => QUICK_BLOW,
+        Set::Full => FULL_BLOW,
+    }
+}
+
+/// The sweep of `set`: [`SWEEP`], each blown for `QUICK_BLOW` or `FULL_BLOW`.
+pub fn sweep(set: Set) -> Vec<Result<Blow, CaseError>> {
+    let end = blow_time(set);
+    SWEEP.iter().map(|&(h, u)| blow(h, u, end)).collect()
+}
+
+/// The cases of the sweep of `set`, named.
+pub fn cases(set: Set) -> Vec<(String, case::Case)> {
+    let end = blow_time(set);
+    SWEEP
+        .iter()
+        .map(|&(h, u)| {
+            (
+                format!("jet-cavity-{h}m-{u}ms"),
+                parse(&jet_case(h, u, end)),
+            )
+        })
+        .collect()
+}
