@@ -232,16 +232,7 @@ where
         (a, Some(b))
     };
     let ((x0, x1), (y0, y1)) = frame.range;
-    let time = files.times.get(&snap.step);
-    let view = match opts.view {
-        View::Side => "side",
-        View::Top => "top",
-        View::Cut => "cut through the axis",
-    };
-    let caption = match time {
-        Some(t) => format!("step {}, t = {t:.4} s ({view})", snap.step),
-        None => format!("step {} ({view})", snap.step),
-    };
+    let caption = caption(files, snap, opts);
     let mut chart = ChartBuilder::on(&chart_area)
         .caption(caption, (FAMILY, 22))
         .margin(12)
@@ -266,18 +257,7 @@ where
     // Pixel radius of one spacing, at least a pixel.
     let px = chart_area.dim_in_pixel().0 as f64 / (x1 - x0);
     let radius = ((0.5 * files.spacing * px).round() as i32).clamp(1, 6);
-    let max = frame
-        .points
-        .iter()
-        .filter(|p| p.0 != usize::MAX)
-        .map(|p| p.2)
-        .fold(0.0, f64::max);
-    let min = frame
-        .points
-        .iter()
-        .filter(|p| p.0 != usize::MAX)
-        .map(|p| p.2)
-        .fold(max, f64::min);
+    let (min, max) = value_range(frame);
     let scale = |v: f64| {
         if max > min {
             (v - min) / (max - min)
@@ -318,36 +298,83 @@ where
         .draw()
         .map_err(|x| e(&x))?;
     if let Some(bar) = bar_area {
-        let (unit, name) = match opts.colour {
-            Colour::Speed => ("m/s", "speed"),
-            _ => ("Pa", "pressure"),
-        };
-        let h = bar.dim_in_pixel().1;
-        let (top, bottom) = (60, h as i32 - 60);
-        for y in top..bottom {
-            let t = (bottom - y) as f64 / (bottom - top) as f64;
-            bar.draw(&Rectangle::new([(15, y), (40, y + 1)], ramp(t).filled()))
-                .map_err(|x| e(&x))?;
-        }
-        let label = |v: f64| {
-            if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-2) {
-                format!("{v:.2e}")
-            } else {
-                format!("{v:.3}")
-            }
-        };
-        let style = (FAMILY, 14).into_font();
-        bar.draw(&Text::new(
-            format!("{name} ({unit})"),
-            (5, 30),
-            style.clone(),
-        ))
-        .map_err(|x| e(&x))?;
-        bar.draw(&Text::new(label(max), (44, top - 6), style.clone()))
-            .map_err(|x| e(&x))?;
-        bar.draw(&Text::new(label(min), (44, bottom - 6), style))
+        draw_colour_bar(&bar, opts, min, max)?;
+    }
+    Ok(())
+}
+
+/// The frame's caption: the step, its time when known, and the view.
+fn caption(files: &RunFiles, snap: &Snapshot, opts: &Options) -> String {
+    let time = files.times.get(&snap.step);
+    let view = match opts.view {
+        View::Side => "side",
+        View::Top => "top",
+        View::Cut => "cut through the axis",
+    };
+    match time {
+        Some(t) => format!("step {}, t = {t:.4} s ({view})", snap.step),
+        None => format!("step {} ({view})", snap.step),
+    }
+}
+
+/// The smallest and largest coloured value of the particles (walls left out).
+fn value_range(frame: &Frame) -> (f64, f64) {
+    let max = frame
+        .points
+        .iter()
+        .filter(|p| p.0 != usize::MAX)
+        .map(|p| p.2)
+        .fold(0.0, f64::max);
+    let min = frame
+        .points
+        .iter()
+        .filter(|p| p.0 != usize::MAX)
+        .map(|p| p.2)
+        .fold(max, f64::min);
+    (min, max)
+}
+
+/// The colour bar: the ramp from `min` (bottom) to `max` (top), the
+/// quantity and its unit.
+fn draw_colour_bar<DB: DrawingBackend>(
+    bar: &DrawingArea<DB, Shift>,
+    opts: &Options,
+    min: f64,
+    max: f64,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let (unit, name) = match opts.colour {
+        Colour::Speed => ("m/s", "speed"),
+        _ => ("Pa", "pressure"),
+    };
+    let h = bar.dim_in_pixel().1;
+    let (top, bottom) = (60, h as i32 - 60);
+    for y in top..bottom {
+        let t = (bottom - y) as f64 / (bottom - top) as f64;
+        bar.draw(&Rectangle::new([(15, y), (40, y + 1)], ramp(t).filled()))
             .map_err(|x| e(&x))?;
     }
+    let label = |v: f64| {
+        if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-2) {
+            format!("{v:.2e}")
+        } else {
+            format!("{v:.3}")
+        }
+    };
+    let style = (FAMILY, 14).into_font();
+    bar.draw(&Text::new(
+        format!("{name} ({unit})"),
+        (5, 30),
+        style.clone(),
+    ))
+    .map_err(|x| e(&x))?;
+    bar.draw(&Text::new(label(max), (44, top - 6), style.clone()))
+        .map_err(|x| e(&x))?;
+    bar.draw(&Text::new(label(min), (44, bottom - 6), style))
+        .map_err(|x| e(&x))?;
     Ok(())
 }
 
