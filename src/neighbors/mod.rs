@@ -9,10 +9,11 @@ mod cells;
 mod grid;
 mod hits;
 mod lanes;
-#[cfg(test)]
-mod tests;
 
 pub use cells::CellList;
 pub use grid::{Grid, Rows, Run, Runs, scan};
 pub use hits::{HitChunks, HitLanes, HitStore, Hits, KeptList};
 pub use lanes::HIT_LANES;
+
+#[cfg(test)]
+mod tests;

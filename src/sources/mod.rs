@@ -7,8 +7,6 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod jet;
-#[cfg(test)]
-mod tests;
 
 use crate::Real;
 use crate::case::{Invalid, LanceCfg, TuyereCfg};
@@ -369,3 +367,6 @@ fn symmetric(rng: &mut Pcg64, half: Real) -> Real {
 fn describe((key, message): Invalid) -> String {
     format!("key `{}`: {message}", key.join("."))
 }
+
+#[cfg(test)]
+mod tests;

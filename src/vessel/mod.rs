@@ -8,8 +8,6 @@
 mod converter;
 mod drum;
 mod profile;
-#[cfg(test)]
-mod tests;
 
 use crate::Real;
 use crate::case::{Case, ConverterCfg, DrumAxis, DrumCfg, Shape};
@@ -122,3 +120,6 @@ impl Vessel {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -11,8 +11,6 @@
 
 mod report;
 mod signal;
-#[cfg(test)]
-mod tests;
 
 use super::cases::CaseError;
 use super::{Set, tol};
@@ -273,3 +271,6 @@ pub fn cases(set: Set) -> Vec<(String, case::Case)> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests;
