@@ -1,6 +1,6 @@
 //! The module layering of ARCHITECTURE.md: each library module imports
 //! (`crate::...`) only modules below it in [`LAYERS`], so imports point
-//! downward and there are no cycles. Unit tests (`#[cfg(test)]` modules)
+//! downward and there are no cycles. Unit tests (`#[cfg(test)]` items)
 //! may reach higher.
 
 use std::collections::BTreeSet;
@@ -32,13 +32,25 @@ const LAYERS: &[&str] = &[
     "validate",
 ];
 
-/// The source without comment lines and without the unit tests at its end.
+/// The source without comment lines and without its unit tests: the item
+/// after each `#[cfg(test)]`, a `mod tests;` line or a braced block.
 fn code(text: &str) -> String {
-    let body = text.split("\n#[cfg(test)]").next().unwrap_or(text);
-    body.lines()
-        .filter(|l| !l.trim_start().starts_with("//"))
-        .collect::<Vec<_>>()
-        .join("\n")
+    let mut out = Vec::new();
+    let mut lines = text.lines().filter(|l| !l.trim_start().starts_with("//"));
+    while let Some(line) = lines.next() {
+        if line.trim() != "#[cfg(test)]" {
+            out.push(line);
+            continue;
+        }
+        let mut depth = 0i64;
+        for item in lines.by_ref() {
+            depth += item.matches('{').count() as i64 - item.matches('}').count() as i64;
+            if depth <= 0 && (item.trim_end().ends_with(';') || item.trim_end().ends_with('}')) {
+                break;
+            }
+        }
+    }
+    out.join("\n")
 }
 
 /// The first identifier of `s`.
@@ -143,7 +155,7 @@ fn imports_point_down_the_layers() {
 #[test]
 fn the_import_scanner_reads_paths_and_groups() {
     let code = code(
-        "use crate::io::Format;\n// use crate::run;\nuse crate::{\n    case::{Case, PhaseCfg},\n    math,\n};\nfn f() { crate::measures::cavity(); }\n#[cfg(test)]\nmod tests { use crate::validate; }",
+        "use crate::io::Format;\n// use crate::run;\n#[cfg(test)]\nmod tests;\nuse crate::{\n    case::{Case, PhaseCfg},\n    math,\n};\n#[cfg(test)]\nmod more {\n    use crate::bench;\n}\nfn f() { crate::measures::cavity(); }\n#[cfg(test)]\nmod tests { use crate::validate; }",
     );
     let found: Vec<String> = imports(&code).into_iter().collect();
     assert_eq!(found, ["case", "io", "math", "measures"]);

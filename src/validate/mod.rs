@@ -13,8 +13,7 @@ mod suite;
 /// Tolerances, shared with the tests.
 pub mod tol;
 
-use crate::case::Case;
-use cases::CaseError;
+use cases::{NamedCases, RunFailure};
 pub use export::export;
 pub use report::{CaseReport, Check, Status, write_report};
 use std::time::Instant;
@@ -32,7 +31,7 @@ pub struct CaseDef {
     pub about: &'static str,
     run: fn(Set) -> CaseReport,
     /// The case files the set runs, named (`sphdem validate --export`).
-    cases: fn(Set) -> Result<Vec<(String, Case)>, CaseError>,
+    cases: fn(Set) -> Result<NamedCases, RunFailure>,
 }
 
 /// Every case, in report order.
@@ -105,7 +104,7 @@ pub fn run_cases(set: Set, only: &[String], mut progress: impl FnMut(&str)) -> V
 
 /// The cases of `set` (all of them, or only those named in `only`) as
 /// case files, named, in report order.
-pub fn set_cases(set: Set, only: &[String]) -> Result<Vec<(String, Case)>, CaseError> {
+pub fn set_cases(set: Set, only: &[String]) -> Result<NamedCases, RunFailure> {
     let mut out = Vec::new();
     for c in CASES
         .iter()
@@ -116,7 +115,7 @@ pub fn set_cases(set: Set, only: &[String]) -> Result<Vec<(String, Case)>, CaseE
     Ok(out)
 }
 
-fn jet_cavity_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+fn jet_cavity_cases(set: Set) -> Result<NamedCases, RunFailure> {
     Ok(cavity::cases(set))
 }
 

@@ -2,13 +2,12 @@
 //! droplet, the oscillating drop, the DEM pair, Poiseuille flow) and the
 //! case files each runs.
 
-use super::cases::{self, CaseError};
+use super::cases::{self, NamedCases, RunFailure};
 use super::report::{CaseReport, check, pct};
 use super::{Set, tol};
-use crate::case::Case;
 use crate::plot::{Figure, Legend, Series, Style};
 
-pub(super) fn hydrostatic_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn hydrostatic_cases(_: Set) -> Result<NamedCases, RunFailure> {
     Ok(vec![("hydrostatic".into(), cases::hydrostatic_case())])
 }
 
@@ -20,7 +19,7 @@ fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
     }
 }
 
-pub(super) fn dam_break_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn dam_break_cases(set: Set) -> Result<NamedCases, RunFailure> {
     Ok(dam_break_runs(set)
         .iter()
         .map(|&(across, scheme)| {
@@ -30,7 +29,7 @@ pub(super) fn dam_break_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError
         .collect())
 }
 
-pub(super) fn droplet_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn droplet_cases(_: Set) -> Result<NamedCases, RunFailure> {
     Ok(vec![("droplet".into(), cases::droplet_case())])
 }
 
@@ -39,7 +38,7 @@ fn drop_periods(set: Set) -> f64 {
     if set == Set::Quick { 2.0 } else { 3.0 }
 }
 
-pub(super) fn drop_cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn drop_cases(set: Set) -> Result<NamedCases, RunFailure> {
     let (case, _, _) = cases::drop_case(drop_periods(set))?;
     Ok(vec![("drop-oscillation".into(), case)])
 }
@@ -53,7 +52,7 @@ fn pair_runs() -> Vec<(&'static str, f64)> {
     runs
 }
 
-pub(super) fn dem_pair_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn dem_pair_cases(_: Set) -> Result<NamedCases, RunFailure> {
     Ok(pair_runs()
         .into_iter()
         .map(|(scheme, eta)| {
@@ -63,7 +62,7 @@ pub(super) fn dem_pair_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
         .collect())
 }
 
-pub(super) fn poiseuille_cases(_: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub(super) fn poiseuille_cases(_: Set) -> Result<NamedCases, RunFailure> {
     Ok(vec![("poiseuille".into(), cases::poiseuille_case())])
 }
 

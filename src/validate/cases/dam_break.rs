@@ -1,6 +1,6 @@
 //! The dam break against Martin & Moyce's surge front.
 
-use super::{CaseError, example, step};
+use super::{RunFailure, example, step};
 use crate::case::Case;
 use crate::simulation::Simulation;
 
@@ -69,7 +69,7 @@ pub fn dam_break_case(across: usize, scheme: &str) -> Case {
 
 /// Runs [`dam_break_case`]. The front: the furthest particle with
 /// z < 0.2 a, plus half a spacing.
-pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, CaseError> {
+pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, RunFailure> {
     let case = dam_break_case(across, scheme);
     let dx = case.phases[0].spacing;
     let a = DAM_A;

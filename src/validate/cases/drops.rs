@@ -1,7 +1,7 @@
 //! Drops under surface tension: the cube that relaxes to a sphere, and the
 //! ellipsoid that oscillates at Rayleigh's mode-2 period.
 
-use super::{CaseError, example, parse, step};
+use super::{RunFailure, example, parse, step};
 use crate::case::Case;
 use crate::simulation::Simulation;
 use std::f64::consts::PI;
@@ -47,7 +47,7 @@ pub fn droplet_case() -> Case {
     example("droplet", &[])
 }
 
-pub fn droplet() -> Result<Droplet, CaseError> {
+pub fn droplet() -> Result<Droplet, RunFailure> {
     let case = droplet_case();
     let end_time = case.simulation.end_time;
     let mut sim = Simulation::new(case);
@@ -99,7 +99,7 @@ pub struct DropOscillation {
 /// l = 2 frequency; half-periods from its successive zero crossings.
 /// The drop of [`drop_oscillation`] and its equal-volume radius and
 /// Rayleigh period.
-pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), CaseError> {
+pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), RunFailure> {
     let (rho, sigma, r, eps) = (1000.0f64, 1.0f64, 0.05f64, 0.1f64);
     let dx = r / 10.0;
     let ax = [
@@ -162,7 +162,7 @@ file = "drop.csv"
     Ok((case, radius, rayleigh_period))
 }
 
-pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, CaseError> {
+pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, RunFailure> {
     let (case, radius, rayleigh_period) = drop_case(periods)?;
     let end = periods * rayleigh_period;
     let mut sim = Simulation::new(case);

@@ -1,6 +1,6 @@
 //! The hydrostatic tank: pressure against rho g (H - z) after settling.
 
-use super::{CaseError, parse, step};
+use super::{RunFailure, parse, step};
 use crate::case::Case;
 use crate::simulation::Simulation;
 
@@ -55,7 +55,7 @@ pub struct Hydrostatic {
 /// pressure against rho g (H - z), H the top particle plus half a spacing;
 /// the L2 error is averaged over snapshots every 0.05 s from 0.7 to 1.0 s,
 /// so a residual acoustic wave is not sampled at a lucky instant.
-pub fn hydrostatic() -> Result<Hydrostatic, CaseError> {
+pub fn hydrostatic() -> Result<Hydrostatic, RunFailure> {
     let case = hydrostatic_case();
     let rho0 = case.phases[0].rest_density;
     let half = 0.5 * case.phases[0].spacing;

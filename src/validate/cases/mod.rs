@@ -22,8 +22,12 @@ pub use pair::{
 };
 pub use poiseuille::{Poiseuille, poiseuille, poiseuille_case, poiseuille_exact};
 
-/// A case that blew up: the instability's message.
-pub type CaseError = String;
+/// Why a validation run failed: the instability's message, or what kept
+/// the case from being set up.
+pub type RunFailure = String;
+
+/// The case files of a set, each with its name.
+pub type NamedCases = Vec<(String, Case)>;
 
 pub(crate) fn parse(name: &str, text: &str, sets: &[String]) -> Case {
     let overrides: Vec<Override> = sets
@@ -38,6 +42,6 @@ fn example(name: &str, sets: &[String]) -> Case {
     parse(name, text, sets)
 }
 
-fn step(sim: &mut Simulation) -> Result<(), CaseError> {
+fn step(sim: &mut Simulation) -> Result<(), RunFailure> {
     sim.step().map_err(|e| e.to_string())
 }

@@ -1,7 +1,7 @@
 //! The head-on steel-oxygen DEM pair and the finely integrated contact law
 //! it is held to.
 
-use super::{CaseError, parse, step};
+use super::{RunFailure, parse, step};
 use crate::case::Case;
 use crate::simulation::Simulation;
 
@@ -95,7 +95,7 @@ pub fn head_on_pair_case(scheme: &str, damping: f64) -> Case {
     parse("pair.toml", &pair_case(scheme, &extra), &[])
 }
 
-pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, CaseError> {
+pub fn head_on_pair(scheme: &str, damping: f64) -> Result<Pair, RunFailure> {
     let case = head_on_pair_case(scheme, damping);
     let mut sim = Simulation::new(case);
     let counts = (sim.state.fluid[0].len(), sim.state.fluid[1].len());

@@ -1,15 +1,18 @@
 //! Poiseuille flow between plates against the series solution.
 
-use super::{CaseError, parse, step};
+use super::{RunFailure, parse, step};
 use crate::case::Case;
 use crate::simulation::Simulation;
 use std::f64::consts::PI;
 
+/// (t, profile (z, u_sph) per layer, RMS error / u_c) at one sampled time.
+pub type Profile = (f64, Vec<(f64, f64)>, f64);
+
 pub struct Poiseuille {
     pub particles: usize,
     pub steady_centre: f64,
-    /// Per sampled time: (t, profile (z, u_sph) per layer, RMS error / u_c).
-    pub profiles: Vec<(f64, Vec<(f64, f64)>, f64)>,
+    /// Per sampled time.
+    pub profiles: Vec<Profile>,
     pub worst_error: f64,
     pub centre_error: f64,
 }
@@ -70,7 +73,7 @@ max = [{w}, {w}, {l}]
     parse("poiseuille.toml", &text, &[])
 }
 
-pub fn poiseuille() -> Result<Poiseuille, CaseError> {
+pub fn poiseuille() -> Result<Poiseuille, RunFailure> {
     let (l, n) = (1.0e-3f64, 20usize);
     let dx = l / n as f64;
     let case = poiseuille_case();

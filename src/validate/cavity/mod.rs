@@ -12,7 +12,7 @@
 mod report;
 mod signal;
 
-use super::cases::CaseError;
+use super::cases::{NamedCases, RunFailure};
 use super::{Set, tol};
 use crate::case;
 use crate::measures;
@@ -183,7 +183,7 @@ fn parse(text: &str) -> case::Case {
 }
 
 /// Blows the tank of [`jet_case`] for `end` seconds.
-pub fn blow(height: f64, speed: f64, end: f64) -> Result<Blow, CaseError> {
+pub fn blow(height: f64, speed: f64, end: f64) -> Result<Blow, RunFailure> {
     blow_case(&jet_case(height, speed, end), end)
 }
 
@@ -191,7 +191,7 @@ pub fn blow(height: f64, speed: f64, end: f64) -> Result<Blow, CaseError> {
 /// lance starting at 0: the cavity depth under the first lance after every
 /// step, averaged over the second half. The first phase is the liquid, the
 /// lance's the gas.
-pub fn blow_case(text: &str, end: f64) -> Result<Blow, CaseError> {
+pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
     let mut sim = Simulation::new(parse(text));
     let a = sim.state.bath_phase.ok_or("no liquid bath")?;
     let level = sim.state.bath_level.ok_or("no still bath level")?;
@@ -253,13 +253,13 @@ fn blow_time(set: Set) -> f64 {
 }
 
 /// The sweep of `set`: [`SWEEP`], each blown for `QUICK_BLOW` or `FULL_BLOW`.
-pub fn sweep(set: Set) -> Vec<Result<Blow, CaseError>> {
+pub fn sweep(set: Set) -> Vec<Result<Blow, RunFailure>> {
     let end = blow_time(set);
     SWEEP.iter().map(|&(h, u)| blow(h, u, end)).collect()
 }
 
 /// The cases of the sweep of `set`, named.
-pub fn cases(set: Set) -> Vec<(String, case::Case)> {
+pub fn cases(set: Set) -> NamedCases {
     let end = blow_time(set);
     SWEEP
         .iter()

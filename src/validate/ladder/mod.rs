@@ -5,7 +5,7 @@
 
 mod report;
 
-use super::cases::{self, CaseError};
+use super::cases::{self, NamedCases, RunFailure};
 use super::{Set, tol};
 use crate::case::Case;
 use crate::simulation::Simulation;
@@ -159,7 +159,7 @@ impl Tank {
     }
 
     /// The case file, its particle files written into `dir`.
-    pub fn write(&self, dir: &std::path::Path) -> Result<String, CaseError> {
+    pub fn write(&self, dir: &std::path::Path) -> Result<String, RunFailure> {
         let w = ACROSS as f64 * self.dx;
         let (liquid, gas, [_, _, top]) = self.layers();
         for (name, layers) in [("liquid", &liquid), ("gas", &gas)] {
@@ -324,7 +324,7 @@ fn layer_mean(z: &[f64], n: usize, top: bool) -> f64 {
 }
 
 /// The case of `tank`, its particles read in.
-pub fn tank_case(tank: &Tank) -> Result<Case, CaseError> {
+pub fn tank_case(tank: &Tank) -> Result<Case, RunFailure> {
     let dir = std::env::temp_dir().join(format!(
         "sphdem-validate-ladder-{}-{:?}",
         std::process::id(),
@@ -340,7 +340,7 @@ pub fn tank_case(tank: &Tank) -> Result<Case, CaseError> {
 }
 
 /// Runs one rung to its end time (or its instability) and measures it.
-pub fn rung(tank: &Tank) -> Result<Rung, CaseError> {
+pub fn rung(tank: &Tank) -> Result<Rung, RunFailure> {
     let start = Instant::now();
     let mut sim = Simulation::try_new(tank_case(tank)?)?;
     let particles = (sim.state.fluid[0].len(), sim.state.fluid[1].len());
@@ -421,7 +421,7 @@ pub const LONG_RUN: f64 = 3.0;
 
 /// The cases of `set`, named: every rung of [`runs`] and, in the full set,
 /// the long run.
-pub fn cases(set: Set) -> Result<Vec<(String, Case)>, CaseError> {
+pub fn cases(set: Set) -> Result<NamedCases, RunFailure> {
     let mut tanks: Vec<Tank> = runs(set)
         .into_iter()
         .map(|(ratio, liquid, mode, end)| Tank::new(ratio, liquid, mode, end))
