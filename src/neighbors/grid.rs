@@ -109,7 +109,7 @@ impl Grid {
     /// maps it onto each set's `cell_start`.
     #[inline(always)]
     pub fn rows(&self, c: [usize; 3], q: [Real; 3], radius: Real) -> Rows {
-        let mut out = Rows::default();
+        let mut out = Rows::new();
         let [nx, ny, nz] = self.dims;
         // Rounding of the cell bounds: a tolerance that only widens the cut.
         let tol = 1e-9 * radius;
@@ -265,7 +265,7 @@ const MAX_RUNS: usize = 27;
 
 /// Particles `start..end` of a set, and the periodic image offset to
 /// subtract from the query point for them (`image` codes it: 13 for none).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub struct Run {
     pub start: usize,
     pub end: usize,
@@ -273,13 +273,30 @@ pub struct Run {
     pub image: u8,
 }
 
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub struct Runs {
     len: usize,
     runs: [Run; MAX_RUNS],
 }
 
 impl Runs {
+    /// No runs. The arrays are written out as constants, not by the
+    /// generic array `Default`, which the compiler may leave as a call in
+    /// the hot per-query path.
+    #[inline(always)]
+    fn new() -> Self {
+        const NONE: Run = Run {
+            start: 0,
+            end: 0,
+            shift: [0.0; 3],
+            image: 0,
+        };
+        Self {
+            len: 0,
+            runs: [NONE; MAX_RUNS],
+        }
+    }
+
     #[inline(always)]
     fn push(&mut self, start: u32, end: u32, shift: [Real; 3], image: u8) {
         if end > start {
@@ -300,7 +317,7 @@ impl Runs {
 
 /// The row cuts of one query: cells `first..end` of each, and the
 /// periodic image offset to subtract from the query point for them.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub struct Rows {
     len: usize,
     cells: [(usize, usize); MAX_RUNS],
@@ -309,6 +326,17 @@ pub struct Rows {
 }
 
 impl Rows {
+    /// No rows (constant arrays, as in `Runs::new`).
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            len: 0,
+            cells: [(0, 0); MAX_RUNS],
+            shift: [[0.0; 3]; MAX_RUNS],
+            image: [0; MAX_RUNS],
+        }
+    }
+
     #[inline(always)]
     fn push(&mut self, first: usize, end: usize, shift: [Real; 3], image: u8) {
         self.cells[self.len] = (first, end);
@@ -320,7 +348,7 @@ impl Rows {
     /// The particle runs of one set (its `cell_start`) in these cells.
     #[inline(always)]
     pub fn runs(&self, cell_start: &[u32]) -> Runs {
-        let mut out = Runs::default();
+        let mut out = Runs::new();
         for k in 0..self.len {
             let (first, end) = self.cells[k];
             out.push(
