@@ -108,6 +108,12 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
     let cases = [
         ("jet-wcsph", jet_case("wcsph")),
         ("jet-thesis", jet_case("thesis")),
+        // The free-jet spread (the lance's default): its law is taken from
+        // the case on resume, not from the checkpoint.
+        (
+            "jet-free",
+            jet_case("wcsph").replace("speed_spread = 2.0\n", ""),
+        ),
         ("drum", DRUM.to_string()),
     ];
     for (name, text) in cases {

@@ -124,6 +124,15 @@ fn density_ratio_ladder_keeps_every_particle_still() {
     assert_case("density-ratio");
 }
 
+/// Free round jet (case 8, quick set): at 0.12-0.36 m from the nozzle the
+/// momentum flow within 5 % of the emitted one, the velocity half-width
+/// within 15 % of 0.094 x, the centre-line velocity within 15 % of
+/// u_c / u0 = B d0 / x with B = 5.8-6.1 (Hussein et al. 1994).
+#[test]
+fn free_jet_spreads_and_decays_as_a_self_similar_round_jet() {
+    assert_case("free-jet");
+}
+
 /// Jet cavity (case 7, quick set): three lance heights at 15 m/s and one at
 /// 25 m/s. Asserted: the depth falls as the lance rises and grows with the
 /// jet's momentum, the jet digs a cavity deeper than a water spacing, the
@@ -147,9 +156,11 @@ fn jet_cavity_depth_falls_with_lance_height_and_grows_with_jet_momentum() {
 
 /// The issue-5 target of the jet cavity: the mean depth inside the
 /// Banks-Chandrasekhara band (K = 6.4 to 7.8, allowing 25 %) at every lance
-/// height. Known miss: the depths are 30-50 % of the band's shallow edge.
+/// height. Known miss, with the free-jet spread (quick set): 0.44, 0.68 and
+/// 0.69 of the shallow edge at 0.12, 0.18 and 0.24 m (15 m/s); 1.20 of the
+/// deep edge at 0.18 m, 25 m/s (inside the tolerance).
 #[test]
-#[ignore = "known miss: cavity depths about a third to a half of the Banks-Chandrasekhara band"]
+#[ignore = "known miss: cavity depths 0.44-0.69 of the Banks-Chandrasekhara band's shallow edge at 15 m/s (quick set)"]
 fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band() {
     assert_case("jet-cavity");
 }

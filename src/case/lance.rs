@@ -40,10 +40,19 @@ pub struct LanceCfg {
     /// real exit speed from `flow_rate`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed: Option<Real>,
-    /// Half-width of the uniform random velocity added on each axis
-    /// transverse to the nozzle (m/s).
-    #[serde(default = "default_spread")]
-    pub speed_spread: Real,
+    /// The thesis' jet: a uniform random velocity of this half-width (m/s)
+    /// added on each axis transverse to the nozzle. Give this or
+    /// `spreading_rate`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_spread: Option<Real>,
+    /// The free round jet's spreading rate d r_half / dx, r_half the radius
+    /// where the mean velocity is half the centre-line one: each particle
+    /// leaves at a Gaussian angle to the axis, so that the jet's momentum
+    /// flux spreads as a free turbulent jet's does. Default (when neither
+    /// this nor `speed_spread` is given): 0.094, Hussein, Capp & George
+    /// (1994), J. Fluid Mech. 258: 31.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spreading_rate: Option<Real>,
     /// Seeded particles per second, all nozzles together.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<Real>,
@@ -144,7 +153,29 @@ fn second_rate(given: &[(&str, bool)]) -> Option<String> {
     keys.next().map(str::to_string)
 }
 
+/// The free round jet's spreading rate that a lance takes by default:
+/// Hussein, Capp & George (1994), from hot-wire and laser-Doppler profiles
+/// of a round air jet (Panchapakesan & Lumley 1993: 0.096).
+pub const FREE_JET_SPREADING_RATE: Real = 0.094;
+
+/// How a nozzle's particles spread about its axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spread {
+    /// The thesis' jet: a uniform transverse velocity of this half-width
+    /// (m/s) per axis.
+    Uniform(Real),
+    /// A free round jet of this spreading rate d r_half / dx.
+    FreeJet(Real),
+}
+
 impl LanceCfg {
+    pub fn spread(&self) -> Spread {
+        match (self.speed_spread, self.spreading_rate) {
+            (Some(half), _) => Spread::Uniform(half),
+            (None, rate) => Spread::FreeJet(rate.unwrap_or(FREE_JET_SPREADING_RATE)),
+        }
+    }
+
     /// The key path (relative to the lance table) and message of the first problem.
     pub fn check(&self) -> Result<(), Invalid> {
         if self.phase.trim().is_empty() {
@@ -230,7 +261,27 @@ impl LanceCfg {
                 "give the jet exit speed, or flow_rate and gas_density to derive it".into(),
             );
         }
-        check_common(self.speed_spread, self.start_time, self.end_time)
+        if self.speed_spread.is_some() && self.spreading_rate.is_some() {
+            return bad(
+                "spreading_rate",
+                "give speed_spread (the thesis' uniform spread) or spreading_rate (a free \
+                 round jet's), not both"
+                    .into(),
+            );
+        }
+        if let Some(s) = self.spreading_rate
+            && !(s > 0.0 && s < 1.0)
+        {
+            return bad(
+                "spreading_rate",
+                format!("must lie in (0, 1) (free round jets: about 0.094), got {s}"),
+            );
+        }
+        check_common(
+            self.speed_spread.unwrap_or(0.0),
+            self.start_time,
+            self.end_time,
+        )
     }
 }
 

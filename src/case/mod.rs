@@ -18,7 +18,7 @@ pub use boundary::{Bottom, BoundaryCfg, ConverterCfg, DrumAxis, DrumCfg, Shape, 
 pub use check::{Invalid, check};
 pub use coupling::{Coupling, DemCfg, InteractionCfg, PairModel};
 pub use fluid::{BlockCfg, FillCfg, InitialCfg};
-pub use lance::{LanceCfg, TuyereCfg};
+pub use lance::{FREE_JET_SPREADING_RATE, LanceCfg, Spread, TuyereCfg};
 pub use output::{CheckpointInterval, OffTag, OutputCfg};
 pub use parse::{ConfigError, Override, load, parse, parse_settings, split_key};
 pub use phase::{EosKind, PhaseCfg, PhaseKind};

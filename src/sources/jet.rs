@@ -30,6 +30,34 @@ pub fn banks_chandrasekhara_depth(j: Real, k: Real, h: Real) -> Real {
     }
 }
 
+/// Banks & Chandrasekhara's jet constants: K = 6.4 gives the shallowest
+/// cavity of the band, K = 7.8 the deepest.
+pub const K_BAND: (Real, Real) = (6.4, 7.8);
+
+/// The cavity one jet should dig by Banks & Chandrasekhara, applied along
+/// its own axis: momentum flow `m_flow` over the path `path` from the exit
+/// to the still bath, the depth along the axis projected on the vertical
+/// with `cos` (cos of the axis' angle from the vertical).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JetBand {
+    /// J = M / (rho_l g L^3), L the path.
+    pub momentum_number: Real,
+    /// Vertical depths (m) at K = 6.4 and at K = 7.8.
+    pub shallow: Real,
+    pub deep: Real,
+}
+
+impl JetBand {
+    pub fn new(m_flow: Real, rho_liquid: Real, g: Real, path: Real, cos: Real) -> Self {
+        let j = momentum_number(m_flow, rho_liquid, g, path);
+        Self {
+            momentum_number: j,
+            shallow: cos * banks_chandrasekhara_depth(j, K_BAND.0, path),
+            deep: cos * banks_chandrasekhara_depth(j, K_BAND.1, path),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -53,5 +81,16 @@ mod tests {
             }
         }
         assert_eq!(banks_chandrasekhara_depth(0.0, 6.4, 0.1), 0.0);
+    }
+
+    #[test]
+    fn a_vertical_jets_band_is_the_relation_itself_and_deeper_at_higher_k() {
+        let b = JetBand::new(0.0958, 998.0, 9.81, 0.1, 1.0);
+        assert!((b.momentum_number - 9.8e-3).abs() < 1e-4);
+        assert!((b.shallow - 0.018).abs() < 1e-3 && b.deep > b.shallow);
+        // Inclined: the same jet along a longer path digs shallower.
+        let cos = 15f64.to_radians().cos();
+        let t = JetBand::new(0.0958, 998.0, 9.81, 0.1 / cos, cos);
+        assert!(t.shallow < b.shallow && t.momentum_number < b.momentum_number);
     }
 }

@@ -9,9 +9,9 @@
 mod jet;
 
 use crate::Real;
-use crate::case::{Invalid, LanceCfg, TuyereCfg};
+use crate::case::{Invalid, LanceCfg, Spread, TuyereCfg};
 use crate::math::{add, cross, dot, scale};
-pub use jet::{banks_chandrasekhara_depth, momentum_number};
+pub use jet::{JetBand, K_BAND, banks_chandrasekhara_depth, momentum_number};
 use rand_pcg::Pcg64;
 use rand_pcg::rand_core::Rng;
 use serde::{Deserialize, Serialize};
@@ -28,7 +28,33 @@ pub struct Nozzle {
     e2: [Real; 3],
 }
 
+/// Where a nozzle's axis meets the still bath.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Landing {
+    /// The point of the axis on the still bath level.
+    pub point: [Real; 3],
+    /// Distance along the axis from the exit to it: h / cos(theta).
+    pub path: Real,
+    /// cos(theta), theta the axis' angle from the downward vertical.
+    pub cos: Real,
+}
+
 impl Nozzle {
+    /// Where the axis meets the level `level`; `None` when it never does
+    /// (the exit at or below it, or the axis not pointing down).
+    pub fn landing(&self, level: Real) -> Option<Landing> {
+        let (cos, height) = (-self.axis[2], self.exit[2] - level);
+        if !(cos > 0.0 && height > 0.0) {
+            return None;
+        }
+        let path = height / cos;
+        Some(Landing {
+            point: add(self.exit, scale(self.axis, path)),
+            path,
+            cos,
+        })
+    }
+
     fn new(exit: [Real; 3], axis: [Real; 3], e1: [Real; 3]) -> Self {
         Self {
             exit,
@@ -45,7 +71,7 @@ struct Jet<'a> {
     nozzles: Vec<Nozzle>,
     diameter: Real,
     speed: Real,
-    spread: Real,
+    spread: Spread,
     /// Particles per second; `None`: every point of the disc pattern each batch.
     rate: Option<Real>,
     start_time: Real,
@@ -61,7 +87,13 @@ pub struct Emitter {
     /// any run of consecutive entries is spread over the disc.
     pattern: Vec<[Real; 2]>,
     speed: Real,
+    /// The uniform spread's half-width, or the Gaussian's standard
+    /// deviation, per transverse axis (m/s).
     spread: Real,
+    /// Not in the checkpoint format (version 1 predates it): a resumed run
+    /// takes it from the case, [`Emitter::with_spread_of`].
+    #[serde(skip)]
+    law: SpreadLaw,
     mass: Real,
     /// Batch interval: the last batch has moved one spacing from the exit.
     tau: Real,
@@ -130,7 +162,7 @@ impl Emitter {
                 nozzles,
                 diameter: cfg.nozzle_diameter,
                 speed,
-                spread: cfg.speed_spread,
+                spread: cfg.spread(),
                 rate,
                 start_time: cfg.start_time,
                 end_time: cfg.end_time,
@@ -168,7 +200,7 @@ impl Emitter {
                 nozzles: vec![Nozzle::new(cfg.position, axis, e1)],
                 diameter: cfg.diameter,
                 speed: cfg.speed,
-                spread: cfg.speed_spread,
+                spread: Spread::Uniform(cfg.speed_spread),
                 rate: cfg.rate.or(cfg.mass_rate.map(|mr| mr / gas_particle_mass)),
                 start_time: cfg.start_time,
                 end_time: cfg.end_time,
@@ -203,12 +235,17 @@ impl Emitter {
                 jet.diameter
             ));
         }
+        let (law, spread) = match jet.spread {
+            Spread::Uniform(half) => (SpreadLaw::Uniform, half),
+            Spread::FreeJet(rate) => (SpreadLaw::Gaussian, free_jet_angle(rate) * jet.speed),
+        };
         Ok(Self {
             phase: jet.phase.to_string(),
             nozzles: jet.nozzles,
             pattern,
             speed: jet.speed,
-            spread: jet.spread,
+            spread,
+            law,
             mass,
             tau,
             per_batch,
@@ -242,8 +279,7 @@ impl Emitter {
                 let count = (after + n - 1 - j) / n - done;
                 for i in done..done + count {
                     let [a, b] = self.pattern[(i % points) as usize];
-                    let u1 = symmetric(&mut self.rng, self.spread);
-                    let u2 = symmetric(&mut self.rng, self.spread);
+                    let [u1, u2] = self.law.draw(&mut self.rng, self.spread);
                     let v = add(
                         scale(nz.axis, self.speed),
                         add(scale(nz.e1, u1), scale(nz.e2, u2)),
@@ -256,6 +292,16 @@ impl Emitter {
                 }
             }
             self.batch += 1;
+        }
+    }
+
+    /// This saved emitter's progress under the spread of `built`, the
+    /// emitter the case in force builds (the law is not saved).
+    pub fn with_spread_of(self, built: &Emitter) -> Self {
+        Self {
+            law: built.law,
+            spread: built.spread,
+            ..self
         }
     }
 
@@ -286,7 +332,11 @@ impl Emitter {
 
     /// The fastest seeded particle: the transverse parts are orthogonal to the axis.
     pub fn speed_limit(&self) -> Real {
-        (self.speed.powi(2) + 2.0 * self.spread.powi(2)).sqrt()
+        let transverse = match self.law {
+            SpreadLaw::Uniform => 2.0 * self.spread.powi(2),
+            SpreadLaw::Gaussian => (GAUSSIAN_CUT * self.spread).powi(2),
+        };
+        (self.speed.powi(2) + transverse).sqrt()
     }
 
     /// The gas phase the particles join.
@@ -298,6 +348,47 @@ impl Emitter {
     pub fn nozzles(&self) -> &[Nozzle] {
         &self.nozzles
     }
+}
+
+/// How the transverse velocities are drawn.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+enum SpreadLaw {
+    /// Uniform in [-spread, spread) on each axis.
+    #[default]
+    Uniform,
+    /// Normal of standard deviation `spread` on each axis (the pair's
+    /// radius cut at `GAUSSIAN_CUT` deviations, so the speed is bounded).
+    Gaussian,
+}
+
+/// The Gaussian spread's cut, in standard deviations of the transverse
+/// velocity's radius: exp(-8) = 0.03 % of the particles are drawn beyond it.
+const GAUSSIAN_CUT: Real = 4.0;
+
+impl SpreadLaw {
+    /// The two transverse velocities of one particle.
+    fn draw(self, rng: &mut Pcg64, spread: Real) -> [Real; 2] {
+        match self {
+            SpreadLaw::Uniform => [symmetric(rng, spread), symmetric(rng, spread)],
+            SpreadLaw::Gaussian => {
+                // Box-Muller: both normals of a pair from two uniforms.
+                let u = 1.0 - unit(rng);
+                let phi = 2.0 * PI * unit(rng);
+                let r = spread * (-2.0 * u.ln()).sqrt().min(GAUSSIAN_CUT);
+                let (s, c) = phi.sin_cos();
+                [r * c, r * s]
+            }
+        }
+    }
+}
+
+/// The angular standard deviation per transverse axis of a free round jet
+/// of spreading rate `rate`. Its mean velocity is Gaussian in r with half
+/// width r_half = rate x, so its momentum flux rho u^2 is Gaussian with
+/// standard deviation r_half / (2 sqrt(ln 2)) per axis; particles that keep
+/// their angle carry that flux out to the same width.
+pub fn free_jet_angle(rate: Real) -> Real {
+    rate / (2.0 * std::f64::consts::LN_2.sqrt())
 }
 
 /// floor(k q): particles in batches 0..k.
@@ -358,10 +449,14 @@ fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Uniform in [-half, half): 53 random bits scaled, the same on every platform.
+/// Uniform in [0, 1): 53 random bits scaled, the same on every platform.
+fn unit(rng: &mut Pcg64) -> Real {
+    (rng.next_u64() >> 11) as Real / (1u64 << 53) as Real
+}
+
+/// Uniform in [-half, half).
 fn symmetric(rng: &mut Pcg64, half: Real) -> Real {
-    let u = (rng.next_u64() >> 11) as Real / (1u64 << 53) as Real;
-    half * (2.0 * u - 1.0)
+    half * (2.0 * unit(rng) - 1.0)
 }
 
 fn describe((key, message): Invalid) -> String {

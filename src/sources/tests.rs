@@ -1,4 +1,5 @@
 use super::*;
+use std::f64::consts::LN_2;
 
 const S: Real = 0.003;
 const RHO_G: Real = 1.2;
@@ -96,7 +97,11 @@ fn star_exits_are_equally_spaced_on_the_circle_at_tip_z() {
 
 #[test]
 fn mean_velocity_of_each_nozzle_follows_its_inclined_axis() {
-    let mut e = lance("tip_z = 1.0\ninclination_deg = 12.0\nspeed = 7.0", 0.01, 3);
+    let mut e = lance(
+        "tip_z = 1.0\ninclination_deg = 12.0\nspeed = 7.0\nspeed_spread = 0.08",
+        0.01,
+        3,
+    );
     let all = run(&mut e, 0.3 * 0.01 / 7.0, 3.0);
     let inc = 12.0_f64.to_radians();
     let spread = 0.08;
@@ -131,6 +136,42 @@ fn mean_velocity_of_each_nozzle_follows_its_inclined_axis() {
         let sd = var.sqrt() * 3.0_f64.sqrt();
         assert!((sd - spread).abs() < 0.1 * spread, "nozzle {k}: sd {sd}");
     }
+}
+
+/// The default jet: transverse velocities normal (kurtosis 3, a uniform
+/// spread's is 1.8) with the standard deviation per axis of a free round
+/// jet of spreading rate 0.094: 0.0565 of the speed.
+#[test]
+fn the_default_jet_spreads_its_particles_as_a_free_round_jet() {
+    let mut e = lance("tip_z = 1.0\ninclination_deg = 12.0\nspeed = 7.0", 0.01, 5);
+    let all = run(&mut e, 0.3 * 0.01 / 7.0, 3.0);
+    let want = 7.0 * 0.094 / (2.0 * LN_2.sqrt());
+    assert!((want / 7.0 - 0.05645).abs() < 1e-4);
+    for (k, nz) in e.nozzles().iter().enumerate() {
+        let t: Vec<Real> = all
+            .iter()
+            .filter(|(_, x, _)| origin(&e, *x).0 == k)
+            .flat_map(|p| [dot(p.2, nz.e1), dot(p.2, nz.e2)])
+            .collect();
+        let n = t.len() as Real;
+        let var = t.iter().map(|u| u * u).sum::<Real>() / n;
+        let kurtosis = t.iter().map(|u| u.powi(4)).sum::<Real>() / n / (var * var);
+        assert!(
+            (var.sqrt() - want).abs() < 0.05 * want,
+            "nozzle {k}: sd {}",
+            var.sqrt()
+        );
+        assert!(
+            (kurtosis - 3.0).abs() < 0.3,
+            "nozzle {k}: kurtosis {kurtosis}"
+        );
+        for p in all.iter().filter(|(_, x, _)| origin(&e, *x).0 == k) {
+            assert!((dot(p.2, nz.axis) - 7.0).abs() < 1e-9);
+        }
+    }
+    // Up to rounding: the particles drawn at the cut reach the limit itself.
+    let fastest = all.iter().map(|p| norm(p.2)).fold(0.0, Real::max);
+    assert!(e.speed_limit() * (1.0 + 1e-12) >= fastest);
 }
 
 #[test]
@@ -257,11 +298,15 @@ fn same_seed_same_particles_bit_for_bit() {
     assert_eq!(a, bits(42, 0));
     assert_ne!(a, bits(43, 0));
     assert_ne!(a, bits(42, 1));
-    // Saved and read back mid-run, as a checkpoint would, it continues identically.
-    let mut e = Emitter::lance(&lance_cfg(cfg), mass(), S, 0.0, 7, 0).unwrap();
+    // Saved and read back mid-run, as a checkpoint would (taking the
+    // spread's law from the emitter its case builds), it continues identically.
+    let built = Emitter::lance(&lance_cfg(cfg), mass(), S, 0.0, 7, 0).unwrap();
+    let mut e = built.clone();
     run(&mut e, 1e-4, 0.01);
     let saved = toml::to_string(&e).unwrap();
-    let mut copy: Emitter = toml::from_str(&saved).unwrap();
+    let mut copy = toml::from_str::<Emitter>(&saved)
+        .unwrap()
+        .with_spread_of(&built);
     let (mut x, mut y) = (Vec::new(), Vec::new());
     e.emit(0.01, 1e-3, &mut x);
     copy.emit(0.01, 1e-3, &mut y);
@@ -361,6 +406,18 @@ fn validation_rejects_bad_lances() {
         "nozzle_diameter",
     );
     rejects("tip_z = 1.0\nspeed = 7.0\nend_time = 0.0", "end_time");
+    rejects(
+        "tip_z = 1.0\nspeed = 7.0\nspeed_spread = 0.1\nspreading_rate = 0.094",
+        "spreading_rate",
+    );
+    rejects(
+        "tip_z = 1.0\nspeed = 7.0\nspreading_rate = 0.0",
+        "spreading_rate",
+    );
+    rejects(
+        "tip_z = 1.0\nspeed = 7.0\nspeed_spread = -0.1",
+        "speed_spread",
+    );
     assert!(toml::from_str::<LanceCfg>("phase = \"o\"\nspeeed = 7.0").is_err());
 }
 
@@ -387,4 +444,27 @@ fn validation_rejects_bad_tuyeres() {
         key("speed = 1.0\nspeed_spread = -1.0"),
         vec!["speed_spread"]
     );
+}
+
+/// An inclined nozzle's axis lands at the nozzle circle radius plus
+/// h tan(theta), after a path h / cos(theta); one at or below the bath, or
+/// blowing upwards, never lands.
+#[test]
+fn an_inclined_nozzle_lands_at_the_circle_radius_plus_h_tan_theta() {
+    let e = lance(
+        "tip_z = 1.0\nnozzles = 4\ninclination_deg = 12.0\nnozzle_circle_radius = 0.05\nspeed = 7.0",
+        S,
+        1,
+    );
+    let (h, theta) = (0.4, 12.0_f64.to_radians());
+    for nz in e.nozzles() {
+        let l = nz.landing(1.0 - h).expect("lands");
+        let r = l.point[0].hypot(l.point[1]);
+        assert!((r - (0.05 + h * theta.tan())).abs() < 1e-12, "r {r}");
+        assert!((l.path - h / theta.cos()).abs() < 1e-12);
+        assert!((l.cos - theta.cos()).abs() < 1e-12);
+        assert!((l.point[2] - (1.0 - h)).abs() < 1e-12);
+        assert_eq!(nz.landing(1.0), None);
+        assert_eq!(nz.landing(1.2), None);
+    }
 }

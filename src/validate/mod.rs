@@ -7,6 +7,7 @@
 pub mod cases;
 pub mod cavity;
 mod export;
+pub mod free_jet;
 pub mod ladder;
 mod report;
 mod suite;
@@ -77,6 +78,12 @@ pub const CASES: &[CaseDef] = &[
         about: "still gas over liquid at density ratios 1 to 7000, SPH-DEM against pure SPH",
         run: ladder::report,
         cases: ladder::cases,
+    },
+    CaseDef {
+        name: "free-jet",
+        about: "free round jet: momentum flow, half-width and centre-line decay",
+        run: free_jet::report,
+        cases: free_jet::cases,
     },
     CaseDef {
         name: "jet-cavity",

@@ -19,3 +19,8 @@ pub const LADDER_HOP: f64 = 1.0;
 pub const CAVITY_BAND: f64 = 0.25;
 /// Jet cavity: the oscillation frequency of published water models (Hz).
 pub const CAVITY_FREQUENCY: (f64, f64) = (3.0, 16.0);
+/// Free jet: the momentum flow through a plane against the emitted one.
+pub const FREE_JET_MOMENTUM: f64 = 0.05;
+/// Free jet: the half-width and the centre-line velocity against the
+/// self-similar round jet.
+pub const FREE_JET_PROFILE: f64 = 0.15;

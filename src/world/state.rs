@@ -147,7 +147,8 @@ impl World {
         live.emitters = state
             .emitters
             .into_iter()
-            .map(|(a, e)| (a as usize, e))
+            .zip(&live.emitters)
+            .map(|((a, saved), (_, built))| (a as usize, saved.with_spread_of(built)))
             .collect();
         live.bath_phase = state.bath_phase.map(|a| a as usize);
         live.bath_level = state.bath_level;

@@ -19,7 +19,7 @@ use crate::measures;
 use crate::simulation::Simulation;
 use crate::sources;
 pub use report::{jet_cavity, series_figure};
-pub use signal::dominant_frequency;
+pub use signal::{box_sloshing, dominant_frequency, spectrum};
 use signal::{window_stats, windowed};
 
 /// Still bath depth, tank half-width and water spacing of the tank.
@@ -28,9 +28,7 @@ pub const TANK_HALF_WIDTH: f64 = 0.18;
 pub const SPACING: f64 = 0.015;
 /// Water density of the tank, for the momentum number.
 pub const RHO_WATER: f64 = 998.0;
-/// Banks & Chandrasekhara's jet constant: K = 6.4 gives the shallowest
-/// cavity of the band, K = 7.8 the deepest.
-pub const K_BAND: (f64, f64) = (6.4, 7.8);
+pub use crate::sources::K_BAND;
 
 /// The sweep: (lance height above the still bath in m, jet speed in m/s).
 /// Three heights at 15 m/s and the middle height at 25 m/s (2.8 times the
@@ -39,8 +37,9 @@ pub const K_BAND: (f64, f64) = (6.4, 7.8);
 pub const SWEEP: [(f64, f64); 4] = [(0.12, 15.0), (0.18, 15.0), (0.24, 15.0), (0.18, 25.0)];
 
 /// Metric prefixes of the checks that miss their target today (the
-/// integration test asserts every other check): the depths are a third to
-/// a half of the Banks-Chandrasekhara band (docs/validation.md).
+/// integration test asserts every other check): at 15 m/s the depths are
+/// 0.44-0.69 of the Banks-Chandrasekhara band's shallow edge (quick set,
+/// docs/validation.md).
 pub const KNOWN_MISSES: &[&str] = &[BAND_METRIC];
 pub const BAND_METRIC: &str = "mean cavity depth / Banks-Chandrasekhara band";
 pub const FREQUENCY_METRIC: &str = "cavity oscillation frequency";
@@ -63,12 +62,11 @@ pub const F_SEARCH_MAX: f64 = 40.0;
 /// `TANK_HALF_WIDTH` wide, one vertical nozzle `height` above the still
 /// bath blowing gas at `speed` until `end`. The nozzle is one particle wide
 /// and the gas ten times denser than air, so a 15 m/s jet carries the
-/// momentum flow of the Banks-Chandrasekhara experiments; its transverse
-/// spread (0.124 of the speed, per axis) gives it the spreading of a free
-/// jet with centre-line constant K = 7 (0.87 u / K), which a jet blown into
-/// void cannot develop by entrainment.
+/// momentum flow of the Banks-Chandrasekhara experiments; it spreads as the
+/// lance's default free round jet (spreading rate 0.094, Hussein et al.
+/// 1994; checked by the free-jet case), since a jet blown into void cannot
+/// develop that spread by entrainment.
 pub fn jet_case(height: f64, speed: f64, end: f64) -> String {
-    let spread = 0.124 * speed;
     let w = TANK_HALF_WIDTH;
     format!(
         r#"
@@ -116,7 +114,6 @@ nozzles = 1
 nozzle_circle_radius = 0.0
 nozzle_diameter = {SPACING}
 speed = {speed}
-speed_spread = {spread}
 "#
     )
 }
@@ -142,6 +139,9 @@ pub struct Blow {
     /// Dominant frequency of the depth over the window, mean removed (Hz);
     /// `None` when the depth does not vary.
     pub frequency: Option<f64>,
+    /// Amplitude spectrum of the depth over the window (Hz, m), up to
+    /// `F_SEARCH_MAX`.
+    pub spectrum: Vec<(f64, f64)>,
     /// (t, cavity depth) after every step, from the start of the blow.
     pub series: Vec<(f64, f64)>,
     /// Start of the averaging window and end of the blow (s).
@@ -200,7 +200,10 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
     let m = emitter.momentum_flow();
     let height = emitter.tip_z() - level;
     let speed = emitter.exit_speed();
-    let axis = sim.case.lances[0].axis;
+    // Where the first nozzle's axis lands: the lance axis for a vertical one.
+    let axis = emitter.nozzles()[0]
+        .landing(level)
+        .map_or(sim.case.lances[0].axis, |l| [l.point[0], l.point[1]]);
     let (dx, h) = (sim.case.phases[a].spacing, sim.case.kernel.h);
     let rho = sim.setup.props[a].rest_density;
     let g = -sim.case.simulation.gravity[2];
@@ -233,6 +236,7 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
         depth_error: stats.error,
         depth_rms: stats.rms,
         frequency: dominant_frequency(&windowed(&series, window), F_SEARCH_MAX),
+        spectrum: spectrum(&windowed(&series, window), F_SEARCH_MAX),
         series,
         window,
         accounting,

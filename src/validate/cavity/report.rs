@@ -3,7 +3,8 @@
 
 use super::{
     BAND_METRIC, BATH_DEPTH, Blow, F_SEARCH_MAX, FREQUENCY_METRIC, FULL_BLOW, K_BAND,
-    MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time, sweep,
+    MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time,
+    box_sloshing, sweep,
 };
 use crate::plot::{Figure, Legend, Series, Style};
 use crate::sources;
@@ -21,7 +22,7 @@ pub fn jet_cavity(set: Set) -> CaseReport {
         "jet-cavity",
         "Jet cavity (Banks & Chandrasekhara 1963)",
         &format!(
-            "Water {depth:.2} m deep in a {width:.2} m square open tank ({dx:.0} mm particles, h = 2.5 spacings, c0 = 15 m/s), one vertical nozzle one particle wide, a gas of density 10 kg/m^3 (k = 400, so that 15 m/s carries the momentum flow of the water-model experiments) with a transverse spread of 0.124 u per axis (the spreading of a free jet of K = 7), DEM contact water-gas (K = 5e4, eta = 2). Lance heights 0.12, 0.18 and 0.24 m at 15 m/s, and 0.18 m at 25 m/s (2.8 times the momentum flow). Each blow lasts {end} s; the cavity depth (still level minus the top of the liquid column within 1.5 spacings of the axis) is taken after every step and time-averaged over {half} to {end} s. Banks-Chandrasekhara: J = M / (rho_l g h^3) = pi / (2 K^2) (n/h) (1 + n/h)^2, K = 6.4 to 7.8; target: the mean depth inside the band, allowing 25 % on either edge, at every lance height. Oscillation: the peak of the periodogram of the depth over the averaging window, mean removed, searched up to {fmax} Hz, against the 3-16 Hz of published water models. Run time on the 2-core development machine (shared): quick set (0.5 s blows) 207 s of CPU time, full set (2 s blows) not yet measured.",
+            "Water {depth:.2} m deep in a {width:.2} m square open tank ({dx:.0} mm particles, h = 2.5 spacings, c0 = 15 m/s), one vertical nozzle one particle wide, a gas of density 10 kg/m^3 (k = 400, so that 15 m/s carries the momentum flow of the water-model experiments) spreading as a free round jet (the lance's default: Gaussian angles of 0.0565 rad per axis, spreading rate 0.094, Hussein et al. 1994; see the free-jet case), DEM contact water-gas (K = 5e4, eta = 2). Lance heights 0.12, 0.18 and 0.24 m at 15 m/s, and 0.18 m at 25 m/s (2.8 times the momentum flow). Each blow lasts {end} s; the cavity depth (still level minus the top of the liquid column within 1.5 spacings of the axis) is taken after every step and time-averaged over {half} to {end} s. Banks-Chandrasekhara: J = M / (rho_l g h^3) = pi / (2 K^2) (n/h) (1 + n/h)^2, K = 6.4 to 7.8; target: the mean depth inside the band, allowing 25 % on either edge, at every lance height. Oscillation: the peak of the periodogram of the depth over the averaging window, mean removed, searched up to {fmax} Hz, against the 3-16 Hz of published water models. Run time on the 2-core development machine (shared): quick set (0.5 s blows) 207 s of CPU time, full set (2 s blows) not yet measured.",
             depth = BATH_DEPTH,
             width = 2.0 * TANK_HALF_WIDTH,
             dx = 1e3 * SPACING,
@@ -46,8 +47,11 @@ pub(super) fn report(mut r: CaseReport, blows: &[Blow], set: Set) -> CaseReport 
     depth_checks(&mut r.checks, blows);
     mass_checks(&mut r.checks, blows);
     notes(&mut r.notes, blows, set);
+    sloshing_rows(&mut r.checks, blows);
     let mut fig = figure(blows);
-    fig.below = Some(Box::new(series_figure(blows)));
+    let mut series = series_figure(blows);
+    series.below = Some(Box::new(spectrum_figure(blows)));
+    fig.below = Some(Box::new(series));
     r.figure = Some(fig);
     r
 }
@@ -318,6 +322,83 @@ pub fn series_figure(blows: &[Blow]) -> Figure {
                 (b.window.0, 1e3 * b.mean_depth),
                 (b.window.1, 1e3 * b.mean_depth),
             ],
+        ));
+    }
+    fig
+}
+
+/// The tank's sloshing modes that a central jet excites (m and n even),
+/// lowest first, up to `F_SEARCH_MAX`.
+fn tank_modes() -> Vec<((u32, u32), f64)> {
+    let side = 2.0 * TANK_HALF_WIDTH;
+    box_sloshing(side, side, BATH_DEPTH, 9.81, F_SEARCH_MAX)
+}
+
+/// Information rows: the tank's sloshing frequencies, and the mode nearest
+/// each blow's dominant frequency, so that sloshing and cavity oscillation
+/// can be told apart.
+fn sloshing_rows(checks: &mut Vec<Check>, blows: &[Blow]) {
+    let modes = tank_modes();
+    let list: Vec<String> = modes
+        .iter()
+        .take(4)
+        .map(|((m, n), f)| format!("({m}, {n}) {f:.2} Hz"))
+        .collect();
+    checks.push(Check {
+        metric: "tank sloshing modes a central jet excites (m, n even)".into(),
+        reference: "omega^2 = g k tanh(k H), k = pi sqrt(m^2 + n^2) / L (linear theory)".into(),
+        result: list.join(", "),
+        tolerance: "none: for telling sloshing from cavity oscillation".into(),
+        status: Status::Info,
+    });
+    for b in blows {
+        let Some(f) = b.frequency else { continue };
+        let Some(((m, n), fm)) = modes
+            .iter()
+            .min_by(|a, b| (a.1 - f).abs().total_cmp(&(b.1 - f).abs()))
+        else {
+            continue;
+        };
+        checks.push(Check {
+            metric: format!(
+                "dominant frequency against the nearest sloshing mode, lance {:.2} m, {} m/s",
+                b.height, b.speed
+            ),
+            reference: format!("({m}, {n}) at {fm:.2} Hz"),
+            result: format!("{f:.2} Hz ({:+.0} %)", 100.0 * (f / fm - 1.0)),
+            tolerance: "none: reported, not judged".into(),
+            status: Status::Info,
+        });
+    }
+}
+
+/// The amplitude spectrum of each blow's depth over its window, with the
+/// tank's sloshing frequencies as vertical lines.
+fn spectrum_figure(blows: &[Blow]) -> Figure {
+    let mut fig = Figure::new(
+        "Jet cavity: spectrum of the depth over the averaging window",
+        "frequency (Hz)",
+        "amplitude (mm)",
+    );
+    fig.legend = Legend::UpperRight;
+    let top = blows
+        .iter()
+        .flat_map(|b| b.spectrum.iter().map(|p| 1e3 * p.1))
+        .fold(0.0, f64::max);
+    for ((m, n), f) in tank_modes().into_iter().take(4) {
+        fig.series.push(Series::new(
+            format!("sloshing ({m}, {n}) {f:.2} Hz"),
+            Style::Dashed,
+            0,
+            vec![(f, 0.0), (f, top)],
+        ));
+    }
+    for (k, b) in blows.iter().enumerate() {
+        fig.series.push(Series::new(
+            format!("{:.2} m, {} m/s", b.height, b.speed),
+            Style::Line,
+            k + 1,
+            b.spectrum.iter().map(|&(f, a)| (f, 1e3 * a)).collect(),
         ));
     }
     fig

@@ -77,14 +77,11 @@ fn power(samples: &[(f64, f64)], mean: f64, f: f64) -> f64 {
     re * re + im * im
 }
 
-/// The dominant frequency of a sampled series with its mean removed: the
-/// peak of its periodogram on a grid from 1/(8 T) to `f_max` in steps of
-/// 1/(8 T) (zero-padded eight times, T the series' duration), refined by a
-/// parabola through the peak and its neighbours. A slow drift shows up as a
-/// peak below 1/T, so a series too short for its oscillation reports a low
-/// frequency rather than the lowest whole period. `None` for a constant or
-/// too short series.
-pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
+/// The periodogram of a sampled series with its mean removed, on a grid
+/// from 1/(8 T) to `f_max` in steps of 1/(8 T) (zero-padded eight times, T
+/// the series' duration): (the grid step, the power at each frequency).
+/// `None` for a constant or too short series.
+fn periodogram(samples: &[(f64, f64)], f_max: f64) -> Option<(f64, Vec<f64>)> {
     if samples.len() < 4 {
         return None;
     }
@@ -104,9 +101,33 @@ pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
     let mean = time_mean(&samples[1..], samples[0].0);
     let df = 1.0 / (8.0 * span);
     let n = (f_max / df).floor() as usize;
-    let p: Vec<f64> = (1..=n)
+    let p = (1..=n)
         .map(|k| power(samples, mean, k as f64 * df))
         .collect();
+    Some((df, p))
+}
+
+/// The amplitude spectrum of a sampled series, mean removed: (f in Hz,
+/// 2 |X(f)| / T), which is a sinusoid's amplitude at its own frequency.
+/// Empty for a constant or too short series.
+pub fn spectrum(samples: &[(f64, f64)], f_max: f64) -> Vec<(f64, f64)> {
+    let Some((df, p)) = periodogram(samples, f_max) else {
+        return Vec::new();
+    };
+    let span = 1.0 / (8.0 * df);
+    p.iter()
+        .enumerate()
+        .map(|(k, &pk)| ((k + 1) as f64 * df, 2.0 * pk.sqrt() / span))
+        .collect()
+}
+
+/// The dominant frequency of a sampled series with its mean removed: the
+/// peak of its periodogram, refined by a parabola through the peak and its
+/// neighbours. A slow drift shows up as a peak below 1/T, so a series too
+/// short for its oscillation reports a low frequency rather than the lowest
+/// whole period. `None` for a constant or too short series.
+pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
+    let (df, p) = periodogram(samples, f_max)?;
     let (k, &best) = p.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
     if best <= 0.0 {
         return None;
@@ -120,4 +141,30 @@ pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
         }
     }
     Some(f)
+}
+
+/// The free-surface sloshing modes (m, n) of an open rectangular tank
+/// `lx` x `ly` with liquid `depth` deep, by linear potential theory:
+/// omega^2 = g k tanh(k depth), k = pi sqrt((m / lx)^2 + (n / ly)^2)
+/// (Ibrahim 2005, Liquid Sloshing Dynamics, ch. 1). Those that a jet on
+/// the tank's centre excites, m and n even, up to `f_max`, lowest first,
+/// one of each frequency.
+pub fn box_sloshing(lx: f64, ly: f64, depth: f64, g: f64, f_max: f64) -> Vec<((u32, u32), f64)> {
+    let mut modes = Vec::new();
+    for m in (0..=40).step_by(2) {
+        for n in (0..=40).step_by(2) {
+            if m + n == 0 {
+                continue;
+            }
+            let k = PI * ((m as f64 / lx).powi(2) + (n as f64 / ly).powi(2)).sqrt();
+            let f = (g * k * (k * depth).tanh()).sqrt() / (2.0 * PI);
+            if f <= f_max {
+                modes.push(((m, n), f));
+            }
+        }
+    }
+    modes.sort_by(|a, b| a.1.total_cmp(&b.1));
+    // A square tank's (m, n) and (n, m) are one frequency: listed once.
+    modes.dedup_by(|a, b| (a.1 - b.1).abs() <= 1e-12 * b.1);
+    modes
 }

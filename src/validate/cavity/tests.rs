@@ -61,6 +61,7 @@ fn synthetic(height: f64, speed: f64, depth: f64, window: (f64, f64)) -> Blow {
         depth_error: 0.0,
         depth_rms: 0.001,
         frequency: Some(5.0),
+        spectrum: vec![(5.0, 0.002)],
         series: vec![(0.0, 0.0), (window.1, depth)],
         window,
         accounting: true,
@@ -138,4 +139,41 @@ fn the_case_blows_at_the_height_and_speed_asked() {
     let l = &case.lances[0];
     assert_eq!((l.height, l.speed), (Some(0.18), Some(25.0)));
     assert_eq!(case.simulation.end_time, 0.6);
+}
+
+/// The sloshing modes of the validation tank: the lowest a central jet
+/// excites, (2, 0), from omega^2 = g k tanh(k H) by hand, and the spectrum
+/// of a sine gives its amplitude at its frequency.
+#[test]
+fn the_tanks_sloshing_modes_and_a_sines_spectrum() {
+    let modes = box_sloshing(0.36, 0.36, 0.12, 9.81, 40.0);
+    let k = 2.0 * std::f64::consts::PI / 0.36;
+    let f20 = (9.81 * k * (k * 0.12).tanh()).sqrt() / (2.0 * std::f64::consts::PI);
+    assert_eq!(modes[0].0, (0, 2));
+    assert!(
+        (modes[0].1 - f20).abs() < 1e-12 && (f20 - 2.05).abs() < 0.01,
+        "{f20}"
+    );
+    assert!(
+        modes
+            .iter()
+            .all(|((m, n), f)| m % 2 == 0 && n % 2 == 0 && *f <= 40.0)
+    );
+    assert!(
+        modes.windows(2).all(|w| w[0].1 < w[1].1),
+        "one of each frequency"
+    );
+    let s: Vec<(f64, f64)> = (0..=2000)
+        .map(|i| {
+            let t = i as f64 * 1e-3;
+            (
+                t,
+                0.1 + 0.003 * (2.0 * std::f64::consts::PI * 5.0 * t).sin(),
+            )
+        })
+        .collect();
+    let sp = spectrum(&s, 40.0);
+    let peak = sp.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert!((peak.0 - 5.0).abs() < 0.1, "{peak:?}");
+    assert!((peak.1 - 0.003).abs() < 0.0003, "{peak:?}");
 }
