@@ -12,6 +12,11 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
         include_str!("../examples/converter-water.toml"),
     ),
     (
+        "converter-water-lance",
+        "the water model blown by a four-nozzle lance at 12 degrees: a cavity per jet, depths per nozzle",
+        include_str!("../examples/converter-water-lance.toml"),
+    ),
+    (
         "converter-steel",
         "the thesis' steel converter: 175 k steel particles, six-nozzle oxygen lance, its own parameters",
         include_str!("../examples/converter-steel.toml"),

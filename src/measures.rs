@@ -62,13 +62,30 @@ fn surface_in_ring(
     Some(top + 0.5 * spacing)
 }
 
+/// Radius of the column whose surface gives a cavity's depth, in spacings.
+const AXIS_COLUMN: Real = 1.5;
+
+/// The cavity depth alone at `point` (x, y): the still `level` minus the
+/// liquid surface in the column of [`cavity`]; 0 where there is no liquid.
+pub fn depth_at(f: &PhaseParticles, point: [Real; 2], level: Real, spacing: Real) -> Real {
+    surface_in_ring(
+        f,
+        point,
+        0.0,
+        AXIS_COLUMN * spacing,
+        spacing,
+        &mut Vec::new(),
+    )
+    .map_or(0.0, |s| level - s)
+}
+
 /// Cavity depth and radius around the vertical axis through `axis`, and the
 /// splash count, of liquid `f` against its still `level`. The axis column
 /// has radius 1.5 spacings (wider, the walls of a narrow cavity fill it);
 /// rings of width h step outwards.
 pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h: Real) -> Cavity {
     let mut scratch = Vec::new();
-    let r_axis = 1.5 * spacing;
+    let r_axis = AXIS_COLUMN * spacing;
     let depth =
         surface_in_ring(f, axis, 0.0, r_axis, spacing, &mut scratch).map_or(0.0, |s| level - s);
     let r_max = (0..f.len())

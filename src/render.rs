@@ -549,5 +549,85 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
             vec!["cavity_depth", "cavity_radius", "splash"],
         )?;
     }
+    let bands = nozzle_bands(run)?;
+    let mut fig = Figure::new(
+        "Cavity depth where each nozzle lands, and its Banks-Chandrasekhara band",
+        "time (s)",
+        "cavity depth (m)",
+    );
+    fig.legend = Legend::UpperRight;
+    let t_end = time.iter().copied().fold(0.0, f64::max);
+    let mut drawn: Vec<(f64, f64)> = Vec::new();
+    for (k, (name, band)) in bands.iter().enumerate() {
+        let Some(depth) = col(name) else { continue };
+        let color = k + 1;
+        fig.series.push(Series::new(
+            name.trim_start_matches("cavity_depth_").replace('_', " "),
+            Style::Line,
+            color,
+            time.iter().copied().zip(depth.iter().copied()).collect(),
+        ));
+        // Nozzles of one lance share a band: draw each band once.
+        if let Some((lo, hi)) = *band
+            && !drawn.contains(&(lo, hi))
+        {
+            drawn.push((lo, hi));
+            for (kk, d) in [("6.4", lo), ("7.8", hi)] {
+                fig.series.push(Series::new(
+                    format!("B-C K = {kk}"),
+                    Style::Dashed,
+                    color,
+                    vec![(0.0, d), (t_end, d)],
+                ));
+            }
+        }
+    }
+    if !fig.series.is_empty() {
+        let out = run.join("plot_nozzle_depths.png");
+        plot::render(&fig, &out)?;
+        written.push(out);
+    }
     Ok(written)
+}
+
+/// A nozzle's depth column in diagnostics.csv and its Banks-Chandrasekhara
+/// band (K = 6.4, K = 7.8), if it lands.
+type NozzleBand = (String, Option<(f64, f64)>);
+
+/// Every nozzle's of `nozzles.csv`; empty without the file.
+fn nozzle_bands(run: &Path) -> Result<Vec<NozzleBand>, String> {
+    let path = run.join(crate::run::NOZZLES_FILE);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(Vec::new());
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let at = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("{}:1: no `{name}` column", path.display()))
+    };
+    let (l, n, lo, hi) = (
+        at("lance")?,
+        at("nozzle")?,
+        at("depth_k6.4")?,
+        at("depth_k7.8")?,
+    );
+    let mut out = Vec::new();
+    for (ln, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != header.len() {
+            return Err(format!(
+                "{}:{}: {} fields, the header has {}",
+                path.display(),
+                ln + 2,
+                f.len(),
+                header.len()
+            ));
+        }
+        let band = f[lo].parse().ok().zip(f[hi].parse().ok());
+        out.push((format!("cavity_depth_lance{}_nozzle{}", f[l], f[n]), band));
+    }
+    Ok(out)
 }

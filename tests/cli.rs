@@ -475,9 +475,126 @@ fn check_reports_the_interface_and_the_jet() {
     }
     let o = sphdem(&["init", "--list"], &dir);
     let list = String::from_utf8_lossy(&o.stdout);
-    for name in ["converter-water", "converter-steel", "converter-fill"] {
+    for name in [
+        "converter-water",
+        "converter-water-lance",
+        "converter-steel",
+        "converter-fill",
+    ] {
         assert!(list.contains(name), "{list}");
     }
+}
+
+/// `check` prints a row per nozzle of a real lance: where its inclined
+/// axis lands (nozzle circle radius + h tan(theta)), its share of the
+/// momentum flow and its band; a jet that meets the wall first is warned
+/// of by name, and an inclination of 90 degrees is refused.
+#[test]
+fn check_prints_a_row_per_nozzle_and_warns_of_a_jet_that_meets_the_wall() {
+    let dir = tempdir("lancecheck");
+    assert!(
+        sphdem(&["init", "converter-water-lance", "."], &dir)
+            .status
+            .success()
+    );
+    let o = sphdem(&["check", "converter-water-lance.toml"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<&str> = out.lines().filter(|l| l.contains("12.00 deg")).collect();
+    assert_eq!(rows.len(), 4, "{out}");
+    let r = 0.025 + 0.3 * 12f64.to_radians().tan();
+    assert!(
+        rows[0].contains(&format!("(+{r:.4}, +0.0000)")),
+        "{}",
+        rows[0]
+    );
+    assert!(rows[1].contains(&format!("{:.4}", 0.3 / 12f64.to_radians().cos())));
+    assert!(!out.contains("warning: lance"), "{out}");
+    let o = sphdem(
+        &[
+            "check",
+            "converter-water-lance.toml",
+            "--set",
+            "lance.0.inclination_deg=70",
+        ],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for k in 0..4 {
+        assert!(
+            out.contains(&format!(
+                "warning: lance.0 nozzle {k}: its axis meets a wall"
+            )),
+            "{out}"
+        );
+    }
+    let o = sphdem(
+        &[
+            "check",
+            "converter-water-lance.toml",
+            "--set",
+            "lance.0.inclination_deg=90",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("inclination_deg"), "{}", stderr(&o));
+}
+
+/// A run with an inclined lance writes `nozzles.csv` (a row per nozzle:
+/// where it lands, its share of M, its band), a depth column per nozzle in
+/// diagnostics.csv, and `sphdem plot` draws those depths with the bands.
+#[test]
+fn a_run_writes_each_nozzles_landing_and_depth_and_plot_draws_them() {
+    let dir = tempdir("nozzles");
+    let text = common::jet_case("wcsph", "end_time = 0.004\noutput_interval = 0.002")
+        .replace("height = 0.03\n", "height = 0.03\ninclination_deg = 15.0\n");
+    std::fs::write(dir.join("case.toml"), text).unwrap();
+    let o = sphdem(&["run", "case.toml", "--out", "out", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let nozzles = std::fs::read_to_string(dir.join("out/nozzles.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = nozzles
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{nozzles}");
+    let header: Vec<&str> = nozzles.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for r in &rows {
+        let (x, y) = (
+            r[col("landing_x")].parse::<f64>().unwrap(),
+            r[col("landing_y")].parse::<f64>().unwrap(),
+        );
+        let h: f64 = r[col("path")].parse::<f64>().unwrap() * 15f64.to_radians().cos();
+        assert!(
+            (x.hypot(y) - (0.02 + h * 15f64.to_radians().tan())).abs() < 1e-9,
+            "{r:?}"
+        );
+        let (lo, hi): (f64, f64) = (
+            r[col("depth_k6.4")].parse().unwrap(),
+            r[col("depth_k7.8")].parse().unwrap(),
+        );
+        assert!(0.0 < lo && lo < hi, "{r:?}");
+        assert_eq!(r[col("blocked")], "false");
+    }
+    let diag = std::fs::read_to_string(dir.join("out/diagnostics.csv")).unwrap();
+    let head = diag.lines().next().unwrap();
+    for k in 0..3 {
+        assert!(
+            head.contains(&format!(",cavity_depth_lance0_nozzle{k}")),
+            "{head}"
+        );
+    }
+    assert!(
+        diag.lines()
+            .skip(1)
+            .all(|l| l.split(',').count() == head.split(',').count())
+    );
+    let o = sphdem(&["plot", "out"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("out/plot_nozzle_depths.png").exists());
 }
 
 #[test]

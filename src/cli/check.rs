@@ -58,6 +58,13 @@ fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
     for line in run::source_report(&sim) {
         println!("  {line}");
     }
+    let jets = run::nozzle_jets(&sim);
+    if !jets.is_empty() {
+        println!("  nozzles (J and the Banks-Chandrasekhara depth per jet, along its axis):");
+        for row in run::nozzle_table(&jets) {
+            println!("    {row}");
+        }
+    }
     println!(
         "  neighbours per fluid particle: {:.1}",
         sim.mean_neighbours()
@@ -134,6 +141,9 @@ fn print_warnings(sim: &Simulation, fixed: Option<f64>, stable: f64, gmag: f64) 
                 p.name
             );
         }
+    }
+    for w in run::nozzle_warnings(sim, &run::nozzle_jets(sim)) {
+        println!("  warning: {w}");
     }
     let warnings = run::dt_warnings(sim);
     for w in &warnings {

@@ -7,10 +7,11 @@ use crate::output::FORMAT_DIRS;
 use std::path::Path;
 
 /// Files sphdem writes at the top of a run folder.
-const RUN_FILES: [&str; 4] = [
+const RUN_FILES: [&str; 5] = [
     "settings.toml",
     "diagnostics.csv",
     "diagnosis.txt",
+    super::NOZZLES_FILE,
     super::checkpoint::FILE,
 ];
 

@@ -4,10 +4,16 @@
 
 pub mod checkpoint;
 mod folder;
+mod nozzles;
+/// Each lance nozzle's landing and band, written when a run starts.
+pub const NOZZLES_FILE: &str = "nozzles.csv";
 mod progress;
 mod report;
 
 pub use folder::{check_writable, prepare_output};
+pub use nozzles::{
+    NOZZLES_CSV_HEADER, NozzleJet, nozzle_jets, nozzle_table, nozzle_warnings, nozzles_csv,
+};
 pub use progress::{DiagnosticsCsv, RunProgress};
 pub use report::{dt_warnings, resolved_settings, source_report};
 
@@ -113,7 +119,15 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         w.write_all(settings.as_bytes())
     })?;
     write_boundary(&sim, out)?;
-    for w in dt_warnings(&sim) {
+    let jets = nozzle_jets(&sim);
+    if !jets.is_empty() {
+        let text = nozzles_csv(&jets);
+        io::write_atomic(&out.join(NOZZLES_FILE), |w| w.write_all(text.as_bytes()))?;
+    }
+    for w in nozzle_warnings(&sim, &jets)
+        .into_iter()
+        .chain(dt_warnings(&sim))
+    {
         eprintln!("warning: {w}");
     }
     let progress = RunProgress {

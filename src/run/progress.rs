@@ -1,6 +1,7 @@
 //! Where the run loop stands, as a checkpoint keeps it: `diagnostics.csv`
 //! as written so far, the snapshot series and what is due next.
 
+use super::nozzles::{NozzleJet, nozzle_jets};
 use crate::measures;
 use crate::simulation::Simulation;
 use serde::{Deserialize, Serialize};
@@ -10,7 +11,8 @@ use std::fmt::Write as _;
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DiagnosticsCsv {
     pub text: String,
-    /// The cavity columns: under the first lance, in the bath phase.
+    /// The cavity columns: where the first lance's first nozzle lands, in
+    /// the bath phase.
     cavity: Option<(usize, [f64; 2])>,
 }
 
@@ -30,16 +32,23 @@ impl DiagnosticsCsv {
         per_phase(&mut text, "n_leaked");
         per_phase(&mut text, "kinetic_energy");
         text.push_str(",kinetic_energy,max_speed,dem_substeps");
+        let (jets, landings) = landings(sim);
         let cavity = match (
             case.lances.first(),
             sim.state.bath_phase,
             sim.state.bath_level,
         ) {
-            (Some(l), Some(a), Some(_)) => Some((a, l.axis)),
+            (Some(l), Some(a), Some(_)) => {
+                let first = jets.iter().position(|j| j.lance == 0);
+                Some((a, first.map_or(l.axis, |k| landings[k])))
+            }
             _ => None,
         };
         if cavity.is_some() {
             text.push_str(",still_level,cavity_depth,cavity_radius,splash");
+            for j in &jets {
+                write!(text, ",{}", j.column()).unwrap();
+            }
         }
         text.push('\n');
         Self { text, cavity }
@@ -78,9 +87,32 @@ impl DiagnosticsCsv {
                 sim.case.kernel.h,
             );
             write!(t, ",{level},{},{},{}", c.depth, c.radius, c.splash).unwrap();
+            let spacing = sim.case.phases[a].spacing;
+            // Checkpoints written before the per-nozzle columns resume without them.
+            let per_nozzle = t
+                .lines()
+                .next()
+                .is_some_and(|head| head.contains(",cavity_depth_lance"));
+            for &p in landings(sim).1.iter().filter(|_| per_nozzle) {
+                let d = measures::depth_at(&sim.state.fluid[a], p, level, spacing);
+                write!(t, ",{d}").unwrap();
+            }
         }
         t.push('\n');
     }
+}
+
+/// The nozzles whose axis lands on the still bath, and where (x, y).
+fn landings(sim: &Simulation) -> (Vec<NozzleJet>, Vec<[f64; 2]>) {
+    let jets: Vec<NozzleJet> = nozzle_jets(sim)
+        .into_iter()
+        .filter(|j| j.landing.is_some())
+        .collect();
+    let points = jets
+        .iter()
+        .filter_map(|j| j.landing.map(|l| [l.point[0], l.point[1]]))
+        .collect();
+    (jets, points)
 }
 
 /// Where the run loop stands: what has been written and what is due next.

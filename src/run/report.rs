@@ -45,12 +45,11 @@ pub fn source_report(sim: &Simulation) -> Vec<String> {
                 let h = e.tip_z() - level;
                 let rho = sim.setup.props[b].rest_density;
                 if h > 0.0 && gmag > 0.0 {
-                    let j = sources::momentum_number(e.momentum_flow(), rho, gmag, h);
-                    let lo = sources::banks_chandrasekhara_depth(j, 7.8, h);
-                    let hi = sources::banks_chandrasekhara_depth(j, 6.4, h);
+                    let b = sources::JetBand::new(e.momentum_flow(), rho, gmag, h, 1.0);
                     write!(
                         line,
-                        ", height {h:.4} m over the still bath at {level:.4} m, J = {j:.4e}, Banks-Chandrasekhara depth {lo:.4}-{hi:.4} m"
+                        ", height {h:.4} m over the still bath at {level:.4} m; as one vertical jet J = {:.4e}, Banks-Chandrasekhara depth {:.4}-{:.4} m (K = {}-{}; per nozzle: `sphdem check`)",
+                        b.momentum_number, b.shallow, b.deep, sources::K_BAND.0, sources::K_BAND.1
                     )
                     .unwrap();
                 }

@@ -1,0 +1,156 @@
+//! Each lance nozzle's jet over the still bath: where its axis lands, its
+//! share of the momentum flow, its Banks-Chandrasekhara band along its own
+//! axis, and whether a wall stands in the way. `sphdem check` prints them,
+//! a run writes them to `nozzles.csv` (which `sphdem plot` reads for the
+//! bands), and diagnostics.csv has a cavity depth column per landing.
+
+use crate::simulation::Simulation;
+use crate::sources::{JetBand, Landing};
+
+/// One nozzle of one lance.
+#[derive(Debug, Clone)]
+pub struct NozzleJet {
+    pub lance: usize,
+    pub nozzle: usize,
+    pub exit: [f64; 3],
+    /// Angle of the axis from the downward vertical (degrees).
+    pub inclination_deg: f64,
+    /// The lance's momentum flow over its nozzle count (N).
+    pub momentum_flow: f64,
+    /// `None` without a still bath, or when the axis never reaches it.
+    pub landing: Option<Landing>,
+    pub band: Option<JetBand>,
+    /// The axis passes through a wall before it reaches the bath.
+    pub blocked: bool,
+}
+
+impl NozzleJet {
+    /// The column name of its cavity depth in diagnostics.csv.
+    pub fn column(&self) -> String {
+        format!("cavity_depth_lance{}_nozzle{}", self.lance, self.nozzle)
+    }
+}
+
+/// Points sampled along a nozzle's axis, exit to landing, for the wall test.
+const PATH_SAMPLES: usize = 64;
+
+/// Every nozzle of every lance, lance by lance.
+pub fn nozzle_jets(sim: &Simulation) -> Vec<NozzleJet> {
+    let level = sim.state.bath_level;
+    let liquid = sim
+        .state
+        .bath_phase
+        .map(|b| sim.setup.props[b].rest_density);
+    let g = sim.case.simulation.gravity_norm();
+    let walls = sim.setup.vessel.leak_test(0.0);
+    let mut out = Vec::new();
+    // The lances' emitters come first, in case order.
+    for (lance, (_, e)) in sim
+        .state
+        .emitters
+        .iter()
+        .enumerate()
+        .take(sim.case.lances.len())
+    {
+        let share = e.momentum_flow() / e.nozzles().len() as f64;
+        for (nozzle, nz) in e.nozzles().iter().enumerate() {
+            let landing = level.and_then(|z| nz.landing(z));
+            let blocked = landing.is_some_and(|l| {
+                (1..=PATH_SAMPLES).any(|k| {
+                    let s = l.path * k as f64 / PATH_SAMPLES as f64;
+                    walls(std::array::from_fn(|a| nz.exit[a] + s * nz.axis[a]))
+                })
+            });
+            let band = match (landing, liquid) {
+                (Some(l), Some(rho)) if g > 0.0 => Some(JetBand::new(share, rho, g, l.path, l.cos)),
+                _ => None,
+            };
+            out.push(NozzleJet {
+                lance,
+                nozzle,
+                exit: nz.exit,
+                inclination_deg: (-nz.axis[2]).clamp(-1.0, 1.0).acos().to_degrees(),
+                momentum_flow: share,
+                landing,
+                band,
+                blocked,
+            });
+        }
+    }
+    out
+}
+
+/// `sphdem check`'s table: a row per nozzle.
+pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
+    let mut rows = vec![
+        "lance nozzle  inclination  lands at (x, y) m        path m   M N         J          B-C depth m (K = 6.4-7.8)"
+            .to_string(),
+    ];
+    for j in jets {
+        let (at, path) = match j.landing {
+            Some(l) => (
+                format!("({:+.4}, {:+.4})", l.point[0], l.point[1]),
+                format!("{:.4}", l.path),
+            ),
+            None => ("never".into(), "-".into()),
+        };
+        let (jn, band) = match j.band {
+            Some(b) => (
+                format!("{:.4e}", b.momentum_number),
+                format!("{:.4}-{:.4}", b.shallow, b.deep),
+            ),
+            None => ("-".into(), "-".into()),
+        };
+        rows.push(format!(
+            "{:5} {:6}  {:9.2} deg  {at:24} {path:8} {:.4e}  {jn:10} {band}",
+            j.lance, j.nozzle, j.inclination_deg, j.momentum_flow
+        ));
+    }
+    rows
+}
+
+/// A warning for each nozzle whose jet misses the bath.
+pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
+    let Some(level) = sim.state.bath_level else {
+        return Vec::new();
+    };
+    jets.iter()
+        .filter_map(|j| {
+            let name = format!("lance.{} nozzle {}", j.lance, j.nozzle);
+            if j.landing.is_none() {
+                Some(format!(
+                    "{name}: its axis never reaches the still bath at z = {level:.4} m (exit at z = {:.4} m, {:.1} deg from the vertical)",
+                    j.exit[2], j.inclination_deg
+                ))
+            } else if j.blocked {
+                Some(format!(
+                    "{name}: its axis meets a wall before the still bath: move the lance in, lower its inclination or its nozzle circle"
+                ))
+            } else {
+                None
+            }
+        })
+        .collect()
+}
+
+/// The header of `nozzles.csv`.
+pub const NOZZLES_CSV_HEADER: &str = "lance,nozzle,exit_x,exit_y,exit_z,inclination_deg,landing_x,landing_y,path,momentum_flow,momentum_number,depth_k6.4,depth_k7.8,blocked";
+
+/// `nozzles.csv`: a row per nozzle, fields empty where a jet does not land.
+pub fn nozzles_csv(jets: &[NozzleJet]) -> String {
+    let mut text = format!("{NOZZLES_CSV_HEADER}\n");
+    for j in jets {
+        let [x, y, z] = j.exit;
+        let landing = j.landing.map_or(",,".into(), |l| {
+            format!("{},{},{}", l.point[0], l.point[1], l.path)
+        });
+        let band = j.band.map_or(",,".into(), |b| {
+            format!("{},{},{}", b.momentum_number, b.shallow, b.deep)
+        });
+        text.push_str(&format!(
+            "{},{},{x},{y},{z},{},{landing},{},{band},{}\n",
+            j.lance, j.nozzle, j.inclination_deg, j.momentum_flow, j.blocked
+        ));
+    }
+    text
+}
