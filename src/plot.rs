@@ -127,21 +127,21 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws `fig` into a 960 x 640 PNG at `path` (960 x 1200 with a panel
-/// below).
+/// Draws `fig` into a 960 x 640 PNG at `path`, or 960 x 600 per panel
+/// with panels below it (each `below` of the one above).
 pub fn render(fig: &Figure, path: &Path) -> Result<(), String> {
     register()?;
     let e = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let height = if fig.below.is_some() { 1200 } else { 640 };
+    let panels: Vec<&Figure> = std::iter::successors(Some(fig), |f| f.below.as_deref()).collect();
+    let height = if panels.len() == 1 {
+        640
+    } else {
+        600 * panels.len() as u32
+    };
     let root = BitMapBackend::new(path, (960, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
-    match &fig.below {
-        None => draw(fig, &root, path)?,
-        Some(below) => {
-            let (top, bottom) = root.split_vertically(600);
-            draw(fig, &top, path)?;
-            draw(below, &bottom, path)?;
-        }
+    for (panel, area) in panels.iter().zip(root.split_evenly((panels.len(), 1))) {
+        draw(panel, &area, path)?;
     }
     root.present().map_err(|x| e(&x))?;
     Ok(())

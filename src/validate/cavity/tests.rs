@@ -177,3 +177,30 @@ fn the_tanks_sloshing_modes_and_a_sines_spectrum() {
     assert!((peak.0 - 5.0).abs() < 0.1, "{peak:?}");
     assert!((peak.1 - 0.003).abs() < 0.0003, "{peak:?}");
 }
+
+/// The report's figure has three panels: the depths against the band, the
+/// depth over time, and the spectrum with a line per sloshing mode; it
+/// renders.
+#[test]
+fn the_report_figure_ends_with_the_spectrum_and_the_sloshing_modes() {
+    let mut b = synthetic(0.18, 15.0, 0.035, (0.3, 0.6));
+    b.spectrum = (1..80).map(|k| (0.5 * k as f64, 1e-3 / k as f64)).collect();
+    let r = report(CaseReport::new("jet-cavity", "t", "s"), &[b], Set::Quick);
+    let fig = r.figure.expect("a figure");
+    let spectrum = fig
+        .below
+        .as_ref()
+        .and_then(|f| f.below.as_ref())
+        .expect("three panels");
+    let modes = spectrum
+        .series
+        .iter()
+        .filter(|s| s.label.starts_with("sloshing"))
+        .count();
+    assert_eq!(modes, 4);
+    assert!(spectrum.series.iter().any(|s| s.points.len() == 79));
+    let dir = std::env::temp_dir().join(format!("sphdem-cavity-fig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    crate::plot::render(&fig, &dir.join("jet-cavity.png")).unwrap();
+    assert!(dir.join("jet-cavity.png").metadata().unwrap().len() > 1000);
+}
