@@ -460,24 +460,9 @@ pub fn render_gif(
 pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
     let path = run.join("diagnostics.csv");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .ok_or_else(|| format!("{}:1: empty file", path.display()))?
-        .split(',')
-        .collect();
+    let (header, rows) = csv_fields(&path, &text)?;
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-    for (ln, line) in lines.enumerate() {
-        let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != header.len() {
-            return Err(format!(
-                "{}:{}: {} fields, the header has {}",
-                path.display(),
-                ln + 2,
-                fields.len(),
-                header.len()
-            ));
-        }
+    for fields in rows {
         for (c, f) in columns.iter_mut().zip(fields) {
             c.push(f.trim().parse().unwrap_or(f64::NAN));
         }
@@ -590,6 +575,34 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(written)
 }
 
+/// The header and the rows of a CSV file's `text`, split at commas; a row
+/// whose field count differs from the header's is an error naming its line.
+type Fields<'a> = (Vec<&'a str>, Vec<Vec<&'a str>>);
+
+fn csv_fields<'a>(path: &Path, text: &'a str) -> Result<Fields<'a>, String> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| format!("{}:1: empty file", path.display()))?
+        .split(',')
+        .collect();
+    let mut rows = Vec::new();
+    for (ln, line) in lines.enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() != header.len() {
+            return Err(format!(
+                "{}:{}: {} fields, the header has {}",
+                path.display(),
+                ln + 2,
+                fields.len(),
+                header.len()
+            ));
+        }
+        rows.push(fields);
+    }
+    Ok((header, rows))
+}
+
 /// A nozzle's depth column in diagnostics.csv and its Banks-Chandrasekhara
 /// band (K = 6.4, K = 7.8), if it lands.
 type NozzleBand = (String, Option<(f64, f64)>);
@@ -600,8 +613,7 @@ fn nozzle_bands(run: &Path) -> Result<Vec<NozzleBand>, String> {
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok(Vec::new());
     };
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let (header, rows) = csv_fields(&path, &text)?;
     let at = |name: &str| {
         header
             .iter()
@@ -615,17 +627,7 @@ fn nozzle_bands(run: &Path) -> Result<Vec<NozzleBand>, String> {
         at("depth_k7.8")?,
     );
     let mut out = Vec::new();
-    for (ln, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != header.len() {
-            return Err(format!(
-                "{}:{}: {} fields, the header has {}",
-                path.display(),
-                ln + 2,
-                f.len(),
-                header.len()
-            ));
-        }
+    for f in rows {
         let band = f[lo].parse().ok().zip(f[hi].parse().ok());
         out.push((format!("cavity_depth_lance{}_nozzle{}", f[l], f[n]), band));
     }

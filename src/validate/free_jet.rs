@@ -10,7 +10,7 @@
 //! section 6a.
 
 use super::cases::{NamedCases, RunFailure};
-use super::cavity::SPACING;
+use super::cavity::{GAS_PHASE, SPACING, one_particle_lance};
 use super::report::{CaseReport, check};
 use super::{Set, tol};
 use crate::case;
@@ -26,7 +26,8 @@ pub const STATIONS: [f64; 4] = [0.12, 0.18, 0.24, 0.36];
 pub const DECAY_BAND: (f64, f64) = (5.8, 6.1);
 /// Velocity half-width growth d r_half / dx of the references.
 pub const SPREADING_RATE: f64 = 0.094;
-/// Jet speed (m/s) and gas density (kg/m^3): the jet-cavity case's.
+/// Jet speed (m/s) and gas density (kg/m^3): the jet-cavity case's
+/// (`GAS_PHASE`).
 pub const SPEED: f64 = 15.0;
 pub const GAS_DENSITY: f64 = 10.0;
 /// Height of the nozzle exit above the domain's floor (m).
@@ -62,25 +63,12 @@ h = 0.0375
 [domain]
 min = [-{w}, -{w}, 0.0]
 max = [{w}, {w}, {top}]
-[[phase]]
-name = "gas"
-kind = "gas"
-rest_density = {GAS_DENSITY}
-spacing = {SPACING}
-eos = "ideal-gas"
-stiffness = 400.0
-viscosity = 1.8e-5
+{GAS_PHASE}
 [boundary]
 shape = "none"
-[[lance]]
-phase = "gas"
-tip_z = {TIP}
-nozzles = 1
-nozzle_circle_radius = 0.0
-nozzle_diameter = {SPACING}
-speed = {SPEED}
-"#,
+{lance}"#,
         top = TIP + 0.05,
+        lance = one_particle_lance(&format!("tip_z = {TIP}"), SPEED),
     )
 }
 
@@ -353,5 +341,7 @@ mod tests {
             case.lances[0].spread(),
             case::Spread::FreeJet(case::FREE_JET_SPREADING_RATE)
         );
+        assert_eq!(case.phases[0].spacing, SPACING);
+        assert_eq!(case.phases[0].rest_density, GAS_DENSITY);
     }
 }

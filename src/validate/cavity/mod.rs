@@ -87,14 +87,7 @@ rest_density = {RHO_WATER}
 spacing = {SPACING}
 sound_speed = 15.0
 viscosity = 1.0e-3
-[[phase]]
-name = "gas"
-kind = "gas"
-rest_density = 10.0
-spacing = {SPACING}
-eos = "ideal-gas"
-stiffness = 400.0
-viscosity = 1.8e-5
+{gas}
 [dem]
 stiffness = 5.0e4
 damping = 2.0
@@ -107,9 +100,31 @@ shape = "box"
 min = [-{w}, -{w}, 0.0]
 max = [{w}, {w}, 0.45]
 open_top = true
-[[lance]]
+{lance}"#,
+        gas = GAS_PHASE,
+        lance = one_particle_lance(&format!("height = {height}"), speed),
+    )
+}
+
+/// The gas of the jet cases (the free jet's too): ten times denser than
+/// air, so that 15 m/s from a one-particle nozzle carries the momentum flow
+/// of the Banks-Chandrasekhara experiments.
+pub const GAS_PHASE: &str = r#"[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.015
+eos = "ideal-gas"
+stiffness = 400.0
+viscosity = 1.8e-5"#;
+
+/// The jet cases' lance: one vertical nozzle one gas particle wide at
+/// `speed`, placed by `place` (`height = ...` or `tip_z = ...`).
+pub fn one_particle_lance(place: &str, speed: f64) -> String {
+    format!(
+        r#"[[lance]]
 phase = "gas"
-height = {height}
+{place}
 nozzles = 1
 nozzle_circle_radius = 0.0
 nozzle_diameter = {SPACING}
