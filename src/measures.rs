@@ -79,6 +79,42 @@ pub fn depth_at(f: &PhaseParticles, point: [Real; 2], level: Real, spacing: Real
     .map_or(0.0, |s| level - s)
 }
 
+/// The cavity's profile about `point` (x, y): for rings `width` wide out to
+/// `reach`, (the ring's mid radius, the still `level` minus its liquid
+/// surface, `None` where the ring holds no liquid).
+pub fn profile(
+    f: &PhaseParticles,
+    point: [Real; 2],
+    level: Real,
+    spacing: Real,
+    width: Real,
+    reach: Real,
+) -> Vec<(Real, Option<Real>)> {
+    let mut scratch = Vec::new();
+    let rings = (reach / width).ceil() as usize;
+    (0..rings)
+        .map(|k| {
+            let (r0, r1) = (k as Real * width, (k + 1) as Real * width);
+            let depth = surface_in_ring(f, point, r0, r1, spacing, &mut scratch).map(|s| level - s);
+            (0.5 * (r0 + r1), depth)
+        })
+        .collect()
+}
+
+/// The volume below the still level of a cavity whose [`profile`] rings
+/// are `width` wide, out to `radius`: each ring's depth (when positive)
+/// times its area.
+pub fn cavity_volume(profile: &[(Real, Option<Real>)], width: Real, radius: Real) -> Real {
+    profile
+        .iter()
+        .filter(|(r, _)| r + 0.5 * width <= radius + 1e-12)
+        .map(|&(r, d)| {
+            let (r0, r1) = (r - 0.5 * width, r + 0.5 * width);
+            d.unwrap_or(0.0).max(0.0) * std::f64::consts::PI * (r1 * r1 - r0 * r0)
+        })
+        .sum()
+}
+
 /// Cavity depth and radius around the vertical axis through `axis`, and the
 /// splash count, of liquid `f` against its still `level`. The axis column
 /// has radius 1.5 spacings (wider, the walls of a narrow cavity fill it);
@@ -168,5 +204,29 @@ mod tests {
         assert!((c.depth - 0.08).abs() < 0.015, "depth {}", c.depth);
         assert!(c.radius > 0.08 && c.radius < 0.16, "radius {}", c.radius);
         assert_eq!(c.splash, 2);
+    }
+
+    /// A conical dent's profile falls linearly to the level at its rim, and
+    /// its volume is the cone's, pi R^2 n / 3, to the lattice's resolution.
+    #[test]
+    fn a_conical_dents_profile_and_volume() {
+        let (dx, n, rim) = (0.005, 0.06, 0.12);
+        let f = bath(
+            lattice_block([-0.2, -0.2, 0.0], [0.2, 0.2, 0.2], dx)
+                .into_iter()
+                .filter(|p| p[2] < 0.2 - n * (1.0 - p[0].hypot(p[1]) / rim).max(0.0))
+                .collect(),
+        );
+        let p = profile(&f, [0.0, 0.0], 0.2, dx, dx, 0.18);
+        for &(r, d) in &p {
+            let want = n * (1.0 - r / rim).max(0.0);
+            assert!(
+                (d.unwrap() - want).abs() < 1.5 * dx,
+                "r {r}: {d:?} against {want}"
+            );
+        }
+        let v = cavity_volume(&p, dx, rim);
+        let cone = std::f64::consts::PI * rim * rim * n / 3.0;
+        assert!((v / cone - 1.0).abs() < 0.15, "volume {v} against {cone}");
     }
 }

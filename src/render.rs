@@ -572,7 +572,73 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
         plot::render(&fig, &out)?;
         written.push(out);
     }
+    if let Some(fig) = profile_figure(run)? {
+        let out = run.join("plot_cavity_profile.png");
+        plot::render(&fig, &out)?;
+        written.push(out);
+    }
     Ok(written)
+}
+
+/// Snapshots drawn in the profile figure, at most.
+const PROFILES_DRAWN: usize = 6;
+
+/// The surface about where lance 0's nozzle 0 lands, relative to the still
+/// level, at up to `PROFILES_DRAWN` snapshots spread over the run (from
+/// `cavity/profile_<step>.csv`); `None` without them.
+fn profile_figure(run: &Path) -> Result<Option<Figure>, String> {
+    let Ok(dir) = std::fs::read_dir(run.join(crate::run::PROFILE_DIR)) else {
+        return Ok(None);
+    };
+    let mut files: Vec<PathBuf> = dir
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    if files.is_empty() {
+        return Ok(None);
+    }
+    files.sort();
+    let stride = files.len().div_ceil(PROFILES_DRAWN);
+    let mut fig = Figure::new(
+        "Cavity profile where lance 0, nozzle 0 lands",
+        "distance from the landing point (m)",
+        "surface height over the still level (m)",
+    );
+    fig.legend = Legend::LowerRight;
+    for (k, path) in files.iter().rev().step_by(stride).rev().enumerate() {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let (header, rows) = csv_fields(path, &text)?;
+        let at = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .ok_or_else(|| format!("{}:1: no `{name}` column", path.display()))
+        };
+        let (l, n, t, r, d) = (
+            at("lance")?,
+            at("nozzle")?,
+            at("time")?,
+            at("distance")?,
+            at("depth")?,
+        );
+        let first = rows.iter().filter(|f| f[l] == "0" && f[n] == "0");
+        let time: f64 = first
+            .clone()
+            .next()
+            .and_then(|f| f[t].parse().ok())
+            .unwrap_or(f64::NAN);
+        let points = first
+            .filter_map(|f| Some((f[r].parse::<f64>().ok()?, -f[d].parse::<f64>().ok()?)))
+            .collect();
+        fig.series.push(Series::new(
+            format!("t = {time:.2} s"),
+            Style::Line,
+            k + 1,
+            points,
+        ));
+    }
+    Ok(Some(fig))
 }
 
 /// The header and the rows of a CSV file's `text`, split at commas; a row

@@ -592,9 +592,18 @@ fn a_run_writes_each_nozzles_landing_and_depth_and_plot_draws_them() {
             .skip(1)
             .all(|l| l.split(',').count() == head.split(',').count())
     );
+    // A cavity profile per snapshot: rings from each landing point.
+    let profiles = std::fs::read_dir(dir.join("out/cavity")).unwrap().count();
+    assert_eq!(profiles, diag.lines().count() - 1);
+    let p = std::fs::read_to_string(dir.join("out/cavity/profile_000000.csv")).unwrap();
+    assert!(p.starts_with(
+        "step,time,lance,nozzle,landing_x,landing_y,cavity_radius,cavity_volume,distance,depth\n"
+    ));
+    assert_eq!(p.lines().count(), 1 + 3 * 12, "{p}");
     let o = sphdem(&["plot", "out"], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("out/plot_nozzle_depths.png").exists());
+    assert!(dir.join("out/plot_cavity_profile.png").exists());
 }
 
 #[test]

@@ -33,7 +33,7 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
         }
         // Old snapshots would mix with the new run's: remove what sphdem
         // writes, nothing else.
-        for dir in FORMAT_DIRS.map(|(_, d)| d) {
+        for dir in snapshot_dirs() {
             let _ = std::fs::remove_dir_all(out.join(dir));
         }
         for file in RUN_FILES {
@@ -46,6 +46,14 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
             out.display()
         ))
     })
+}
+
+/// The folders of per-snapshot files: each format's and the cavity profiles'.
+fn snapshot_dirs() -> impl Iterator<Item = &'static str> {
+    FORMAT_DIRS
+        .into_iter()
+        .map(|(_, d)| d)
+        .chain([super::PROFILE_DIR])
 }
 
 /// Fails, naming the folder, when a file cannot be created in `dir` (a
@@ -67,7 +75,7 @@ pub fn check_writable(dir: &Path) -> Result<(), RunError> {
 /// Removes the particle files of steps after `step` (a run stopped later than
 /// its checkpoint left them); the resumed run writes its own.
 pub(super) fn remove_snapshots_after(dir: &Path, step: u64) -> Result<(), RunError> {
-    for (_, sub) in FORMAT_DIRS {
+    for sub in snapshot_dirs() {
         let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
             continue;
         };

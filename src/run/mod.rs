@@ -5,14 +5,13 @@
 pub mod checkpoint;
 mod folder;
 mod nozzles;
-/// Each lance nozzle's landing and band, written when a run starts.
-pub const NOZZLES_FILE: &str = "nozzles.csv";
 mod progress;
 mod report;
 
 pub use folder::{check_writable, prepare_output};
 pub use nozzles::{
-    NOZZLES_CSV_HEADER, NozzleJet, nozzle_jets, nozzle_table, nozzle_warnings, nozzles_csv,
+    NOZZLES_CSV_HEADER, NOZZLES_FILE, NozzleJet, PROFILE_DIR, cavity_profile_csv, nozzle_jets,
+    nozzle_table, nozzle_warnings, nozzles_csv,
 };
 pub use progress::{DiagnosticsCsv, RunProgress};
 pub use report::{dt_warnings, resolved_settings, source_report};
@@ -100,6 +99,12 @@ pub struct Summary {
 fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
     write_particles(sim, out)?;
     write_series(sim, out, &mut p.series)?;
+    if let Some(text) = cavity_profile_csv(sim) {
+        let dir = out.join(PROFILE_DIR);
+        std::fs::create_dir_all(&dir)?;
+        let file = dir.join(format!("profile_{:06}.csv", sim.state.step));
+        io::write_atomic(&file, |w| w.write_all(text.as_bytes()))?;
+    }
     let diag = &mut p.diagnostics;
     diag.record(sim);
     io::write_atomic(&out.join("diagnostics.csv"), |w| {

@@ -4,8 +4,10 @@
 //! a run writes them to `nozzles.csv` (which `sphdem plot` reads for the
 //! bands), and diagnostics.csv has a cavity depth column per landing.
 
+use crate::measures;
 use crate::simulation::Simulation;
 use crate::sources::{JetBand, Landing};
+use std::fmt::Write as _;
 
 /// One nozzle of one lance.
 #[derive(Debug, Clone)]
@@ -133,6 +135,9 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
         .collect()
 }
 
+/// Each lance nozzle's landing and band, written when a run starts.
+pub const NOZZLES_FILE: &str = "nozzles.csv";
+
 /// The header of `nozzles.csv`.
 pub const NOZZLES_CSV_HEADER: &str = "lance,nozzle,exit_x,exit_y,exit_z,inclination_deg,landing_x,landing_y,path,momentum_flow,momentum_number,depth_k6.4,depth_k7.8,blocked";
 
@@ -153,4 +158,48 @@ pub fn nozzles_csv(jets: &[NozzleJet]) -> String {
         ));
     }
     text
+}
+
+/// The folder of the cavity profiles, a CSV per snapshot.
+pub const PROFILE_DIR: &str = "cavity";
+
+/// Profiles reach this many water spacings from each landing point.
+const PROFILE_REACH: f64 = 12.0;
+
+/// The cavity's profile where each nozzle lands, for the snapshot's CSV:
+/// a row per ring one liquid spacing wide (depth empty where a ring holds
+/// no liquid), with the cavity's radius and volume. `None` without a still
+/// bath or a landing jet.
+pub fn cavity_profile_csv(sim: &Simulation) -> Option<String> {
+    let (a, level) = (sim.state.bath_phase?, sim.state.bath_level?);
+    let jets: Vec<NozzleJet> = nozzle_jets(sim)
+        .into_iter()
+        .filter(|j| j.landing.is_some())
+        .collect();
+    if jets.is_empty() {
+        return None;
+    }
+    let f = &sim.state.fluid[a];
+    let dx = sim.case.phases[a].spacing;
+    let h = sim.case.kernel.h;
+    let mut text = String::from(
+        "step,time,lance,nozzle,landing_x,landing_y,cavity_radius,cavity_volume,distance,depth\n",
+    );
+    for j in &jets {
+        let p = j.landing.expect("filtered").point;
+        let xy = [p[0], p[1]];
+        let radius = measures::cavity(f, xy, level, dx, h).radius;
+        let rings = measures::profile(f, xy, level, dx, dx, PROFILE_REACH * dx);
+        let volume = measures::cavity_volume(&rings, dx, radius);
+        for (r, d) in rings {
+            let depth = d.map_or(String::new(), |d| d.to_string());
+            writeln!(
+                text,
+                "{},{},{},{},{},{},{radius},{volume},{r},{depth}",
+                sim.state.step, sim.state.time, j.lance, j.nozzle, xy[0], xy[1]
+            )
+            .unwrap();
+        }
+    }
+    Some(text)
 }
