@@ -165,6 +165,28 @@ fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band() {
     assert_case("jet-cavity");
 }
 
+/// A real lance (case 9, full set only): four nozzles at 12 and 17.5
+/// degrees, each jet's depth where it lands within 35 % of its own
+/// Banks-Chandrasekhara band along its axis, its cavity centred within a
+/// spacing of r + h tan(theta), and shallower than one vertical jet of the
+/// same momentum flow. Known miss (839 s): the inclined jets dig 12-19 mm,
+/// 0.34-0.53 of their bands' shallow edges; the centres lie 8-15 mm outside
+/// r + h tan(theta) (one of eight beyond a spacing); the vertical 30 m/s jet
+/// digs 0.93 of its band; four jets dig shallower than one.
+#[test]
+#[ignore = "known miss, full set only (14 min): inclined 15 m/s jets dig 0.34-0.53 of their bands' shallow edge"]
+fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
+    let mut reports = validate::run_cases(Set::Full, &["lance-cavities".to_string()], |_| {});
+    let r = reports.remove(0);
+    for c in &r.checks {
+        println!(
+            "{}: {} (reference {}): {:?}",
+            c.metric, c.result, c.reference, c.status
+        );
+    }
+    assert_checks(&r, |_| true);
+}
+
 /// The report writer: the table, a row per check, the PNGs, and rows for
 /// information only counted apart.
 #[test]

@@ -9,6 +9,7 @@ pub mod cavity;
 mod export;
 pub mod free_jet;
 pub mod ladder;
+pub mod lance;
 mod report;
 mod suite;
 /// Tolerances, shared with the tests.
@@ -90,6 +91,12 @@ pub const CASES: &[CaseDef] = &[
         about: "jet cavity against Banks & Chandrasekhara",
         run: cavity::jet_cavity,
         cases: jet_cavity_cases,
+    },
+    CaseDef {
+        name: "lance-cavities",
+        about: "four inclined nozzles against Banks-Chandrasekhara per jet (full set only)",
+        run: lance::report,
+        cases: lance::cases,
     },
 ];
 

@@ -24,3 +24,6 @@ pub const FREE_JET_MOMENTUM: f64 = 0.05;
 /// Free jet: the half-width and the centre-line velocity against the
 /// self-similar round jet.
 pub const FREE_JET_PROFILE: f64 = 0.15;
+/// Real lance: each jet's depth may lie this fraction outside its own
+/// Banks-Chandrasekhara band (issue 14: jets of a lance scatter more).
+pub const LANCE_BAND: f64 = 0.35;
