@@ -88,13 +88,18 @@ impl DiagnosticsCsv {
             );
             write!(t, ",{level},{},{},{}", c.depth, c.radius, c.splash).unwrap();
             let spacing = sim.case.phases[a].spacing;
-            // Checkpoints written before the per-nozzle columns resume without them.
-            let per_nozzle = t
+            // As many as the header has: none for a checkpoint written before
+            // these columns, NaN for a nozzle that no longer lands (a late
+            // lance's bath level).
+            let columns = t
                 .lines()
                 .next()
-                .is_some_and(|head| head.contains(",cavity_depth_lance"));
-            for &p in landings(sim).1.iter().filter(|_| per_nozzle) {
-                let d = measures::depth_at(&sim.state.fluid[a], p, level, spacing);
+                .map_or(0, |head| head.matches(",cavity_depth_lance").count());
+            let points = landings(sim).1;
+            for k in 0..columns {
+                let d = points.get(k).map_or(f64::NAN, |&p| {
+                    measures::depth_at(&sim.state.fluid[a], p, level, spacing)
+                });
                 write!(t, ",{d}").unwrap();
             }
         }
