@@ -9,7 +9,7 @@
 //! the single one. shared/reference/validation.md, section 6b.
 
 use super::cases::{NamedCases, RunFailure};
-use super::cavity::{BATH_DEPTH, GAS_PHASE, RHO_WATER, SPACING};
+use super::cavity::{BATH_DEPTH, RHO_WATER, SPACING, tank_case};
 use super::report::{CaseReport, Check, Status, check};
 use super::{Set, tol};
 use crate::case;
@@ -35,41 +35,9 @@ const SEARCH: f64 = 3.0;
 const BLOW: f64 = 1.0;
 
 fn lance_case(nozzles: u32, inclination: f64, speed: f64, end: f64) -> String {
-    let w = HALF_WIDTH;
     let circle = if nozzles > 1 { CIRCLE } else { 0.0 };
-    format!(
-        r#"
-[simulation]
-end_time = {end}
-output_interval = 0.1
-cfl = 0.25
-artificial_viscosity = 0.05
-[kernel]
-h = 0.0375
-[domain]
-min = [-{w}, -{w}, 0.0]
-max = [{w}, {w}, 0.45]
-[[phase]]
-name = "water"
-kind = "liquid"
-rest_density = {RHO_WATER}
-spacing = {SPACING}
-sound_speed = 15.0
-viscosity = 1.0e-3
-{GAS_PHASE}
-[dem]
-stiffness = 5.0e4
-damping = 2.0
-friction = 0.5
-[[fill]]
-phase = "water"
-height = {BATH_DEPTH}
-[boundary]
-shape = "box"
-min = [-{w}, -{w}, 0.0]
-max = [{w}, {w}, 0.45]
-open_top = true
-[[lance]]
+    let lance = format!(
+        r#"[[lance]]
 phase = "gas"
 height = {HEIGHT}
 nozzles = {nozzles}
@@ -78,7 +46,8 @@ nozzle_circle_radius = {circle}
 nozzle_diameter = {SPACING}
 speed = {speed}
 "#
-    )
+    );
+    tank_case(HALF_WIDTH, &lance, end)
 }
 
 fn parse(text: &str) -> case::Case {

@@ -67,7 +67,17 @@ pub const F_SEARCH_MAX: f64 = 40.0;
 /// 1994; checked by the free-jet case), since a jet blown into void cannot
 /// develop that spread by entrainment.
 pub fn jet_case(height: f64, speed: f64, end: f64) -> String {
-    let w = TANK_HALF_WIDTH;
+    tank_case(
+        TANK_HALF_WIDTH,
+        &one_particle_lance(&format!("height = {height}"), speed),
+        end,
+    )
+}
+
+/// The water bath of the jet cases in a square open tank 2 x `half_width`
+/// wide, under the `[[lance]]` table `lance`, blowing until `end`.
+pub fn tank_case(half_width: f64, lance: &str, end: f64) -> String {
+    let w = half_width;
     format!(
         r#"
 [simulation]
@@ -87,7 +97,7 @@ rest_density = {RHO_WATER}
 spacing = {SPACING}
 sound_speed = 15.0
 viscosity = 1.0e-3
-{gas}
+{GAS_PHASE}
 [dem]
 stiffness = 5.0e4
 damping = 2.0
@@ -100,9 +110,7 @@ shape = "box"
 min = [-{w}, -{w}, 0.0]
 max = [{w}, {w}, 0.45]
 open_top = true
-{lance}"#,
-        gas = GAS_PHASE,
-        lance = one_particle_lance(&format!("height = {height}"), speed),
+{lance}"#
     )
 }
 
