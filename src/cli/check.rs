@@ -70,7 +70,7 @@ fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
         sim.mean_neighbours()
     );
     let stable = print_limits(&sim, fixed);
-    print_warnings(&sim, fixed, stable, gmag);
+    print_warnings(&sim, &jets, fixed, stable, gmag);
     Ok(())
 }
 
@@ -123,8 +123,15 @@ fn print_limits(sim: &Simulation, fixed: Option<f64>) -> f64 {
     stable
 }
 
-/// A sound speed too low for the flow, and a fixed dt above a limit.
-fn print_warnings(sim: &Simulation, fixed: Option<f64>, stable: f64, gmag: f64) {
+/// A sound speed too low for the flow, a nozzle that misses the bath, and
+/// a fixed dt above a limit.
+fn print_warnings(
+    sim: &Simulation,
+    jets: &[run::NozzleJet],
+    fixed: Option<f64>,
+    stable: f64,
+    gmag: f64,
+) {
     // Flow speeds the weakly compressible model must stay well below.
     let height: f64 = sim
         .case
@@ -142,7 +149,7 @@ fn print_warnings(sim: &Simulation, fixed: Option<f64>, stable: f64, gmag: f64) 
             );
         }
     }
-    for w in run::nozzle_warnings(sim, &run::nozzle_jets(sim)) {
+    for w in run::nozzle_warnings(sim, jets) {
         println!("  warning: {w}");
     }
     let warnings = run::dt_warnings(sim);
