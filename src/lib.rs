@@ -19,6 +19,7 @@ pub mod plot;
 pub mod render;
 pub mod run;
 pub mod scheme;
+pub mod signal;
 pub mod simulation;
 pub mod sources;
 pub mod validate;

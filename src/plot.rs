@@ -86,6 +86,38 @@ impl Figure {
     }
 }
 
+impl Figure {
+    /// Amplitude spectra (Hz, amplitude), one line each, with a dashed
+    /// black vertical line at each marked frequency (label, Hz) as tall as
+    /// the highest amplitude: the sloshing modes under a cavity's spectrum.
+    pub fn spectra(
+        title: impl Into<String>,
+        y_label: impl Into<String>,
+        spectra: Vec<(String, Vec<(f64, f64)>)>,
+        marks: &[(String, f64)],
+    ) -> Self {
+        let mut fig = Figure::new(title, "frequency (Hz)", y_label);
+        fig.legend = Legend::UpperRight;
+        let top = spectra
+            .iter()
+            .flat_map(|s| s.1.iter().map(|p| p.1))
+            .fold(0.0, f64::max);
+        for (label, f) in marks {
+            fig.series.push(Series::new(
+                label.clone(),
+                Style::Dashed,
+                0,
+                vec![(*f, 0.0), (*f, top)],
+            ));
+        }
+        for (k, (label, points)) in spectra.into_iter().enumerate() {
+            fig.series
+                .push(Series::new(label, Style::Line, k + 1, points));
+        }
+        fig
+    }
+}
+
 const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
     RGBColor(31, 119, 180),

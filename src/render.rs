@@ -577,7 +577,84 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
         plot::render(&fig, &out)?;
         written.push(out);
     }
+    let depths: Vec<(String, Vec<f64>)> = bands
+        .iter()
+        .filter_map(|(name, _)| Some((name.clone(), col(name)?.clone())))
+        .collect();
+    let still = col("still_level").and_then(|v| v.iter().copied().find(|x| x.is_finite()));
+    if let Some(level) = still
+        && let Some(fig) = spectrum_figure(run, time, &depths, level)?
+    {
+        let out = run.join("plot_cavity_spectrum.png");
+        plot::render(&fig, &out)?;
+        written.push(out);
+    }
     Ok(written)
+}
+
+/// Highest frequency of the cavity spectrum (Hz): above the 3-16 Hz of
+/// published water models.
+const SPECTRUM_F_MAX: f64 = 20.0;
+
+/// Sloshing modes marked on the cavity spectrum, at most.
+const MODES_MARKED: usize = 6;
+
+/// The amplitude spectrum of each nozzle's cavity depth over the second
+/// half of the run, up to the snapshots' Nyquist frequency, with the
+/// vessel's sloshing modes (the bath's surface at `level`) marked, so that
+/// the cavity's own oscillation can be told from the bath's sloshing.
+/// `None` with fewer than four snapshots in that half.
+fn spectrum_figure(
+    run: &Path,
+    time: &[f64],
+    depths: &[(String, Vec<f64>)],
+    level: f64,
+) -> Result<Option<Figure>, String> {
+    let t_end = time.iter().copied().fold(0.0, f64::max);
+    let from = time.partition_point(|&t| t <= 0.5 * t_end);
+    let window = &time[from..];
+    if window.len() < 4 {
+        return Ok(None);
+    }
+    let step = (window[window.len() - 1] - window[0]) / (window.len() - 1) as f64;
+    let f_max = SPECTRUM_F_MAX.min(0.5 / step);
+    let spectra: Vec<(String, Vec<(f64, f64)>)> = depths
+        .iter()
+        .map(|(name, depth)| {
+            let samples: Vec<(f64, f64)> = window
+                .iter()
+                .zip(&depth[from..])
+                .filter(|p| p.1.is_finite())
+                .map(|(&t, &d)| (t, 1e3 * d))
+                .collect();
+            (
+                name.trim_start_matches("cavity_depth_").replace('_', " "),
+                crate::signal::spectrum(&samples, f_max),
+            )
+        })
+        .filter(|s| !s.1.is_empty())
+        .collect();
+    if spectra.is_empty() {
+        return Ok(None);
+    }
+    let case = crate::case::load(&run.join("settings.toml"), &[]).map_err(|e| e.to_string())?;
+    let g = crate::math::norm(case.simulation.gravity);
+    let (tank, modes) = crate::vessel::Vessel::of(&case)
+        .sloshing_modes(level, g, f_max)
+        .unwrap_or_else(|| ("no vessel with a free surface".into(), Vec::new()));
+    let marks: Vec<(String, f64)> = modes
+        .into_iter()
+        .take(MODES_MARKED)
+        .map(|((m, n), f)| (format!("sloshing ({m}, {n}) {f:.2} Hz"), f))
+        .collect();
+    let mut fig = Figure::spectra(
+        format!("Cavity depth spectrum, {:.2}-{t_end:.2} s", window[0]),
+        "amplitude (mm)",
+        spectra,
+        &marks,
+    );
+    fig.x_label = format!("frequency (Hz); dashed: sloshing of {tank}");
+    Ok(Some(fig))
 }
 
 /// Snapshots drawn in the profile figure, at most.

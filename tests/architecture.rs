@@ -9,6 +9,7 @@ use std::path::Path;
 /// The library's top-level modules, bottom up.
 const LAYERS: &[&str] = &[
     "math",
+    "signal",
     "particles",
     "plot",
     "examples",

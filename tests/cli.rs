@@ -544,11 +544,12 @@ fn check_prints_a_row_per_nozzle_and_warns_of_a_jet_that_meets_the_wall() {
 
 /// A run with an inclined lance writes `nozzles.csv` (a row per nozzle:
 /// where it lands, its share of M, its band), a depth column per nozzle in
-/// diagnostics.csv, and `sphdem plot` draws those depths with the bands.
+/// diagnostics.csv, and `sphdem plot` draws those depths with the bands,
+/// the profiles, and the depths' spectrum over the second half of the run.
 #[test]
 fn a_run_writes_each_nozzles_landing_and_depth_and_plot_draws_them() {
     let dir = tempdir("nozzles");
-    let text = common::jet_case("wcsph", "end_time = 0.004\noutput_interval = 0.002")
+    let text = common::jet_case("wcsph", "end_time = 0.016\noutput_interval = 0.001")
         .replace("height = 0.03\n", "height = 0.03\ninclination_deg = 15.0\n");
     std::fs::write(dir.join("case.toml"), text).unwrap();
     let o = sphdem(&["run", "case.toml", "--out", "out", "--quiet"], &dir);
@@ -604,6 +605,7 @@ fn a_run_writes_each_nozzles_landing_and_depth_and_plot_draws_them() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("out/plot_nozzle_depths.png").exists());
     assert!(dir.join("out/plot_cavity_profile.png").exists());
+    assert!(dir.join("out/plot_cavity_spectrum.png").exists());
 }
 
 #[test]

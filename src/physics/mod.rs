@@ -1,7 +1,8 @@
 //! The physics of the method as formulas, apart from the particle loops
 //! that apply them (`crate::passes`): kernels, equations of state, each
 //! scheme's SPH pair terms, the wall boundary model, surface tension,
-//! buoyancy, the DEM contact law, and the numerical constants.
+//! buoyancy, the DEM contact law, the numerical constants, and the
+//! sloshing modes that the measures are read against.
 
 pub mod buoyancy;
 pub mod contact;
@@ -10,5 +11,6 @@ pub mod kernels;
 pub mod numerics;
 pub mod pair;
 pub mod phase;
+pub mod sloshing;
 pub mod surface;
 pub mod wall;

@@ -12,6 +12,7 @@ mod profile;
 use crate::Real;
 use crate::case::{Case, ConverterCfg, DrumAxis, DrumCfg, Shape};
 use crate::geometry;
+use crate::physics::sloshing::{self, Mode};
 
 /// The vessel the walls sample: where fills go and what counts as leakage.
 pub enum Vessel {
@@ -117,6 +118,36 @@ impl Vessel {
                     !open_end && !inside(p)
                 })
             }
+        }
+    }
+
+    /// The sloshing modes of a bath whose still surface lies at `level`
+    /// (`crate::physics::sloshing`), up to `f_max`, with the tank they were
+    /// computed for: a box as itself (the even modes a central jet
+    /// excites); a converter as the upright cylinder of its free surface's
+    /// radius and the bath's depth, an approximation that leaves out the
+    /// lower cone. `None` without a vessel, for the drum, or with the level
+    /// outside the vessel.
+    pub fn sloshing_modes(&self, level: Real, g: Real, f_max: Real) -> Option<(String, Vec<Mode>)> {
+        match self {
+            Vessel::Box { min, max, .. } if level > min[2] => {
+                let (lx, ly, depth) = (max[0] - min[0], max[1] - min[1], level - min[2]);
+                Some((
+                    format!("a {lx:.3} x {ly:.3} m box {depth:.3} m deep (m, n even)"),
+                    sloshing::rectangular(lx, ly, depth, g, f_max),
+                ))
+            }
+            Vessel::Converter(c) => {
+                let radius = c.radius_at(level)?;
+                let depth = level - c.lowest_z();
+                (depth > 0.0).then(|| {
+                    (
+                        format!("a cylinder r = {radius:.3} m, {depth:.3} m deep (cone left out)"),
+                        sloshing::cylindrical(radius, depth, g, f_max),
+                    )
+                })
+            }
+            _ => None,
         }
     }
 }

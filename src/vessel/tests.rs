@@ -688,3 +688,36 @@ fn drum_fill_is_inside_and_has_the_drum_volume() {
         "{filled} vs {expected}"
     );
 }
+
+/// The sloshing modes are those of the tank the bath fills: a box's from
+/// its sides and the depth over its floor; the default converter's (a cone
+/// from r = 0.4125 m at 0.03 m to 0.725 m at 0.53 m) from the cylinder of
+/// its free surface, r = 0.7094 m at 0.505 m, 0.475 m deep, whose lowest
+/// mode (1, 1) lies at 0.74 Hz by hand.
+#[test]
+fn sloshing_modes_come_from_the_free_surface_and_the_depth_of_the_bath() {
+    use super::Vessel;
+    use crate::physics::sloshing;
+    let g = 9.81;
+    let tank = Vessel::Box {
+        min: [-0.18, -0.18, 0.0],
+        max: [0.18, 0.18, 0.45],
+        open_top: true,
+        periodic: [false; 3],
+    };
+    let (_, modes) = tank.sloshing_modes(0.12, g, 20.0).unwrap();
+    assert_eq!(modes, sloshing::rectangular(0.36, 0.36, 0.12, g, 20.0));
+    let converter = Vessel::Converter(ConverterCfg::default());
+    let (what, modes) = converter.sloshing_modes(0.505, g, 20.0).unwrap();
+    let r = 0.4125 + 0.3125 * 0.475 / 0.5;
+    assert!(what.contains("0.709") && what.contains("0.475"), "{what}");
+    let k = 1.84118 / r;
+    let f11 = (g * k * (k * 0.475).tanh()).sqrt() / TAU;
+    assert_eq!(modes[0].0, (1, 1));
+    assert!(
+        (modes[0].1 - f11).abs() < 1e-9 && (f11 - 0.74).abs() < 0.01,
+        "{f11}"
+    );
+    assert!(converter.sloshing_modes(2.0, g, 20.0).is_none());
+    assert!(tank.sloshing_modes(-0.1, g, 20.0).is_none());
+}

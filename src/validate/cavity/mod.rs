@@ -10,17 +10,15 @@
 //! case too. References: shared/reference/validation.md, section 6.
 
 mod report;
-mod signal;
 
 use super::cases::{NamedCases, RunFailure};
 use super::{Set, tol};
 use crate::case;
 use crate::measures;
+use crate::signal::{dominant_frequency, spectrum, window_stats, windowed};
 use crate::simulation::Simulation;
 use crate::sources;
 pub use report::{jet_cavity, series_figure};
-pub use signal::{box_sloshing, dominant_frequency, spectrum};
-use signal::{window_stats, windowed};
 
 /// Still bath depth, tank half-width and water spacing of the tank.
 pub const BATH_DEPTH: f64 = 0.12;

@@ -3,9 +3,9 @@
 
 use super::{
     BAND_METRIC, BATH_DEPTH, Blow, F_SEARCH_MAX, FREQUENCY_METRIC, FULL_BLOW, K_BAND,
-    MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time,
-    box_sloshing, sweep,
+    MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time, sweep,
 };
+use crate::physics::sloshing;
 use crate::plot::{Figure, Legend, Series, Style};
 use crate::sources;
 use crate::validate::report::{CaseReport, Check, Status, check};
@@ -329,9 +329,9 @@ pub fn series_figure(blows: &[Blow]) -> Figure {
 
 /// The tank's sloshing modes that a central jet excites (m and n even),
 /// lowest first, up to `F_SEARCH_MAX`.
-fn tank_modes() -> Vec<((u32, u32), f64)> {
+fn tank_modes() -> Vec<sloshing::Mode> {
     let side = 2.0 * TANK_HALF_WIDTH;
-    box_sloshing(side, side, BATH_DEPTH, 9.81, F_SEARCH_MAX)
+    sloshing::rectangular(side, side, BATH_DEPTH, 9.81, F_SEARCH_MAX)
 }
 
 /// Information rows: the tank's sloshing frequencies, and the mode nearest
@@ -375,31 +375,24 @@ fn sloshing_rows(checks: &mut Vec<Check>, blows: &[Blow]) {
 /// The amplitude spectrum of each blow's depth over its window, with the
 /// tank's sloshing frequencies as vertical lines.
 fn spectrum_figure(blows: &[Blow]) -> Figure {
-    let mut fig = Figure::new(
-        "Jet cavity: spectrum of the depth over the averaging window",
-        "frequency (Hz)",
-        "amplitude (mm)",
-    );
-    fig.legend = Legend::UpperRight;
-    let top = blows
+    let marks: Vec<(String, f64)> = tank_modes()
+        .into_iter()
+        .take(4)
+        .map(|((m, n), f)| (format!("sloshing ({m}, {n}) {f:.2} Hz"), f))
+        .collect();
+    let spectra = blows
         .iter()
-        .flat_map(|b| b.spectrum.iter().map(|p| 1e3 * p.1))
-        .fold(0.0, f64::max);
-    for ((m, n), f) in tank_modes().into_iter().take(4) {
-        fig.series.push(Series::new(
-            format!("sloshing ({m}, {n}) {f:.2} Hz"),
-            Style::Dashed,
-            0,
-            vec![(f, 0.0), (f, top)],
-        ));
-    }
-    for (k, b) in blows.iter().enumerate() {
-        fig.series.push(Series::new(
-            format!("{:.2} m, {} m/s", b.height, b.speed),
-            Style::Line,
-            k + 1,
-            b.spectrum.iter().map(|&(f, a)| (f, 1e3 * a)).collect(),
-        ));
-    }
-    fig
+        .map(|b| {
+            (
+                format!("{:.2} m, {} m/s", b.height, b.speed),
+                b.spectrum.iter().map(|&(f, a)| (f, 1e3 * a)).collect(),
+            )
+        })
+        .collect();
+    Figure::spectra(
+        "Jet cavity: spectrum of the depth over the averaging window",
+        "amplitude (mm)",
+        spectra,
+        &marks,
+    )
 }

@@ -1,6 +1,6 @@
 use super::report::report;
-use super::signal::window_stats;
 use super::*;
+use crate::signal::{dominant_frequency, spectrum, window_stats};
 use crate::validate::Set;
 use crate::validate::report::{CaseReport, Status};
 use std::f64::consts::PI;
@@ -141,28 +141,9 @@ fn the_case_blows_at_the_height_and_speed_asked() {
     assert_eq!(case.simulation.end_time, 0.6);
 }
 
-/// The sloshing modes of the validation tank: the lowest a central jet
-/// excites, (2, 0), from omega^2 = g k tanh(k H) by hand, and the spectrum
-/// of a sine gives its amplitude at its frequency.
+/// The spectrum of a sine gives its amplitude at its frequency.
 #[test]
-fn the_tanks_sloshing_modes_and_a_sines_spectrum() {
-    let modes = box_sloshing(0.36, 0.36, 0.12, 9.81, 40.0);
-    let k = 2.0 * std::f64::consts::PI / 0.36;
-    let f20 = (9.81 * k * (k * 0.12).tanh()).sqrt() / (2.0 * std::f64::consts::PI);
-    assert_eq!(modes[0].0, (0, 2));
-    assert!(
-        (modes[0].1 - f20).abs() < 1e-12 && (f20 - 2.05).abs() < 0.01,
-        "{f20}"
-    );
-    assert!(
-        modes
-            .iter()
-            .all(|((m, n), f)| m % 2 == 0 && n % 2 == 0 && *f <= 40.0)
-    );
-    assert!(
-        modes.windows(2).all(|w| w[0].1 < w[1].1),
-        "one of each frequency"
-    );
+fn a_sines_spectrum_peaks_at_its_frequency_with_its_amplitude() {
     let s: Vec<(f64, f64)> = (0..=2000)
         .map(|i| {
             let t = i as f64 * 1e-3;

@@ -1,10 +1,11 @@
-//! Statistics of a sampled depth series with uneven steps: windowed time
-//! means, their error, and the dominant frequency.
+//! Statistics of a series sampled at uneven steps (sphdem's steps follow
+//! the CFL limit): windowed time means, their error, the amplitude
+//! spectrum and the dominant frequency.
 
 use std::f64::consts::PI;
 
 /// The samples with window.0 < t <= window.1.
-pub(super) fn windowed(series: &[(f64, f64)], window: (f64, f64)) -> Vec<(f64, f64)> {
+pub fn windowed(series: &[(f64, f64)], window: (f64, f64)) -> Vec<(f64, f64)> {
     series
         .iter()
         .filter(|p| p.0 > window.0 && p.0 <= window.1 + 1e-12)
@@ -24,16 +25,16 @@ fn time_mean(samples: &[(f64, f64)], t_before: f64) -> f64 {
     if span > 0.0 { sum / span } else { 0.0 }
 }
 
-pub(super) struct WindowStats {
-    pub(super) mean: f64,
-    pub(super) error: f64,
-    pub(super) rms: f64,
+pub struct WindowStats {
+    pub mean: f64,
+    pub error: f64,
+    pub rms: f64,
 }
 
 /// Time-averaged mean over `window`, its standard error from the means of
 /// the window's four quarters (correlated samples within a quarter count
 /// once), and the RMS about the mean.
-pub(super) fn window_stats(series: &[(f64, f64)], window: (f64, f64)) -> WindowStats {
+pub fn window_stats(series: &[(f64, f64)], window: (f64, f64)) -> WindowStats {
     let all = windowed(series, window);
     let mean = time_mean(&all, window.0);
     let quarter = (window.1 - window.0) / 4.0;
@@ -141,30 +142,4 @@ pub fn dominant_frequency(samples: &[(f64, f64)], f_max: f64) -> Option<f64> {
         }
     }
     Some(f)
-}
-
-/// The free-surface sloshing modes (m, n) of an open rectangular tank
-/// `lx` x `ly` with liquid `depth` deep, by linear potential theory:
-/// omega^2 = g k tanh(k depth), k = pi sqrt((m / lx)^2 + (n / ly)^2)
-/// (Ibrahim 2005, Liquid Sloshing Dynamics, ch. 1). Those that a jet on
-/// the tank's centre excites, m and n even, up to `f_max`, lowest first,
-/// one of each frequency.
-pub fn box_sloshing(lx: f64, ly: f64, depth: f64, g: f64, f_max: f64) -> Vec<((u32, u32), f64)> {
-    let mut modes = Vec::new();
-    for m in (0..=40).step_by(2) {
-        for n in (0..=40).step_by(2) {
-            if m + n == 0 {
-                continue;
-            }
-            let k = PI * ((m as f64 / lx).powi(2) + (n as f64 / ly).powi(2)).sqrt();
-            let f = (g * k * (k * depth).tanh()).sqrt() / (2.0 * PI);
-            if f <= f_max {
-                modes.push(((m, n), f));
-            }
-        }
-    }
-    modes.sort_by(|a, b| a.1.total_cmp(&b.1));
-    // A square tank's (m, n) and (n, m) are one frequency: listed once.
-    modes.dedup_by(|a, b| (a.1 - b.1).abs() <= 1e-12 * b.1);
-    modes
 }
