@@ -20,7 +20,8 @@ pub fn still_level(f: &PhaseParticles, spacing: Real) -> Option<Real> {
 /// The cavity under a lance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cavity {
-    /// Still level minus the liquid surface height on the axis (m).
+    /// Still level minus the deepest point of the liquid surface within one
+    /// spacing of the axis (m).
     pub depth: Real,
     /// Distance from the axis at which the surface is back within a quarter
     /// of the depth (and one spacing) of the still level (m); 0 without a cavity.
@@ -30,58 +31,119 @@ pub struct Cavity {
     pub splash: u64,
 }
 
-/// Height of the liquid surface among the particles whose distance from the
-/// axis lies in [r0, r1): the top of the continuous column, climbing from the
-/// lowest particle until a vertical gap of over two spacings (so droplets
-/// above a cavity are not mistaken for its bottom). None when empty.
-fn surface_in_ring(
+/// A liquid particle lies under the surface when another lies above it by
+/// `COVER_FROM` to `COVER_TO` spacings, less than `COVER_RADIUS` spacings
+/// to its side and within a cone of half-angle atan(`COVER_CONE`) = 37
+/// degrees from the vertical. A neighbour of the same layer, or one higher
+/// up a cavity's wall, does not cover it (the cone is narrower than the
+/// steepest wall of a Gaussian cavity two spacings deep and 1.5 wide);
+/// two layers of reach find a particle over every buried one, whatever the
+/// packing (one layer, 0.75 spacing wide, left particles of a settled bath
+/// uncovered up to 7 spacings deep).
+const COVER_RADIUS: Real = 1.0;
+const COVER_FROM: Real = 0.25;
+const COVER_TO: Real = 2.5;
+const COVER_CONE: Real = 0.75;
+
+/// The liquid surface among the particles whose distance from `point` lies
+/// in [r0, r1): the height (centre plus half a spacing) of each particle of
+/// the continuous body there (climbing from the lowest particle until a
+/// vertical gap of over two spacings, so droplets above a cavity are left
+/// out) that no particle covers. The surface is where liquid particles end,
+/// not the highest of them: a ring's or a column's highest particle lies on
+/// the cavity's wall, which made a narrow cavity read as a fraction of its
+/// depth (a third at a width of 1.5 spacings).
+fn surface_heights(
     f: &PhaseParticles,
-    axis: [Real; 2],
-    r0: Real,
-    r1: Real,
+    point: [Real; 2],
+    (r0, r1): (Real, Real),
     spacing: Real,
-    scratch: &mut Vec<Real>,
-) -> Option<Real> {
-    scratch.clear();
+    near: &mut Vec<[Real; 3]>,
+) -> Vec<Real> {
+    let cover = COVER_RADIUS * spacing;
+    let (lo, hi) = ((r0 - cover).max(0.0), r1 + cover);
+    near.clear();
     for i in 0..f.len() {
-        let (dx, dy) = (f.pos.x[i] - axis[0], f.pos.y[i] - axis[1]);
+        let (dx, dy) = (f.pos.x[i] - point[0], f.pos.y[i] - point[1]);
         let r2 = dx * dx + dy * dy;
-        if r2 >= r0 * r0 && r2 < r1 * r1 {
-            scratch.push(f.pos.z[i]);
+        if r2 >= lo * lo && r2 < hi * hi {
+            near.push([dx, dy, f.pos.z[i]]);
         }
     }
-    scratch.sort_unstable_by(Real::total_cmp);
-    let first = *scratch.first()?;
-    let mut top = first;
-    for &z in &scratch[1..] {
-        if z - top > 2.0 * spacing {
-            break;
+    near.sort_unstable_by(|a, b| a[2].total_cmp(&b[2]));
+    let inside = |p: &[Real; 3]| {
+        let r2 = p[0] * p[0] + p[1] * p[1];
+        r2 >= r0 * r0 && r2 < r1 * r1
+    };
+    let mut body_top = None;
+    for p in near.iter().filter(|p| inside(p)) {
+        match body_top {
+            Some(top) if p[2] - top > 2.0 * spacing => break,
+            _ => body_top = Some(p[2]),
         }
-        top = z;
     }
-    Some(top + 0.5 * spacing)
+    let Some(top) = body_top else {
+        return Vec::new();
+    };
+    let (from, to) = (COVER_FROM * spacing, COVER_TO * spacing);
+    near.iter()
+        .enumerate()
+        .filter(|(_, p)| inside(p) && p[2] <= top)
+        .filter(|&(k, p)| {
+            !near[k + 1..]
+                .iter()
+                .take_while(|q| q[2] - p[2] <= to)
+                .any(|q| {
+                    let dz = q[2] - p[2];
+                    dz > from && (q[0] - p[0]).hypot(q[1] - p[1]) < cover.min(COVER_CONE * dz)
+                })
+        })
+        .map(|(_, p)| p[2] + 0.5 * spacing)
+        .collect()
 }
 
-/// Radius of the column whose surface gives a cavity's depth, in spacings.
-const AXIS_COLUMN: Real = 1.5;
+/// The mean surface height of the ring [r0, r1) about `axis`; None when it
+/// holds no liquid.
+fn ring_surface(
+    f: &PhaseParticles,
+    axis: [Real; 2],
+    ring: (Real, Real),
+    spacing: Real,
+    near: &mut Vec<[Real; 3]>,
+) -> Option<Real> {
+    let s = surface_heights(f, axis, ring, spacing, near);
+    (!s.is_empty()).then(|| s.iter().sum::<Real>() / s.len() as Real)
+}
+
+/// Radii of the columns searched for a cavity's deepest point, in spacings:
+/// the first that holds a surface particle.
+const AXIS_COLUMNS: [Real; 2] = [1.0, 1.5];
+
+/// The deepest point of the liquid surface within one spacing of `point`
+/// (1.5 if none lies within one); None where there is no liquid.
+fn deepest_surface(
+    f: &PhaseParticles,
+    point: [Real; 2],
+    spacing: Real,
+    near: &mut Vec<[Real; 3]>,
+) -> Option<Real> {
+    AXIS_COLUMNS.iter().find_map(|c| {
+        surface_heights(f, point, (0.0, c * spacing), spacing, near)
+            .into_iter()
+            .reduce(Real::min)
+    })
+}
 
 /// The cavity depth alone at `point` (x, y): the still `level` minus the
-/// liquid surface in the column of [`cavity`]; 0 where there is no liquid.
+/// deepest point of the liquid surface within a spacing; 0 where there is
+/// no liquid.
 pub fn depth_at(f: &PhaseParticles, point: [Real; 2], level: Real, spacing: Real) -> Real {
-    surface_in_ring(
-        f,
-        point,
-        0.0,
-        AXIS_COLUMN * spacing,
-        spacing,
-        &mut Vec::new(),
-    )
-    .map_or(0.0, |s| level - s)
+    deepest_surface(f, point, spacing, &mut Vec::new()).map_or(0.0, |s| level - s)
 }
 
 /// The cavity's profile about `point` (x, y): for rings `width` wide out to
-/// `reach`, (the ring's mid radius, the still `level` minus its liquid
-/// surface, `None` where the ring holds no liquid).
+/// `reach`, (the ring's mid radius, the still `level` minus the ring's mean
+/// liquid surface, `None` where the ring holds no liquid).
 pub fn profile(
     f: &PhaseParticles,
     point: [Real; 2],
@@ -90,13 +152,13 @@ pub fn profile(
     width: Real,
     reach: Real,
 ) -> Vec<(Real, Option<Real>)> {
-    let mut scratch = Vec::new();
+    let mut near = Vec::new();
     let rings = (reach / width).ceil() as usize;
     (0..rings)
         .map(|k| {
-            let (r0, r1) = (k as Real * width, (k + 1) as Real * width);
-            let depth = surface_in_ring(f, point, r0, r1, spacing, &mut scratch).map(|s| level - s);
-            (0.5 * (r0 + r1), depth)
+            let ring = (k as Real * width, (k + 1) as Real * width);
+            let depth = ring_surface(f, point, ring, spacing, &mut near).map(|s| level - s);
+            (0.5 * (ring.0 + ring.1), depth)
         })
         .collect()
 }
@@ -116,14 +178,12 @@ pub fn cavity_volume(profile: &[(Real, Option<Real>)], width: Real, radius: Real
 }
 
 /// Cavity depth and radius around the vertical axis through `axis`, and the
-/// splash count, of liquid `f` against its still `level`. The axis column
-/// has radius 1.5 spacings (wider, the walls of a narrow cavity fill it);
-/// rings of width h step outwards.
+/// splash count, of liquid `f` against its still `level`: the depth at the
+/// surface's deepest point within a spacing of the axis; rings of width h
+/// step outwards to the radius.
 pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h: Real) -> Cavity {
-    let mut scratch = Vec::new();
-    let r_axis = AXIS_COLUMN * spacing;
-    let depth =
-        surface_in_ring(f, axis, 0.0, r_axis, spacing, &mut scratch).map_or(0.0, |s| level - s);
+    let mut near = Vec::new();
+    let depth = deepest_surface(f, axis, spacing, &mut near).map_or(0.0, |s| level - s);
     let r_max = (0..f.len())
         .map(|i| {
             let (dx, dy) = (f.pos.x[i] - axis[0], f.pos.y[i] - axis[1]);
@@ -134,10 +194,10 @@ pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h
     let mut radius = 0.0;
     if depth > spacing {
         let back = (0.25 * depth).max(spacing);
-        let mut r = r_axis;
+        let mut r = AXIS_COLUMNS[1] * spacing;
         radius = r_max;
         while r < r_max {
-            if let Some(s) = surface_in_ring(f, axis, r, r + h, spacing, &mut scratch)
+            if let Some(s) = ring_surface(f, axis, (r, r + h), spacing, &mut near)
                 && level - s < back
             {
                 radius = r;
@@ -204,6 +264,82 @@ mod tests {
         assert!((c.depth - 0.08).abs() < 0.015, "depth {}", c.depth);
         assert!(c.radius > 0.08 && c.radius < 0.16, "radius {}", c.radius);
         assert_eq!(c.splash, 2);
+    }
+
+    /// A smooth Gaussian cavity n0 exp(-r^2 / b^2) pressed into a jittered
+    /// lattice (each column shifted down by the cavity's depth there, every
+    /// particle then moved up to 0.15 spacing), at four offsets of the
+    /// lattice from the axis: the measured depth is its n0 within 20 %
+    /// (mean within 10 %) for widths b of 1.5 to 3 spacings. The highest
+    /// particle of a column 1.5 spacings wide, the measure before, read
+    /// 0.37-0.73 of n0 on average on such cavities.
+    #[test]
+    fn a_narrow_smooth_cavity_is_measured_at_its_deepest_point() {
+        let (dx, level) = (0.01, 0.12);
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut jitter = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
+        };
+        for b in [1.5 * dx, 2.0 * dx, 3.0 * dx] {
+            let n0 = 2.0 * dx;
+            let mut ratios = Vec::new();
+            for off in [[0.0, 0.0], [0.5, 0.0], [0.5, 0.5], [0.3, 0.1]] {
+                let pts = lattice_block([-0.1, -0.1, 0.0], [0.1, 0.1, level], dx)
+                    .into_iter()
+                    .map(|p| {
+                        let (x, y) = (p[0] + off[0] * dx, p[1] + off[1] * dx);
+                        let dent = n0 * (-(x * x + y * y) / (b * b)).exp();
+                        [x + jitter(), y + jitter(), p[2] - dent + jitter()]
+                    })
+                    .filter(|p| p[2] > 0.0)
+                    .collect();
+                let c = cavity(&bath(pts), [0.0, 0.0], level, dx, 0.025);
+                ratios.push(c.depth / n0);
+            }
+            let mean = ratios.iter().sum::<Real>() / ratios.len() as Real;
+            assert!(
+                ratios.iter().all(|r| (r - 1.0).abs() < 0.2) && (mean - 1.0).abs() < 0.1,
+                "b = {b}: depth / n0 = {ratios:?}"
+            );
+        }
+    }
+
+    /// A flat bath whose particles lie up to 0.3 spacing off their lattice,
+    /// and one packed face-centred (each layer shifted by half a spacing):
+    /// no buried particle reads as the surface anywhere, so the depth is
+    /// zero within half a spacing at every point.
+    #[test]
+    fn a_disordered_flat_bath_reads_flat_everywhere() {
+        let (dx, level) = (0.01, 0.1);
+        let mut seed = 7_u64;
+        let mut jitter = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
+        };
+        let lattice = lattice_block([-0.1, -0.1, 0.0], [0.1, 0.1, level], dx);
+        let jittered: Vec<_> = lattice
+            .iter()
+            .map(|p| [p[0] + jitter(), p[1] + jitter(), p[2] + jitter()])
+            .collect();
+        let staggered: Vec<_> = lattice
+            .iter()
+            .map(|p| {
+                let odd = ((p[2] / dx) as i64 % 2) as Real;
+                [p[0] + 0.5 * dx * odd, p[1] + 0.5 * dx * odd, p[2]]
+            })
+            .collect();
+        for pts in [jittered, staggered] {
+            let f = bath(pts);
+            let level = still_level(&f, dx).unwrap();
+            for i in -3..=3 {
+                for j in -3..=3 {
+                    let at = [0.021 * i as Real, 0.017 * j as Real];
+                    let d = depth_at(&f, at, level, dx);
+                    assert!(d.abs() < 0.5 * dx, "{at:?}: depth {d}");
+                }
+            }
+        }
     }
 
     /// A conical dent's profile falls linearly to the level at its rim, and

@@ -2,7 +2,7 @@
 //! notes, and the figures.
 
 use super::{
-    BAND_METRIC, BATH_DEPTH, Blow, F_SEARCH_MAX, FREQUENCY_METRIC, FULL_BLOW, K_BAND,
+    BAND_METRIC, BATH_DEPTH, Blow, FALL_METRIC, HIGHEST_METRIC, F_SEARCH_MAX, FREQUENCY_METRIC, FULL_BLOW, K_BAND,
     MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time, sweep,
 };
 use crate::physics::sloshing;
@@ -139,7 +139,7 @@ fn depth_checks(checks: &mut Vec<Check>, blows: &[Blow]) {
     let highest_shallowest =
         by_height.len() == 3 && by_height[2] < by_height[0] && by_height[2] < by_height[1];
     checks.push(check(
-        "the highest lance (0.24 m) digs the shallowest cavity (0.12, 0.18, 0.24 m at 15 m/s)",
+        &format!("{HIGHEST_METRIC} (0.12, 0.18, 0.24 m at 15 m/s)"),
         "monotone (Banks-Chandrasekhara)",
         listed.clone(),
         "0.24 m shallower than 0.12 and 0.18 m",
@@ -150,11 +150,11 @@ fn depth_checks(checks: &mut Vec<Check>, blows: &[Blow]) {
     // spread alone changes its sign (docs/validation.md). Asserted only on
     // the full set's window.
     let falls = by_height.len() == 3 && by_height[0] > by_height[1] && by_height[1] > by_height[2];
-    let metric = "depth falls strictly with lance height (0.12 > 0.18 > 0.24 m at 15 m/s)";
+    let metric = format!("{FALL_METRIC} (0.12 > 0.18 > 0.24 m at 15 m/s)");
     let span = blows.first().map_or(0.0, |b| b.window.1 - b.window.0);
     if span >= MONOTONE_WINDOW {
         checks.push(check(
-            metric,
+            &metric,
             "monotone (Banks-Chandrasekhara)",
             listed,
             "strictly falling",
@@ -162,7 +162,7 @@ fn depth_checks(checks: &mut Vec<Check>, blows: &[Blow]) {
         ));
     } else {
         checks.push(Check {
-            metric: metric.into(),
+            metric,
             reference: "monotone (Banks-Chandrasekhara)".into(),
             result: format!(
                 "{listed}: {}",
