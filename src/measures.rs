@@ -278,7 +278,9 @@ mod tests {
         let (dx, level) = (0.01, 0.12);
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let mut jitter = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
         };
         for b in [1.5 * dx, 2.0 * dx, 3.0 * dx] {
@@ -314,7 +316,9 @@ mod tests {
         let (dx, level) = (0.01, 0.1);
         let mut seed = 7_u64;
         let mut jitter = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
         };
         let lattice = lattice_block([-0.1, -0.1, 0.0], [0.1, 0.1, level], dx);

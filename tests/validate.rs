@@ -149,7 +149,10 @@ fn jet_cavity_depth_grows_with_jet_momentum_and_every_particle_is_accounted_for(
         .filter(|c| c.status != Status::Info)
         .filter(|c| !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m)))
         .count();
-    assert!(asserted >= 4, "the momentum, cavity and accounting checks are there");
+    assert!(
+        asserted >= 4,
+        "the momentum, cavity and accounting checks are there"
+    );
     assert_checks(&r, |c| {
         !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m))
     });
@@ -158,7 +161,8 @@ fn jet_cavity_depth_grows_with_jet_momentum_and_every_particle_is_accounted_for(
 /// The depth falls as the lance rises (Banks-Chandrasekhara). Known miss
 /// at the case's 15 mm (quick set): 35.1, 42.4 and 38.1 mm at 0.12, 0.18
 /// and 0.24 m. The jet digs a hole about two spacings wide and two to three
-/// deep at every height; at 7.5 mm the hole narrows (docs/validation.md).
+/// deep at every height; at 7.5 mm the depth falls again, 39.0 mm at 0.18 m
+/// to 31.5 mm at 0.24 m (docs/validation.md).
 #[test]
 #[ignore = "known miss: at 15 mm the depth does not fall with lance height (35.1, 42.4, 38.1 mm at 0.12, 0.18, 0.24 m, quick set)"]
 fn jet_cavity_depth_falls_with_lance_height() {

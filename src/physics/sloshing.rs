@@ -16,9 +16,10 @@ pub fn frequency(k: Real, depth: Real, g: Real) -> Real {
     (g * k * (k * depth).tanh()).sqrt() / (2.0 * PI)
 }
 
-/// The modes (m, n) of a rectangular tank `lx` x `ly`, k = pi sqrt((m / lx)^2
-/// + (n / ly)^2), that a jet on the tank's centre excites (m and n even), up
-/// to `f_max`, lowest first, one of each frequency.
+/// The modes (m, n) of a rectangular tank `lx` x `ly`, with
+/// k = pi sqrt((m / lx)^2 + (n / ly)^2), that a jet on the tank's centre
+/// excites (m and n even), up to `f_max`, lowest first, one of each
+/// frequency.
 pub fn rectangular(lx: Real, ly: Real, depth: Real, g: Real, f_max: Real) -> Vec<Mode> {
     let mut modes = Vec::new();
     for m in (0..=40).step_by(2) {

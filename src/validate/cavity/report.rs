@@ -2,8 +2,9 @@
 //! notes, and the figures.
 
 use super::{
-    BAND_METRIC, BATH_DEPTH, Blow, FALL_METRIC, HIGHEST_METRIC, F_SEARCH_MAX, FREQUENCY_METRIC, FULL_BLOW, K_BAND,
-    MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP, TANK_HALF_WIDTH, blow_time, sweep,
+    BAND_METRIC, BATH_DEPTH, Blow, F_SEARCH_MAX, FALL_METRIC, FREQUENCY_METRIC, FULL_BLOW,
+    HIGHEST_METRIC, K_BAND, MONOTONE_WINDOW, QUICK_BLOW, RHO_WATER, SPACING, SWEEP,
+    TANK_HALF_WIDTH, blow_time, sweep,
 };
 use crate::physics::sloshing;
 use crate::plot::{Figure, Legend, Series, Style};
