@@ -266,6 +266,18 @@ mod tests {
         assert_eq!(c.splash, 2);
     }
 
+    /// Uniform offsets in [-amplitude, amplitude] from a seeded LCG, so the
+    /// disordered lattices of the tests are the same on every machine.
+    fn offsets(seed: u64, amplitude: Real) -> impl FnMut() -> Real {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            amplitude * (2.0 * (state >> 11) as Real / (1u64 << 53) as Real - 1.0)
+        }
+    }
+
     /// A smooth Gaussian cavity n0 exp(-r^2 / b^2) pressed into a jittered
     /// lattice (each column shifted down by the cavity's depth there, every
     /// particle then moved up to 0.15 spacing), at four offsets of the
@@ -276,13 +288,7 @@ mod tests {
     #[test]
     fn a_narrow_smooth_cavity_is_measured_at_its_deepest_point() {
         let (dx, level) = (0.01, 0.12);
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut jitter = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
-        };
+        let mut jitter = offsets(0x9e37_79b9_7f4a_7c15_u64, 0.15 * dx);
         for b in [1.5 * dx, 2.0 * dx, 3.0 * dx] {
             let n0 = 2.0 * dx;
             let mut ratios = Vec::new();
@@ -307,20 +313,14 @@ mod tests {
         }
     }
 
-    /// A flat bath whose particles lie up to 0.3 spacing off their lattice,
+    /// A flat bath whose particles lie up to 0.15 spacing off their lattice,
     /// and one packed face-centred (each layer shifted by half a spacing):
     /// no buried particle reads as the surface anywhere, so the depth is
     /// zero within half a spacing at every point.
     #[test]
     fn a_disordered_flat_bath_reads_flat_everywhere() {
         let (dx, level) = (0.01, 0.1);
-        let mut seed = 7_u64;
-        let mut jitter = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            0.15 * dx * (2.0 * (seed >> 11) as Real / (1u64 << 53) as Real - 1.0)
-        };
+        let mut jitter = offsets(7_u64, 0.15 * dx);
         let lattice = lattice_block([-0.1, -0.1, 0.0], [0.1, 0.1, level], dx);
         let jittered: Vec<_> = lattice
             .iter()
