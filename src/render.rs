@@ -547,7 +547,7 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
         let Some(depth) = col(name) else { continue };
         let color = k + 1;
         fig.series.push(Series::new(
-            name.trim_start_matches("cavity_depth_").replace('_', " "),
+            nozzle_label(name),
             Style::Line,
             color,
             time.iter().copied().zip(depth.iter().copied()).collect(),
@@ -592,6 +592,11 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(written)
 }
 
+/// A nozzle's depth column as a legend label: "lance0 nozzle1".
+fn nozzle_label(column: &str) -> String {
+    column.trim_start_matches("cavity_depth_").replace('_', " ")
+}
+
 /// Highest frequency of the cavity spectrum (Hz): above the 3-16 Hz of
 /// published water models.
 const SPECTRUM_F_MAX: f64 = 20.0;
@@ -627,10 +632,7 @@ fn spectrum_figure(
                 .filter(|p| p.1.is_finite())
                 .map(|(&t, &d)| (t, 1e3 * d))
                 .collect();
-            (
-                name.trim_start_matches("cavity_depth_").replace('_', " "),
-                crate::signal::spectrum(&samples, f_max),
-            )
+            (nozzle_label(name), crate::signal::spectrum(&samples, f_max))
         })
         .filter(|s| !s.1.is_empty())
         .collect();
@@ -638,7 +640,7 @@ fn spectrum_figure(
         return Ok(None);
     }
     let case = crate::case::load(&run.join("settings.toml"), &[]).map_err(|e| e.to_string())?;
-    let g = crate::math::norm(case.simulation.gravity);
+    let g = case.simulation.gravity_norm();
     let (tank, modes) = crate::vessel::Vessel::of(&case)
         .sloshing_modes(level, g, f_max)
         .unwrap_or_else(|| ("no vessel with a free surface".into(), Vec::new()));
