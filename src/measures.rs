@@ -220,6 +220,131 @@ pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h
     }
 }
 
+/// How far a liquid is from rest (a settled fill).
+#[derive(Debug, Clone, Copy)]
+pub struct Rest {
+    /// Root-mean-square and largest particle speed (m/s).
+    pub rms_speed: Real,
+    pub max_speed: Real,
+    /// Highest minus lowest surface, over columns two spacings wide whose
+    /// centre lies within 80 % of the surface's radius from its centre (m):
+    /// the top of each column's highest particle.
+    pub surface_range: Real,
+    /// The still level, as [`still_level`] (m).
+    pub level: Real,
+    /// The particles' pressure against the hydrostatic pressure of their
+    /// depth, root-mean-square over those deeper than the kernel support
+    /// (whose summed density the surface cuts), over the hydrostatic
+    /// pressure at the deepest particle.
+    pub pressure_error: Real,
+    /// The same particles' pressure over the hydrostatic, fitted as one
+    /// factor (least squares through zero): 1 in balance, 2 under the
+    /// thesis' (p_i + p_j) / 2 average, which yields half the pressure
+    /// gradient inside a liquid.
+    pub pressure_ratio: Real,
+}
+
+/// How far liquid `f` of `spacing` is from rest under gravity `g` (m/s^2,
+/// downwards), its equation of state giving the density at a pressure
+/// (`density_at`), the kernel support `h`.
+pub fn rest(
+    f: &PhaseParticles,
+    spacing: Real,
+    h: Real,
+    g: Real,
+    density_at: impl Fn(Real) -> Real,
+) -> Option<Rest> {
+    let level = still_level(f, spacing)?;
+    let n = f.len();
+    let (mut sum2, mut max2): (Real, Real) = (0.0, 0.0);
+    for i in 0..n {
+        let v = f.vel.get(i);
+        let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        sum2 += v2;
+        max2 = max2.max(v2);
+    }
+    let surface_range = surface_range(f, spacing, level);
+    // dp/dz = -rho(p) g from the level down, in steps of a tenth spacing.
+    let dz = 0.1 * spacing;
+    let z_min = f.pos.z.iter().copied().fold(Real::MAX, Real::min);
+    let mut table = vec![0.0];
+    let mut p: Real = 0.0;
+    while level - dz * (table.len() - 1) as Real > z_min - dz {
+        let half = p + 0.5 * dz * density_at(p) * g;
+        p += dz * density_at(half) * g;
+        table.push(p);
+    }
+    let hydrostatic = |z: Real| {
+        let s = ((level - z) / dz).max(0.0);
+        let k = (s as usize).min(table.len() - 2);
+        let t = s - k as Real;
+        table[k] + t * (table[k + 1] - table[k])
+    };
+    let (mut err2, mut count, mut ph, mut hh) = (0.0, 0usize, 0.0, 0.0);
+    for i in (0..n).filter(|&i| f.pos.z[i] < level - h) {
+        let expected = hydrostatic(f.pos.z[i]);
+        let d = f.pressure[i] - expected;
+        err2 += d * d;
+        count += 1;
+        ph += f.pressure[i] * expected;
+        hh += expected * expected;
+    }
+    let bottom = hydrostatic(z_min);
+    let pressure_error = if count > 0 && bottom > 0.0 {
+        (err2 / count as Real).sqrt() / bottom
+    } else {
+        0.0
+    };
+    Some(Rest {
+        rms_speed: (sum2 / n as Real).sqrt(),
+        max_speed: max2.sqrt(),
+        surface_range,
+        level,
+        pressure_error,
+        pressure_ratio: if hh > 0.0 { ph / hh } else { 0.0 },
+    })
+}
+
+/// Highest minus lowest column top (see [`Rest::surface_range`]).
+fn surface_range(f: &PhaseParticles, spacing: Real, level: Real) -> Real {
+    let top: Vec<usize> = (0..f.len())
+        .filter(|&i| f.pos.z[i] > level - 2.0 * spacing)
+        .collect();
+    if top.is_empty() {
+        return 0.0;
+    }
+    let centre = [0, 1].map(|k| {
+        let c = if k == 0 { &f.pos.x } else { &f.pos.y };
+        top.iter().map(|&i| c[i]).sum::<Real>() / top.len() as Real
+    });
+    let radius = |x: Real, y: Real| (x - centre[0]).hypot(y - centre[1]);
+    let reach = 0.8
+        * top
+            .iter()
+            .map(|&i| radius(f.pos.x[i], f.pos.y[i]))
+            .fold(0.0, Real::max);
+    let width = 2.0 * spacing;
+    let mut columns = std::collections::HashMap::new();
+    for i in 0..f.len() {
+        let key = [f.pos.x[i], f.pos.y[i]].map(|c| (c / width).floor() as i64);
+        let z = columns.entry(key).or_insert(Real::MIN);
+        *z = Real::max(*z, f.pos.z[i]);
+    }
+    // Whole columns by their centre: one cut by the circle would hold only
+    // the few particles of its inner corner, perhaps none of them on top.
+    let inside = |k: &[i64; 2]| {
+        let [x, y] = k.map(|c| (c as Real + 0.5) * width);
+        radius(x, y) < reach
+    };
+    let (lo, hi) = columns
+        .iter()
+        .filter(|(k, _)| inside(k))
+        .fold((Real::MAX, Real::MIN), |(lo, hi), (_, &z)| {
+            (lo.min(z), hi.max(z))
+        });
+    if lo > hi { 0.0 } else { hi - lo }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -53,6 +53,12 @@ impl Vec3s {
             retain(v, keep);
         }
     }
+    /// Multiplies every vector by `factor`.
+    pub fn scale(&mut self, factor: Real) {
+        for v in [&mut self.x, &mut self.y, &mut self.z] {
+            v.iter_mut().for_each(|c| *c *= factor);
+        }
+    }
 }
 
 pub fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {

@@ -261,6 +261,11 @@ fn named_bad_inputs_get_messages() {
             "key `simulation.end_time`: must be a positive number of seconds, got inf",
         ),
         (
+            "settling past the end",
+            format!("{base}\n[settling]\nuntil = 0.3\ndamping_time = 0.05\n"),
+            "key `settling.until`: ends after simulation.end_time (0.2 s), got 0.3",
+        ),
+        (
             "missing table",
             with("[kernel]\nh = 0.00714375", ""),
             "case.toml: missing field `kernel`",

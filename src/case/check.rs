@@ -54,6 +54,7 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
     }
     check_starts(c)?;
     check_sources(c)?;
+    check_settling(c)?;
     c.boundary.check(h)?;
     for name in c.output.phases.iter().flatten() {
         if name != "boundary" && c.phase_index(name).is_none() {
@@ -129,6 +130,32 @@ fn check_sources(c: &Case) -> Result<(), Invalid> {
             &["lance", "0", "height"],
             "a height above the still bath needs a liquid phase: give tip_z instead".into(),
         );
+    }
+    Ok(())
+}
+
+/// The settling stage ends before the run, and before any source starts:
+/// its drag would brake the jet.
+fn check_settling(c: &Case) -> Result<(), Invalid> {
+    let Some(s) = &c.settling else { return Ok(()) };
+    s.check(c.simulation.end_time)?;
+    let starts = c.lances.iter().map(|l| ("lance", l.start_time));
+    let starts = starts.chain(c.tuyeres.iter().map(|t| ("tuyere", t.start_time)));
+    for (k, (table, start)) in starts.enumerate() {
+        let index = if table == "lance" {
+            k
+        } else {
+            k - c.lances.len()
+        };
+        if start < s.until {
+            return bad(
+                &[table, &index.to_string(), "start_time"],
+                format!(
+                    "starts at {start} s, inside the settling stage (settling.until = {} s), whose drag would brake its jet: start it at settling.until or later",
+                    s.until
+                ),
+            );
+        }
     }
     Ok(())
 }

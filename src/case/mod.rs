@@ -12,6 +12,7 @@ mod lance;
 mod output;
 mod parse;
 mod phase;
+mod settling;
 mod simulation;
 
 pub use boundary::{Bottom, BoundaryCfg, ConverterCfg, DrumAxis, DrumCfg, Shape, Slip};
@@ -22,6 +23,7 @@ pub use lance::{FREE_JET_SPREADING_RATE, LanceCfg, Spread, TuyereCfg};
 pub use output::{CheckpointInterval, OffTag, OutputCfg};
 pub use parse::{ConfigError, Override, load, parse, parse_settings, split_key};
 pub use phase::{EosKind, PhaseCfg, PhaseKind};
+pub use settling::SettlingCfg;
 pub use simulation::{AutoTag, Axis, DomainCfg, KernelCfg, Scheme, SimulationCfg, TimeStep};
 
 use serde::{Deserialize, Serialize};
@@ -55,6 +57,9 @@ pub struct Case {
     pub lances: Vec<LanceCfg>,
     #[serde(rename = "tuyere", default, skip_serializing_if = "Vec::is_empty")]
     pub tuyeres: Vec<TuyereCfg>,
+    /// A damped stage that brings the fill to rest before the run goes on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settling: Option<SettlingCfg>,
 }
 
 impl Case {

@@ -325,6 +325,23 @@ fn drive(
             return Err(diagnose(e, good.take(), good_at, &ckpt_path, out)?);
         }
         fluid_steps += before;
+        // Once, at the step that reaches the stage's end (which may be the
+        // run's last).
+        let reached = |t: f64| {
+            t >= sim
+                .case
+                .settling
+                .map_or(f64::MAX, |s| s.until * (1.0 - 1e-12))
+        };
+        if reached(sim.state.time) && !reached(sim.state.time - sim.state.dt) {
+            // The stage's result: printed as the warnings are, also
+            // where no bar is drawn.
+            let line = settled(&sim);
+            match &bar {
+                Some(b) => b.suspend(|| eprintln!("{line}")),
+                None => eprintln!("{line}"),
+            }
+        }
         if let Some(b) = &bar {
             let secs = start.elapsed().as_secs_f64().max(1e-9);
             b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
@@ -353,6 +370,29 @@ fn drive(
         fluid_particle_steps: fluid_steps,
         resumed_from,
     })
+}
+
+/// What the settling stage left, per liquid: how far from rest it is.
+fn settled(sim: &Simulation) -> String {
+    let mut line = format!("settling ended at t = {:.4} s:", sim.state.time);
+    for (a, phase) in sim.case.phases.iter().enumerate() {
+        if phase.kind != crate::case::PhaseKind::Liquid {
+            continue;
+        }
+        if let Some(r) = sim.rest(a) {
+            line += &format!(
+                " `{}` RMS speed {:.2e} m/s (largest {:.2e}), surface range {:.1} mm, still level {:.4} m, pressure off hydrostatic by {:.1} % ({:.2} times it);",
+                phase.name,
+                r.rms_speed,
+                r.max_speed,
+                1e3 * r.surface_range,
+                r.level,
+                100.0 * r.pressure_error,
+                r.pressure_ratio
+            );
+        }
+    }
+    line
 }
 
 /// The progress bar of a run: simulated time, step, particles, rates, ETA.

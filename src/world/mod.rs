@@ -144,6 +144,18 @@ impl World {
             .collect()
     }
 
+    /// How far liquid phase `a` is from rest (see [`crate::measures::rest`]).
+    pub fn rest(&self, a: usize) -> Option<crate::measures::Rest> {
+        let eos = self.setup.props[a].eos;
+        crate::measures::rest(
+            &self.state.fluid[a],
+            self.case.phases[a].spacing,
+            self.case.kernel.h,
+            self.case.simulation.gravity_norm(),
+            |p| eos.density(p),
+        )
+    }
+
     pub fn max_speed(&self) -> Real {
         let mut m: Real = 0.0;
         for f in &self.state.fluid {

@@ -72,13 +72,22 @@ impl fmt::Display for Instability {
 }
 
 impl World {
-    /// Closes a step of `dt` taken under `limits`: the clock, the bath's
-    /// still level for a lance that starts now, the stability check. On
-    /// instability the state is left as found at detection.
+    /// Closes a step of `dt` taken under `limits`: the clock, the settling
+    /// stage's drag, the bath's still level for a lance that starts now,
+    /// the stability check. On instability the state is left as found at
+    /// detection.
     pub fn end_step(&mut self, dt: Real, limits: &StepLimits) -> Result<(), Box<Instability>> {
         let s = &mut self.state;
         s.time += dt;
         s.step += 1;
+        if let Some(settling) = &self.case.settling {
+            let factor = settling.factor(s.time, dt);
+            if factor < 1.0 {
+                for f in &mut s.fluid {
+                    f.vel.scale(factor);
+                }
+            }
+        }
         // A lance that starts late (after a bath filled in place has
         // settled) takes the still level again when it starts.
         if let (Some(t), Some(a)) = (s.level_time, s.bath_phase)
