@@ -3,8 +3,9 @@
 //!
 //! The tank is the thesis' steel at small scale: its scheme and p = k (rho -
 //! rho0) with k = 12, so the 0.24 m fill is squeezed to about 0.19 m and,
-//! left alone, sloshes and breathes for seconds (RMS speed 0.26 m/s at
-//! 0.5 s, measured).
+//! left alone, sloshes and breathes for seconds (RMS speed 0.25 m/s at
+//! 0.5 s, measured). At dt = 5e-4 s the walls' contact, stiffened by the
+//! restart test's 4 m/s lance, swings at omega dt = 0.45.
 
 mod common;
 use sphdem::simulation::Simulation;
@@ -18,7 +19,7 @@ fn tank(settling: &str, end: f64) -> String {
 scheme = "thesis"
 end_time = {end}
 output_interval = 0.25
-dt = 1.0e-3
+dt = 5.0e-4
 gravity = [0.0, 0.0, -9.81]
 [kernel]
 h = 0.05
@@ -134,4 +135,57 @@ fn a_lance_blowing_inside_the_stage_is_refused() {
     assert_eq!(e.key, "lance.0.start_time", "{e}");
     let later = sphdem::case::Override::parse("lance.0.start_time=0.2").unwrap();
     assert!(sphdem::case::parse("case.toml", &text, &[later]).is_ok());
+}
+
+/// A bath settled for a blown case rests on that case's walls: its jets
+/// stiffen the walls' contact pressure, which the thesis' k = 12 liquid
+/// presses its bottom layer into, so the fill names their speed
+/// (`boundary.impact_speed`). Settled on softer walls, the same bath is
+/// thrown up when it restarts under a lance.
+#[test]
+fn a_fill_saved_for_a_blown_case_restarts_at_rest_on_that_cases_walls() {
+    let dir = common::tempdir("settling-restart");
+    let stage = "[settling]\nuntil = 0.5\ndamping_time = 0.05";
+    let lance = r#"
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.04
+eos = "ideal-gas"
+stiffness = 12.0
+viscosity = 1.0e-3
+[[lance]]
+phase = "gas"
+axis = [0.0, 0.0]
+tip_z = 0.35
+nozzles = 1
+nozzle_circle_radius = 0.0
+nozzle_diameter = 0.04
+speed = 4.0
+speed_spread = 0.0
+start_time = 1.0
+"#;
+    let restart_rms = |impact: &str| {
+        let fill = tank(stage, 0.5).replace("layers = 2\n", &format!("layers = 2\n{impact}"));
+        let mut sim = Simulation::new(common::case(&fill));
+        run_to(&mut sim, 0.5);
+        let path = dir.join("liquid.csv");
+        sphdem::io::write_phase_csv(&path, &sim.state.fluid[0], &sphdem::io::Field::ALL).unwrap();
+        let blown = tank("", 0.1).replace(
+            "[[fill]]\nphase = \"liquid\"\nheight = 0.24",
+            "[[initial]]\nphase = \"liquid\"\nfile = \"liquid.csv\"",
+        ) + lance;
+        let case = sphdem::case::parse(dir.join("case.toml").to_str().unwrap(), &blown, &[]);
+        let mut sim = Simulation::new(case.unwrap());
+        run_to(&mut sim, 0.1);
+        let r = sim.rest(0).unwrap();
+        println!("restarted after settling with `{}`: {r:?}", impact.trim());
+        r
+    };
+    let same = restart_rms("impact_speed = 4.0\n");
+    let softer = restart_rms("");
+    assert!(same.rms_speed < wave_speed(same.level), "{same:?}");
+    assert!(softer.rms_speed > wave_speed(softer.level), "{softer:?}");
+    std::fs::remove_dir_all(&dir).ok();
 }

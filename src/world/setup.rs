@@ -150,8 +150,11 @@ impl World {
             .filter(|&t| t > 0.0);
         // Walls also stop the fastest seeded particle within a fraction of
         // a spacing: gas rebounding from the bath at jet speed otherwise
-        // passes through them (its own rho0 c^2 is tiny).
-        let v = self.source_speed();
+        // passes through them (its own rho0 c^2 is tiny). A fill names the
+        // speed of the case it is saved for (`boundary.impact_speed`).
+        let v = self
+            .source_speed()
+            .max(self.case.boundary.impact_speed.unwrap_or(0.0));
         let factor = self.setup.numerics.wall_impact_factor;
         for (p, cfg) in self.setup.props.iter_mut().zip(&self.case.phases) {
             let impact = factor * p.rest_density * v * v / cfg.spacing;
