@@ -266,11 +266,6 @@ fn named_bad_inputs_get_messages() {
             "key `settling.until`: ends after simulation.end_time (0.2 s), got 0.3",
         ),
         (
-            "negative impact speed",
-            with("open_top = true", "open_top = true\nimpact_speed = -7"),
-            "key `boundary.impact_speed`: must be a positive speed (m/s), got -7",
-        ),
-        (
             "missing table",
             with("[kernel]\nh = 0.00714375", ""),
             "case.toml: missing field `kernel`",

@@ -4,8 +4,7 @@
 //! The tank is the thesis' steel at small scale: its scheme and p = k (rho -
 //! rho0) with k = 12, so the 0.24 m fill is squeezed to about 0.19 m and,
 //! left alone, sloshes and breathes for seconds (RMS speed 0.25 m/s at
-//! 0.5 s, measured). At dt = 5e-4 s the walls' contact, stiffened by the
-//! restart test's 4 m/s lance, swings at omega dt = 0.45.
+//! 0.5 s, measured).
 
 mod common;
 use sphdem::simulation::Simulation;
@@ -137,13 +136,13 @@ fn a_lance_blowing_inside_the_stage_is_refused() {
     assert!(sphdem::case::parse("case.toml", &text, &[later]).is_ok());
 }
 
-/// A bath settled for a blown case rests on that case's walls: its jets
-/// stiffen the walls' contact pressure, which the thesis' k = 12 liquid
-/// presses its bottom layer into, so the fill names their speed
-/// (`boundary.impact_speed`). Settled on softer walls, the same bath is
-/// thrown up when it restarts under a lance.
+/// A bath settled without a lance restarts at rest under one: the jet
+/// stiffens the walls only for the gas it seeds. (When it stiffened them
+/// for every phase, the thesis' k = 12 liquid, whose bottom layer rests in
+/// the walls' contact range, was thrown up at an RMS 0.39 m/s here, and the
+/// thesis converter's settled bath at 4.6 m/s.)
 #[test]
-fn a_fill_saved_for_a_blown_case_restarts_at_rest_on_that_cases_walls() {
+fn a_settled_fill_restarts_at_rest_under_a_lance() {
     let dir = common::tempdir("settling-restart");
     let stage = "[settling]\nuntil = 0.5\ndamping_time = 0.05";
     let lance = r#"
@@ -166,26 +165,19 @@ speed = 4.0
 speed_spread = 0.0
 start_time = 1.0
 "#;
-    let restart_rms = |impact: &str| {
-        let fill = tank(stage, 0.5).replace("layers = 2\n", &format!("layers = 2\n{impact}"));
-        let mut sim = Simulation::new(common::case(&fill));
-        run_to(&mut sim, 0.5);
-        let path = dir.join("liquid.csv");
-        sphdem::io::write_phase_csv(&path, &sim.state.fluid[0], &sphdem::io::Field::ALL).unwrap();
-        let blown = tank("", 0.1).replace(
-            "[[fill]]\nphase = \"liquid\"\nheight = 0.24",
-            "[[initial]]\nphase = \"liquid\"\nfile = \"liquid.csv\"",
-        ) + lance;
-        let case = sphdem::case::parse(dir.join("case.toml").to_str().unwrap(), &blown, &[]);
-        let mut sim = Simulation::new(case.unwrap());
-        run_to(&mut sim, 0.1);
-        let r = sim.rest(0).unwrap();
-        println!("restarted after settling with `{}`: {r:?}", impact.trim());
-        r
-    };
-    let same = restart_rms("impact_speed = 4.0\n");
-    let softer = restart_rms("");
-    assert!(same.rms_speed < wave_speed(same.level), "{same:?}");
-    assert!(softer.rms_speed > wave_speed(softer.level), "{softer:?}");
+    let mut sim = Simulation::new(common::case(&tank(stage, 0.5)));
+    run_to(&mut sim, 0.5);
+    let path = dir.join("liquid.csv");
+    sphdem::io::write_phase_csv(&path, &sim.state.fluid[0], &sphdem::io::Field::ALL).unwrap();
+    let blown = tank("", 0.1).replace(
+        "[[fill]]\nphase = \"liquid\"\nheight = 0.24",
+        "[[initial]]\nphase = \"liquid\"\nfile = \"liquid.csv\"",
+    ) + lance;
+    let case = sphdem::case::parse(dir.join("case.toml").to_str().unwrap(), &blown, &[]);
+    let mut sim = Simulation::new(case.unwrap());
+    run_to(&mut sim, 0.1);
+    let r = sim.rest(0).unwrap();
+    println!("restarted under the lance, 0.1 s on: {r:?}");
+    assert!(r.rms_speed < wave_speed(r.level), "{r:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -52,13 +52,6 @@ pub struct BoundaryCfg {
     pub converter: Option<ConverterCfg>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drum: Option<DrumCfg>,
-    /// The walls stop a particle arriving at this speed (m/s) within a
-    /// fraction of a spacing; the fastest lance or tuyere raises it. A fill
-    /// saved for a blown case names that case's jet speed here: its bath
-    /// rests on the same walls (the thesis' k = 12 steel presses its bottom
-    /// layer into their contact range, so stiffer walls would throw it up).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub impact_speed: Option<f64>,
 }
 
 impl BoundaryCfg {
@@ -90,14 +83,6 @@ impl BoundaryCfg {
                 format!("must be positive and below h = {h}, got {sp}"),
             );
         }
-        if let Some(v) = self.impact_speed
-            && !(v > 0.0 && v.is_finite())
-        {
-            return bad(
-                &["boundary", "impact_speed"],
-                format!("must be a positive speed (m/s), got {v}"),
-            );
-        }
         if self.shape != Shape::None && self.layers == 0 {
             return bad(&["boundary", "layers"], "must be at least 1".into());
         }
@@ -127,7 +112,6 @@ impl Default for BoundaryCfg {
             slip: Slip::NoSlip,
             converter: None,
             drum: None,
-            impact_speed: None,
         }
     }
 }

@@ -148,15 +148,26 @@ impl World {
             .first()
             .map(|l| l.start_time)
             .filter(|&t| t > 0.0);
-        // Walls also stop the fastest seeded particle within a fraction of
-        // a spacing: gas rebounding from the bath at jet speed otherwise
-        // passes through them (its own rho0 c^2 is tiny). A fill names the
-        // speed of the case it is saved for (`boundary.impact_speed`).
-        let v = self
-            .source_speed()
-            .max(self.case.boundary.impact_speed.unwrap_or(0.0));
+        // Walls also stop the fastest particle a source seeds within a
+        // fraction of a spacing: gas rebounding from the bath at jet speed
+        // otherwise passes through them (its own rho0 c^2 is tiny). Only
+        // for the phases sources seed: a liquid under the jet moves far
+        // slower, and a compressible one (the thesis' k = 12 steel) rests
+        // with its bottom layer in the contact range, where walls ten
+        // times stiffer chatter (omega dt near 1 at its 5e-4 s) and throw
+        // a bath settled without the lance up.
         let factor = self.setup.numerics.wall_impact_factor;
-        for (p, cfg) in self.setup.props.iter_mut().zip(&self.case.phases) {
+        for (a, (p, cfg)) in self
+            .setup
+            .props
+            .iter_mut()
+            .zip(&self.case.phases)
+            .enumerate()
+        {
+            let v = (s.emitters.iter())
+                .filter(|(b, _)| *b == a)
+                .map(|(_, e)| e.speed_limit())
+                .fold(0.0, Real::max);
             let impact = factor * p.rest_density * v * v / cfg.spacing;
             p.wall.contact_stiffness = p.wall.contact_stiffness.max(impact);
         }
