@@ -40,10 +40,10 @@ pub struct Numerics {
     /// column the domain's height presses into the wall by under 1 / this
     /// of a spacing (rho0 g H x this / spacing). Default 10.
     pub wall_load_factor: Real,
-    /// ... and the fastest seeded particle within a fraction of a spacing
-    /// (rho0 v^2 x this / spacing): gas rebounding from the bath at jet
-    /// speed otherwise passes through the walls. Default 20, tested up to
-    /// 30 m/s.
+    /// ... and, for a phase a source seeds, its fastest particle within a
+    /// fraction of a spacing (rho0 v^2 x this / spacing): gas rebounding
+    /// from the bath at jet speed otherwise passes through the walls.
+    /// Default 20, tested up to 30 m/s.
     pub wall_impact_factor: Real,
     /// Behind the first wall layer, this many wall spacings behind the
     /// inner face, a particle has leaked (the first layer's centre is half
