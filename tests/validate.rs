@@ -3,7 +3,7 @@
 //! of its checks misses its tolerance (sphdem::validate::tol), so a physics
 //! regression fails CI. References: shared/reference/validation.md.
 
-use sphdem::validate::{self, Set, Status, cavity};
+use sphdem::validate::{self, Set, Status};
 
 /// Runs one case of the quick set and prints its rows and notes.
 fn run_case(name: &str) -> validate::CaseReport {
@@ -134,53 +134,25 @@ fn free_jet_spreads_and_decays_as_a_self_similar_round_jet() {
 }
 
 /// Jet cavity (case 7, quick set): three lance heights at 15 m/s and one at
-/// 25 m/s. Asserted: the depth grows with the jet's momentum, the jet digs
-/// a cavity deeper than a water spacing, the particle accounting with
-/// seeding and deletion is exact every step, gas leaves through the open
-/// top and no water through the walls. The depths against the
-/// Banks-Chandrasekhara band and their fall with lance height are known
-/// misses (the ignored tests below; docs/validation.md).
+/// 25 m/s. Asserted: the mean depth inside the Banks-Chandrasekhara band
+/// (K = 6.4 to 7.8, allowing 25 %) at every setting, the highest lance
+/// digging the shallowest cavity, the depth growing with the jet's
+/// momentum, a cavity deeper than a water spacing, the particle accounting
+/// with seeding and deletion exact every step, gas leaving through the open
+/// top and no water through the walls. Measured: 45.9, 33.0, 24.0 mm at
+/// 0.12, 0.18, 0.24 m (0.96, 1.00, 1.00 of the band), 99.2 mm at 25 m/s
+/// (1.22 of its deep edge); the strict fall is reported only (`info`: over
+/// 0.25 s the 0.12-0.18 m step lies within the scatter; the full set
+/// asserts it). Until the jet stopped stiffening the water's walls (issue
+/// 15) these were 0.73, 1.03, 1.37 and 1.28, and the depth did not fall.
 #[test]
-fn jet_cavity_depth_grows_with_jet_momentum_and_every_particle_is_accounted_for() {
-    let r = run_case("jet-cavity");
-    let asserted = r
-        .checks
-        .iter()
-        .filter(|c| c.status != Status::Info)
-        .filter(|c| !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m)))
-        .count();
+fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band_and_every_particle_is_accounted_for() {
+    let r = assert_case("jet-cavity");
+    let asserted = r.checks.iter().filter(|c| c.status != Status::Info).count();
     assert!(
-        asserted >= 4,
-        "the momentum, cavity and accounting checks are there"
+        asserted >= 8,
+        "four band checks, the highest-lance, momentum, cavity and accounting checks are there"
     );
-    assert_checks(&r, |c| {
-        !cavity::KNOWN_MISSES.iter().any(|m| c.metric.starts_with(m))
-    });
-}
-
-/// The depth falls as the lance rises (Banks-Chandrasekhara). Known miss
-/// at the case's 15 mm (quick set): 35.1, 42.4 and 38.1 mm at 0.12, 0.18
-/// and 0.24 m. The jet digs a hole about two spacings wide and two to three
-/// deep at every height; at 7.5 mm the depth falls again, 39.0 mm at 0.18 m
-/// to 31.5 mm at 0.24 m (docs/validation.md).
-#[test]
-#[ignore = "known miss: at 15 mm the depth does not fall with lance height (35.1, 42.4, 38.1 mm at 0.12, 0.18, 0.24 m, quick set)"]
-fn jet_cavity_depth_falls_with_lance_height() {
-    let r = run_case("jet-cavity");
-    assert_checks(&r, |c| {
-        c.metric.starts_with(cavity::HIGHEST_METRIC) || c.metric.starts_with(cavity::FALL_METRIC)
-    });
-}
-
-/// The issue-5 target of the jet cavity: the mean depth inside the
-/// Banks-Chandrasekhara band (K = 6.4 to 7.8, allowing 25 %) at every lance
-/// height. Known miss (quick set, the depth at the cavity's deepest point):
-/// 0.73 of the shallow edge at 0.12 m, 1.03 of the deep edge at 0.18 m (inside the tolerance), 1.37 and
-/// 1.28 of the deep edge at 0.24 m and at 0.18 m, 25 m/s.
-#[test]
-#[ignore = "known miss: cavity depths 0.73 (0.12 m), 1.37 (0.24 m) of the Banks-Chandrasekhara band at 15 m/s, 1.28 at 25 m/s; 1.03 (0.18 m) inside (quick set)"]
-fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band() {
-    assert_case("jet-cavity");
 }
 
 /// A real lance (case 9, full set only): four nozzles at 12 and 17.5

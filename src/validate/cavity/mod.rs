@@ -34,13 +34,8 @@ pub use crate::sources::K_BAND;
 /// that a change of summation order alone produces).
 pub const SWEEP: [(f64, f64); 4] = [(0.12, 15.0), (0.18, 15.0), (0.24, 15.0), (0.18, 25.0)];
 
-/// Metric prefixes of the checks that miss their target today (the
-/// integration test asserts every other check; docs/validation.md): the
-/// depths of the quick set are 0.73 of the Banks-Chandrasekhara band at
-/// 0.12 m, inside it at 0.18 m, 1.37 of it at 0.24 m and 1.28 at 25 m/s;
-/// at 15 mm the jet digs a hole about two spacings wide and 35-42 mm deep
-/// at every lance height, so the depth does not fall with the height.
-pub const KNOWN_MISSES: &[&str] = &[BAND_METRIC, HIGHEST_METRIC, FALL_METRIC];
+/// Metric prefixes of the case's checks (the report and its tests find
+/// them by these).
 pub const BAND_METRIC: &str = "mean cavity depth / Banks-Chandrasekhara band";
 pub const HIGHEST_METRIC: &str = "the highest lance (0.24 m) digs the shallowest cavity";
 pub const FALL_METRIC: &str = "depth falls strictly with lance height";
