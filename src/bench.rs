@@ -12,14 +12,14 @@ use std::time::Instant;
 /// steps include the DEM interface, lance seeding and deletion.
 pub const CASES: &[(&str, &str, Option<usize>, &[&str])] = &[
     (
-        "converter-steel",
-        "converter-steel",
+        "converter-thesis",
+        "converter-thesis",
         None,
         &["lance.0.start_time=0"],
     ),
     (
         "converter-1m",
-        "converter-steel",
+        "converter-thesis",
         Some(1_000_000),
         &["lance.0.start_time=0"],
     ),

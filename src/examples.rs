@@ -18,12 +18,22 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "converter-steel",
-        "the thesis' steel converter: 175 k steel particles, six-nozzle oxygen lance, its own parameters",
+        "physical liquid steel (7000 kg/m^3, 6.5 mPa s, c0 35 m/s) in the 1:4 vessel, six-nozzle oxygen lance, 2 s blow",
         include_str!("../examples/converter-steel.toml"),
     ),
     (
+        "converter-steel-coarse",
+        "converter-steel at twice the spacing (13,520 steel particles): about 12 minutes",
+        include_str!("../examples/converter-steel-coarse.toml"),
+    ),
+    (
+        "converter-thesis",
+        "the thesis' steel converter as it was: 175 k steel particles, k = 12, dt = 5e-4 s, six-nozzle lance",
+        include_str!("../examples/converter-thesis.toml"),
+    ),
+    (
         "converter-fill",
-        "fills the thesis' converter with steel and lets it settle; its last CSV starts later runs",
+        "fills the thesis' converter with steel and brings it to rest; its last CSV starts later runs",
         include_str!("../examples/converter-fill.toml"),
     ),
     (

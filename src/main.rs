@@ -33,7 +33,7 @@ enum Command {
     Check(cli::check::CheckArgs),
     /// Write a built-in example case.
     Init(cli::init::InitArgs),
-    /// Measure throughput on a named case (converter-steel, converter-1m,
+    /// Measure throughput on a named case (converter-thesis, converter-1m,
     /// dam-break), any example or a case file.
     Bench(cli::bench::BenchArgs),
     /// Run the reference cases and write DIR/report.md with a PNG per case.

@@ -479,6 +479,8 @@ fn check_reports_the_interface_and_the_jet() {
         "converter-water",
         "converter-water-lance",
         "converter-steel",
+        "converter-steel-coarse",
+        "converter-thesis",
         "converter-fill",
     ] {
         assert!(list.contains(name), "{list}");

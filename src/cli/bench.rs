@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub struct BenchArgs {
-    /// Bench case, example name or case file (default converter-steel).
+    /// Bench case, example name or case file (default converter-thesis).
     case: Option<String>,
     /// Override a key, as for `run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -35,7 +35,7 @@ pub fn bench(a: BenchArgs) -> Result<(), Failure> {
         csv,
     } = a;
     set_threads(threads)?;
-    let name = case.unwrap_or_else(|| "converter-steel".into());
+    let name = case.unwrap_or_else(|| "converter-thesis".into());
     let named = bench::CASES.iter().find(|c| c.0 == name);
     let (example, scale, mut overrides) = match named {
         Some(&(_, example, scale, sets)) => (
