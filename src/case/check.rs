@@ -139,14 +139,9 @@ fn check_sources(c: &Case) -> Result<(), Invalid> {
 fn check_settling(c: &Case) -> Result<(), Invalid> {
     let Some(s) = &c.settling else { return Ok(()) };
     s.check(c.simulation.end_time)?;
-    let starts = c.lances.iter().map(|l| ("lance", l.start_time));
-    let starts = starts.chain(c.tuyeres.iter().map(|t| ("tuyere", t.start_time)));
-    for (k, (table, start)) in starts.enumerate() {
-        let index = if table == "lance" {
-            k
-        } else {
-            k - c.lances.len()
-        };
+    let lances = (c.lances.iter().enumerate()).map(|(k, l)| ("lance", k, l.start_time));
+    let tuyeres = (c.tuyeres.iter().enumerate()).map(|(k, t)| ("tuyere", k, t.start_time));
+    for (table, index, start) in lances.chain(tuyeres) {
         if start < s.until {
             return bad(
                 &[table, &index.to_string(), "start_time"],
