@@ -116,7 +116,10 @@ fn a_full_drum_spins_up_to_solid_body_rotation() {
     println!("at 0.3 s: L / L_solid {early:.4}, viscous spin-up {expected:.4}");
     run_to(&mut sim, 1.0);
     let late = angular_momentum_fraction(&sim);
-    println!("at 1.0 s: L / L_solid {late:.4}, viscous spin-up {:.4}", spun_up(1.0));
+    println!(
+        "at 1.0 s: L / L_solid {late:.4}, viscous spin-up {:.4}",
+        spun_up(1.0)
+    );
     // v = omega r in 10 mm rings.
     let s = swirl(&sim);
     let rings: Vec<f64> = (0..5)
@@ -125,17 +128,29 @@ fn a_full_drum_spins_up_to_solid_body_rotation() {
             let inside: Vec<_> = s.iter().filter(|(r, _)| *r >= lo && *r < hi).collect();
             let ratio =
                 inside.iter().map(|(r, u)| u / (OMEGA * r)).sum::<f64>() / inside.len() as f64;
-            println!("ring {lo:.2}-{hi:.2} m: {} particles, u / (omega r) {ratio:.3}", inside.len());
+            println!(
+                "ring {lo:.2}-{hi:.2} m: {} particles, u / (omega r) {ratio:.3}",
+                inside.len()
+            );
             ratio
         })
         .collect();
     let core1 = core(&sim);
     println!("within 10 mm of the axis: {core0} particles at the start, {core1} at 1 s");
     assert_eq!(sim.state.fluid[0].len(), n, "no particle lost");
-    assert!((early / expected - 1.0).abs() < 0.1, "{early} vs {expected}");
+    assert!(
+        (early / expected - 1.0).abs() < 0.1,
+        "{early} vs {expected}"
+    );
     assert!((late - 1.0).abs() < 0.1, "{late}");
     for (ring, ratio) in rings.iter().enumerate() {
-        assert!((ratio - 1.0).abs() < 0.1, "ring {ring}: u / (omega r) {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < 0.1,
+            "ring {ring}: u / (omega r) {ratio}"
+        );
     }
-    assert!(core1 as f64 > 0.8 * core0 as f64, "the core empties: {core0} -> {core1}");
+    assert!(
+        core1 as f64 > 0.8 * core0 as f64,
+        "the core empties: {core0} -> {core1}"
+    );
 }
