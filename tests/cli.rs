@@ -807,3 +807,38 @@ fn a_read_only_output_folder_is_refused_and_left_intact() {
     assert!(stderr(&o).contains("cannot write"), "{}", stderr(&o));
     assert_eq!(listing(&out), before);
 }
+
+/// A tuyere under the still bath seeds nothing yet (every seed point is in
+/// the liquid's contact range): `check` says so by name.
+#[test]
+fn check_warns_that_a_tuyere_under_the_bath_seeds_nothing() {
+    let dir = tempdir("tuyerecheck");
+    assert!(
+        sphdem(&["init", "converter-water", "."], &dir)
+            .status
+            .success()
+    );
+    let path = dir.join("converter-water.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "\n[[tuyere]]\nphase = \"air\"\nposition = [0.0, 0.0, 0.04]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
+    std::fs::write(&path, text).unwrap();
+    let o = sphdem(&["check", "converter-water.toml"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        out.contains("warning: tuyere.0: its exit at z = 0.0400 m lies under the still bath"),
+        "{out}"
+    );
+    let o = sphdem(
+        &[
+            "check",
+            "converter-water.toml",
+            "--set",
+            "tuyere.0.position=[0.0, 0.0, 0.9]",
+        ],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.contains("warning: tuyere"), "{out}");
+}

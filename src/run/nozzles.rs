@@ -111,11 +111,25 @@ pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
     rows
 }
 
-/// A warning for each nozzle whose jet misses the bath.
+/// A warning for each nozzle whose jet misses the bath, and for each
+/// tuyere under it.
 pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
     let Some(level) = sim.state.bath_level else {
         return Vec::new();
     };
+    // Every point of a bath lies within the DEM reach of some liquid
+    // particle, and a seed point there is skipped (docs/validation.md, "A
+    // tuyere inside a bath").
+    let submerged = (sim.case.tuyeres.iter().enumerate())
+        .filter(|(_, t)| t.position[2] < level)
+        .map(|(k, t)| {
+            format!(
+                "tuyere.{k}: its exit at z = {:.4} m lies under the still bath at z = {level:.4} m, \
+                 where every seed point is in the liquid's contact range: it will seed nothing \
+                 (bottom blowing into a bath is not supported yet)",
+                t.position[2]
+            )
+        });
     jets.iter()
         .filter_map(|j| {
             let name = format!("lance.{} nozzle {}", j.lance, j.nozzle);
@@ -132,6 +146,7 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
                 None
             }
         })
+        .chain(submerged)
         .collect()
 }
 
