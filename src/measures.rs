@@ -220,6 +220,64 @@ pub fn cavity(f: &PhaseParticles, axis: [Real; 2], level: Real, spacing: Real, h
     }
 }
 
+/// A liquid particle over the still level is splash once no chain of
+/// particles, each within this many spacings of the next, links it to the
+/// bath: a liquid's particles sit one spacing from their nearest
+/// neighbours and 1.41 from the diagonal ones, so a sheet or ligament still
+/// joined to the bath stays linked and a detached drop does not.
+pub const SPLASH_LINK: Real = 1.5;
+
+/// The particles of liquid `f` above its still `level` that are detached
+/// from the bath: a flood fill from every particle at or under the level
+/// over links shorter than `SPLASH_LINK` spacings leaves them unreached.
+pub fn detached_above(f: &PhaseParticles, level: Real, spacing: Real) -> usize {
+    use std::collections::HashMap;
+    let link = SPLASH_LINK * spacing;
+    let cell = |i: usize| [f.pos.x[i], f.pos.y[i], f.pos.z[i]].map(|c| (c / link).floor() as i64);
+    let mut cells: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
+    for i in 0..f.len() {
+        cells.entry(cell(i)).or_default().push(i);
+    }
+    let mut reached = vec![false; f.len()];
+    let mut front: Vec<usize> = (0..f.len()).filter(|&i| f.pos.z[i] <= level).collect();
+    for &i in &front {
+        reached[i] = true;
+    }
+    while let Some(i) = front.pop() {
+        let (p, c) = (f.pos.get(i), cell(i));
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let Some(near) = cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else {
+                        continue;
+                    };
+                    for &j in near {
+                        let q = f.pos.get(j);
+                        let d2 = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<Real>();
+                        if !reached[j] && d2 < link * link {
+                            reached[j] = true;
+                            front.push(j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    reached.iter().filter(|r| !**r).count()
+}
+
+/// The upward mass flux (kg/s) of liquid `f`, particles of `mass`,
+/// through the plane z = `height`: sum of m v_z over the rising particles
+/// in the slab one `spacing` thick about it, over the slab's thickness.
+pub fn upward_flux(f: &PhaseParticles, height: Real, spacing: Real, mass: Real) -> Real {
+    (0..f.len())
+        .filter(|&i| (f.pos.z[i] - height).abs() < 0.5 * spacing && f.vel.z[i] > 0.0)
+        .map(|i| mass * f.vel.z[i])
+        // A fold from +0: an empty sum of floats is -0.
+        .fold(0.0, |sum, m| sum + m)
+        / spacing
+}
+
 /// How far a liquid is from rest (a settled fill).
 #[derive(Debug, Clone, Copy)]
 pub struct Rest {
@@ -389,6 +447,39 @@ mod tests {
         assert!((c.depth - 0.08).abs() < 0.015, "depth {}", c.depth);
         assert!(c.radius > 0.08 && c.radius < 0.16, "radius {}", c.radius);
         assert_eq!(c.splash, 2);
+    }
+
+    /// Drops over a bath are splash; a sheet still joined to it is not,
+    /// however high it reaches.
+    #[test]
+    fn splash_is_what_is_detached_from_the_bath() {
+        let dx = 0.01;
+        let mut pts = lattice_block([-0.1, -0.1, 0.0], [0.1, 0.1, 0.1], dx);
+        let n_bath = pts.len();
+        // A sheet one particle thick rising from the surface to 0.2 m.
+        pts.extend((0..10).map(|k| [0.0, 0.0, 0.105 + dx * k as Real]));
+        assert_eq!(detached_above(&bath(pts.clone()), 0.1, dx), 0);
+        // A drop of 8 particles 3 spacings over the sheet's top and one
+        // lone particle over the surface, 1.6 spacings above the top layer.
+        pts.extend(lattice_block([0.0, 0.0, 0.22], [0.02, 0.02, 0.24], dx));
+        pts.push([0.05, 0.05, 0.095 + 1.6 * dx]);
+        let f = bath(pts);
+        assert_eq!(f.len(), n_bath + 10 + 9);
+        assert_eq!(detached_above(&f, 0.1, dx), 9);
+    }
+
+    /// A column of particles one spacing apart rising at 2 m/s carries
+    /// m v / dx through any plane; falling ones carry nothing up.
+    #[test]
+    fn upward_flux_is_the_rising_mass_per_second() {
+        let dx = 0.01;
+        let mut f = PhaseParticles::default();
+        for k in 0..20 {
+            f.push([0.0, 0.0, 0.003 + dx * k as Real], [0.0, 0.0, 2.0]);
+            f.push([0.5, 0.0, 0.003 + dx * k as Real], [0.0, 0.0, -2.0]);
+        }
+        let flux = upward_flux(&f, 0.1, dx, 0.001);
+        assert!((flux - 0.001 * 2.0 / dx).abs() < 1e-12, "{flux}");
     }
 
     /// Uniform offsets in [-amplitude, amplitude] from a seeded LCG, so the

@@ -267,6 +267,7 @@ phases = ["water", "boundary"]
                 "output.checkpoint_interval=-1.0",
                 "output.checkpoint_interval",
             ),
+            ("output.splash_height=0.0", "output.splash_height"),
             ("kernel.h=0.0", "kernel.h"),
             ("domain.max=[0.2, 0.2, -1.0]", "domain.max"),
             ("domain.max=[0.06, 0.2, 0.4]", "domain.periodic"),

@@ -27,6 +27,11 @@ pub struct OutputCfg {
     /// None: with every snapshot (`simulation.output_interval`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_interval: Option<CheckpointInterval>,
+    /// Height above the still level (m) whose upward liquid mass flux
+    /// `diagnostics.csv` reports as `ejection_rate`; None: four spacings
+    /// of the bath's liquid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub splash_height: Option<f64>,
 }
 
 /// `output.checkpoint_interval`: seconds of simulated time, or "off".
@@ -52,6 +57,7 @@ impl Default for OutputCfg {
             csv: None,
             vtk: None,
             checkpoint_interval: None,
+            splash_height: None,
         }
     }
 }
@@ -64,6 +70,14 @@ impl OutputCfg {
             return bad(
                 &["output", "checkpoint_interval"],
                 format!("must be \"off\" or a positive number of seconds, got {t}"),
+            );
+        }
+        if let Some(h) = self.splash_height
+            && !(h > 0.0 && h.is_finite())
+        {
+            return bad(
+                &["output", "splash_height"],
+                format!("must be a positive height above the still level (m), got {h}"),
             );
         }
         Ok(())

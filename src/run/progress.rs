@@ -45,7 +45,9 @@ impl DiagnosticsCsv {
             _ => None,
         };
         if cavity.is_some() {
-            text.push_str(",still_level,cavity_depth,cavity_radius,splash");
+            text.push_str(
+                ",still_level,cavity_depth,cavity_radius,splash,splash_mass,ejection_rate",
+            );
             for j in &jets {
                 write!(text, ",{}", j.column()).unwrap();
             }
@@ -88,6 +90,17 @@ impl DiagnosticsCsv {
             );
             write!(t, ",{level},{},{},{}", c.depth, c.radius, c.splash).unwrap();
             let spacing = sim.case.phases[a].spacing;
+            // Not in a header written before the columns.
+            if t.lines()
+                .next()
+                .is_some_and(|head| head.contains(",splash_mass"))
+            {
+                let (f, mass) = (&sim.state.fluid[a], sim.case.phases[a].mass());
+                let detached = measures::detached_above(f, level, spacing);
+                let height = level + sim.case.output.splash_height.unwrap_or(4.0 * spacing);
+                let rate = measures::upward_flux(f, height, spacing, mass);
+                write!(t, ",{},{rate}", detached as f64 * mass).unwrap();
+            }
             // As many as the header has: none for a checkpoint written before
             // these columns, NaN for a nozzle that no longer lands (a late
             // lance's bath level).

@@ -12,7 +12,7 @@
 mod report;
 
 use super::cases::{NamedCases, RunFailure};
-use super::{Set, tol};
+use super::{Set, free_jet, tol};
 use crate::case;
 use crate::measures;
 use crate::signal::{dominant_frequency, spectrum, window_stats, windowed};
@@ -49,6 +49,18 @@ pub const FULL_BLOW: f64 = 2.0;
 /// from 0.12 to 0.18 m is asserted: over 0.25-0.3 s the seed of the spread
 /// changes its sign.
 pub const MONOTONE_WINDOW: f64 = 0.9;
+
+/// Surface tension of water at 20 C (N/m), for the blowing number.
+pub const SIGMA_WATER: f64 = 0.0728;
+/// Splash is sampled every this many steps (the detached mass's flood fill).
+const SPLASH_EVERY: u64 = 10;
+
+/// The blowing number N_B = rho_g u_c^2 / (2 sqrt(sigma g rho_l)) of a jet
+/// whose centre-line speed at the bath is `u_c` (Subagyo, Brooks, Coley &
+/// Irons 2003): droplets are torn from the bath from about N_B = 1.
+pub fn blowing_number(rho_gas: f64, u_c: f64, sigma: f64, g: f64, rho_liquid: f64) -> f64 {
+    rho_gas * u_c * u_c / (2.0 * (sigma * g * rho_liquid).sqrt())
+}
 
 /// Highest frequency searched for the cavity's oscillation (Hz): above the
 /// published 3-16 Hz, below the step-to-step jitter of a depth measured on
@@ -173,6 +185,15 @@ pub struct Blow {
     pub water_leaked: u64,
     pub water_particles: usize,
     pub steps: u64,
+    /// The blowing number at the still bath, u_c from the free round jet
+    /// (B d0 / h times the exit speed, at most it; B the middle of the
+    /// free-jet case's band, d0 the momentum diameter), sigma of water.
+    pub blowing_number: f64,
+    /// Over the averaging window: the mean mass of water above the still
+    /// level detached from the bath (kg), and the mean upward water flux
+    /// four spacings above the still level (kg/s).
+    pub splash_mass: f64,
+    pub ejection_rate: f64,
 }
 
 impl Blow {
@@ -227,14 +248,21 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
     let (dx, h) = (sim.case.phases[a].spacing, sim.case.kernel.h);
     let rho = sim.setup.props[a].rest_density;
     let g = -sim.case.simulation.gravity[2];
+    let mass = sim.case.phases[a].mass();
     let mut series = vec![(0.0, 0.0)];
+    let (mut splash, mut ejection) = (vec![], vec![]);
     let mut accounting = true;
     while sim.state.time < end - 1e-9 {
         sim.step().map_err(|e| e.to_string())?;
+        let f = &sim.state.fluid[a];
         series.push((
             sim.state.time,
-            measures::cavity(&sim.state.fluid[a], axis, level, dx, h).depth,
+            measures::cavity(f, axis, level, dx, h).depth,
         ));
+        if sim.state.time >= 0.5 * end && sim.state.step.is_multiple_of(SPLASH_EVERY) {
+            splash.push(measures::detached_above(f, level, dx) as f64 * mass);
+            ejection.push(measures::upward_flux(f, level + 4.0 * dx, dx, mass));
+        }
         for (k, f) in sim.state.fluid.iter().enumerate() {
             accounting &=
                 sim.state.initial[k] + sim.state.seeded[k] - sim.state.deleted[k] == f.len() as u64;
@@ -243,6 +271,11 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
     let window = (0.5 * end, sim.state.time);
     let stats = window_stats(&series, window);
     let j = sources::momentum_number(m, rho, g, height);
+    let rho_gas = sim.setup.props[gas].rest_density;
+    let d0 = (4.0 * m / (std::f64::consts::PI * rho_gas * speed * speed)).sqrt();
+    let (b_lo, b_hi) = free_jet::DECAY_BAND;
+    let u_c = speed * (0.5 * (b_lo + b_hi) * d0 / height).min(1.0);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     Ok(Blow {
         height,
         speed,
@@ -265,6 +298,9 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
         water_leaked: sim.state.leaked[a],
         water_particles: sim.state.fluid[a].len(),
         steps: sim.state.step,
+        blowing_number: blowing_number(rho_gas, u_c, SIGMA_WATER, g, rho),
+        splash_mass: mean(&splash),
+        ejection_rate: mean(&ejection),
     })
 }
 

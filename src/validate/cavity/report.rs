@@ -49,6 +49,7 @@ pub(super) fn report(mut r: CaseReport, blows: &[Blow], set: Set) -> CaseReport 
     mass_checks(&mut r.checks, blows);
     notes(&mut r.notes, blows, set);
     sloshing_rows(&mut r.checks, blows);
+    splash_rows(&mut r.checks, blows);
     let mut fig = figure(blows);
     let mut series = series_figure(blows);
     series.below = Some(Box::new(spectrum_figure(blows)));
@@ -79,6 +80,58 @@ fn band_checks(checks: &mut Vec<Check>, blows: &[Blow]) {
             "inside +- 25 %",
             b.in_band(),
         ));
+    }
+}
+
+/// A splash measure's name, its value for a blow, its unit.
+type SplashMeasure = (&'static str, fn(&Blow) -> f64, &'static str);
+
+/// Splash against the blowing number, every blow and the trend: judged
+/// on the trend by the reader (Subagyo et al. 2003 measured droplet
+/// generation, which this resolution cannot form below a spacing).
+fn splash_rows(checks: &mut Vec<Check>, blows: &[Blow]) {
+    let reference =
+        "none well below N_B = 1, rising with N_B (Subagyo, Brooks, Coley & Irons 2003)";
+    for b in blows {
+        checks.push(Check {
+            metric: format!(
+                "splash against the blowing number, lance {:.2} m, {} m/s",
+                b.height, b.speed
+            ),
+            reference: reference.into(),
+            result: format!(
+                "N_B = {:.1}: detached water {:.1} g, ejection rate {:.1} g/s (4 spacings above the still level)",
+                b.blowing_number,
+                1e3 * b.splash_mass,
+                1e3 * b.ejection_rate
+            ),
+            tolerance: "none: judged on the trend".into(),
+            status: Status::Info,
+        });
+    }
+    let mut by_number: Vec<&Blow> = blows.iter().collect();
+    by_number.sort_by(|x, y| x.blowing_number.total_cmp(&y.blowing_number));
+    let measures: [SplashMeasure; 2] = [
+        ("detached water", |b| 1e3 * b.splash_mass, "g"),
+        ("ejection rate", |b| 1e3 * b.ejection_rate, "g/s"),
+    ];
+    for (name, value, unit) in measures {
+        let rising = by_number.windows(2).all(|w| value(w[1]) >= value(w[0]));
+        checks.push(Check {
+            metric: format!("{name} rises with the blowing number"),
+            reference: reference.into(),
+            result: format!(
+                "{}: {}",
+                if rising { "rising" } else { "not rising" },
+                by_number
+                    .iter()
+                    .map(|b| format!("{:.1} {unit} at N_B = {:.1}", value(b), b.blowing_number))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            tolerance: "none: judged on the trend".into(),
+            status: Status::Info,
+        });
     }
 }
 

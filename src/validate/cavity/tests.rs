@@ -70,6 +70,9 @@ fn synthetic(height: f64, speed: f64, depth: f64, window: (f64, f64)) -> Blow {
         water_leaked: 0,
         water_particles: 100,
         steps: 10,
+        blowing_number: 10.0,
+        splash_mass: 0.0,
+        ejection_rate: 0.0,
     }
 }
 
@@ -184,4 +187,14 @@ fn the_report_figure_ends_with_the_spectrum_and_the_sloshing_modes() {
     std::fs::create_dir_all(&dir).unwrap();
     crate::plot::render(&fig, &dir.join("jet-cavity.png")).unwrap();
     assert!(dir.join("jet-cavity.png").metadata().unwrap().len() > 1000);
+}
+
+/// Air at 20 m/s on water: N_B = 1.2 x 400 / (2 sqrt(0.0728 x 9.81 x 998))
+/// = 8.99; it grows with the square of the speed.
+#[test]
+fn the_blowing_number_is_the_jets_dynamic_pressure_over_the_capillary_one() {
+    let nb = blowing_number(1.2, 20.0, SIGMA_WATER, 9.81, 998.0);
+    assert!((nb - 8.99).abs() < 0.01, "{nb}");
+    let twice = blowing_number(1.2, 40.0, SIGMA_WATER, 9.81, 998.0);
+    assert!((twice / nb - 4.0).abs() < 1e-12);
 }
