@@ -99,6 +99,14 @@ fn check_starts(c: &Case) -> Result<(), Invalid> {
         if !f.height.is_finite() {
             return bad(&["fill", &idx, "height"], "must be finite".into());
         }
+        if let Some(from) = f.from
+            && !(from.is_finite() && from < f.height)
+        {
+            return bad(
+                &["fill", &idx, "from"],
+                format!("must lie below the fill's height {}, got {from}", f.height),
+            );
+        }
         if c.boundary.shape == Shape::None {
             return bad(
                 &["fill", &idx],
@@ -268,6 +276,7 @@ phases = ["water", "boundary"]
                 "output.checkpoint_interval",
             ),
             ("output.splash_height=0.0", "output.splash_height"),
+            ("fill.0.from=1.0e3", "fill.0.from"),
             ("kernel.h=0.0", "kernel.h"),
             ("domain.max=[0.2, 0.2, -1.0]", "domain.max"),
             ("domain.max=[0.06, 0.2, 0.4]", "domain.periodic"),

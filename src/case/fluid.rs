@@ -26,6 +26,17 @@ pub struct FillCfg {
     pub phase: String,
     /// Fill the vessel (boundary.shape) with a lattice up to this height (m).
     pub height: f64,
+    /// Only above this height (m): a layer over another fill (slag on
+    /// steel); None: from the bottom.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<f64>,
+}
+
+impl FillCfg {
+    /// Whether the fill keeps a lattice point at height `z`.
+    pub fn keeps(&self, z: f64) -> bool {
+        self.from.is_none_or(|from| z > from)
+    }
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -189,7 +189,10 @@ impl World {
         let fills: usize = case
             .fills
             .iter()
-            .map(|f| vessel.fill(spacing(&f.phase), f.height).len())
+            .map(|f| {
+                let lattice = vessel.fill(spacing(&f.phase), f.height);
+                lattice.iter().filter(|p| f.keeps(p[2])).count()
+            })
             .sum();
         blocks + fills + case.initial.iter().map(|i| i.rows.len()).sum::<usize>()
     }
@@ -288,7 +291,9 @@ fn initial_particles(
         let f = &mut fluid[a];
         let start = f.len();
         for p in vessel.fill(case.phases[a].spacing, fill.height) {
-            f.push(p, [0.0; 3]);
+            if fill.keeps(p[2]) {
+                f.push(p, [0.0; 3]);
+            }
         }
         hydrostatic(f, a, start, fill.height);
     }
