@@ -83,7 +83,6 @@ spacing = 0.005
 }
 
 #[test]
-#[ignore = "known miss (1 min): the steel-slag interface does not stay at rest: the liquids' largest speed grows from 0.04 m/s at 0.3 s to 1.13 m/s (calm below 0.44), and by 1 s 3 steel particles lie over a spacing above the interface and 1 slag particle below it; the same without the gas (docs/validation.md, a slag layer)"]
 fn a_slag_layer_over_steel_stays_in_place_at_rest() {
     let mut sim = Simulation::new(common::case(&column(1.0)));
     let counts: Vec<usize> = sim.state.fluid.iter().map(|f| f.len()).collect();

@@ -224,7 +224,7 @@ fn sph_terms<M: PairTerms>(
         fill(k, hits);
         pairs += hits.len() as u64;
         for lanes in hits.chunks() {
-            let nb = neighbours(other, pb, lanes.j);
+            let nb = neighbours(other, pb, lanes.j, !own);
             if colour_sums {
                 let vol = lanes.valid * f64x4::splat(pb.mass) * nb.inv_density;
                 colour_field.add(&fp.colour, vol, lanes.d, lanes.r2);

@@ -95,11 +95,18 @@ pub fn side(p: &PhaseParticles, props: &PhaseProps, i: usize) -> Side {
     }
 }
 
-/// Four neighbours j of phase `p` as the pair terms see them.
+/// Four neighbours j of phase `p` as the pair terms see them; `across`:
+/// of another phase than the particle they act on.
 #[inline(always)]
-fn neighbours(p: &PhaseParticles, props: &PhaseProps, j: [usize; LANES]) -> Neighbours {
+fn neighbours(
+    p: &PhaseParticles,
+    props: &PhaseProps,
+    j: [usize; LANES],
+    across: bool,
+) -> Neighbours {
     let lanes = |v: &[Real]| f64x4::new(j.map(|j| v[j]));
     Neighbours {
+        across,
         mass: props.mass,
         viscosity: props.viscosity,
         inv_density: lanes(&p.inv_density),

@@ -181,6 +181,7 @@ pub fn mirror(
 ) -> Neighbours {
     let splat = f64x4::splat;
     Neighbours {
+        across: false,
         mass,
         viscosity,
         inv_density: splat(i.inv_density),

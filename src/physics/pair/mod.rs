@@ -28,6 +28,9 @@ pub struct Side {
 
 /// The same for one lane chunk of neighbours j, all of one set.
 pub struct Neighbours {
+    /// Of another phase than i: the weakly compressible pressure term
+    /// takes the multiphase form (`WcsphPairs::pair`).
+    pub across: bool,
     pub mass: Real,
     pub viscosity: Real,
     pub inv_density: f64x4,
@@ -75,6 +78,7 @@ pub(super) mod tests {
 
     pub fn neighbours(pressure: Real, vel: [Real; 3]) -> Neighbours {
         Neighbours {
+            across: false,
             mass: 1e-3,
             viscosity: 1e-3,
             inv_density: f64x4::splat(1e-3),

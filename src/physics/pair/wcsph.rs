@@ -52,7 +52,16 @@ impl PairTerms for WcsphPairs {
         // -m_j Pi_ij grad W; the mean of 1/rho stands in for
         // 1/mean(rho) (equal to 1e-4 here).
         let mu = splat(self.hs) * vr.fast_min(f64x4::ZERO) * denom;
-        let fp = splat(-j.mass) * (splat(i.pressure_term) + j.pressure_term)
+        // Across phases, (p_i + p_j) / (rho_i rho_j) (Colagrossi & Landrini
+        // 2003): p_i / rho_i^2 + p_j / rho_j^2 weighs the lighter side's
+        // pressure by its density ratio, and a slag layer at rest on steel
+        // (3000 on 7000) was set moving at 1 m/s within 0.6 s.
+        let pressure = if j.across {
+            (splat(i.pressure) + j.pressure) * splat(i.inv_density) * j.inv_density
+        } else {
+            splat(i.pressure_term) + j.pressure_term
+        };
+        let fp = splat(-j.mass) * pressure
             + splat(j.mass * self.alpha * c)
                 * mu
                 * splat(0.5)
