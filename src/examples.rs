@@ -27,6 +27,11 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
         include_str!("../examples/converter-steel-coarse.toml"),
     ),
     (
+        "converter-slag",
+        "converter-steel-coarse under 0.07 m of slag (3000 kg/m^3): the jets thin it",
+        include_str!("../examples/converter-slag.toml"),
+    ),
+    (
         "converter-thesis",
         "the thesis' steel converter as it was: 175 k steel particles, k = 12, dt = 5e-4 s, six-nozzle lance",
         include_str!("../examples/converter-thesis.toml"),

@@ -480,6 +480,7 @@ fn check_reports_the_interface_and_the_jet() {
         "converter-water-lance",
         "converter-steel",
         "converter-steel-coarse",
+        "converter-slag",
         "converter-thesis",
         "converter-fill",
     ] {
