@@ -266,6 +266,10 @@ pub fn detached_above(f: &PhaseParticles, level: Real, spacing: Real) -> usize {
     reached.iter().filter(|r| !**r).count()
 }
 
+/// Default height of the ejection plane over the still level, in spacings
+/// of the liquid: above the lip a cavity raises around itself.
+pub const SPLASH_HEIGHT: Real = 4.0;
+
 /// The upward mass flux (kg/s) of liquid `f`, particles of `mass`,
 /// through the plane z = `height`: sum of m v_z over the rising particles
 /// in the slab one `spacing` thick about it, over the slab's thickness.

@@ -28,8 +28,8 @@ pub struct OutputCfg {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_interval: Option<CheckpointInterval>,
     /// Height above the still level (m) whose upward liquid mass flux
-    /// `diagnostics.csv` reports as `ejection_rate`; None: four spacings
-    /// of the bath's liquid.
+    /// `diagnostics.csv` reports as `ejection_rate`; None:
+    /// `measures::SPLASH_HEIGHT` spacings of the bath's liquid.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub splash_height: Option<f64>,
 }

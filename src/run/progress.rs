@@ -97,7 +97,8 @@ impl DiagnosticsCsv {
             {
                 let (f, mass) = (&sim.state.fluid[a], sim.case.phases[a].mass());
                 let detached = measures::detached_above(f, level, spacing);
-                let height = level + sim.case.output.splash_height.unwrap_or(4.0 * spacing);
+                let height = level
+                    + (sim.case.output.splash_height).unwrap_or(measures::SPLASH_HEIGHT * spacing);
                 let rate = measures::upward_flux(f, height, spacing, mass);
                 write!(t, ",{},{rate}", detached as f64 * mass).unwrap();
             }

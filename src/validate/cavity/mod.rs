@@ -191,7 +191,7 @@ pub struct Blow {
     pub blowing_number: f64,
     /// Over the averaging window: the mean mass of water above the still
     /// level detached from the bath (kg), and the mean upward water flux
-    /// four spacings above the still level (kg/s).
+    /// `measures::SPLASH_HEIGHT` spacings above the still level (kg/s).
     pub splash_mass: f64,
     pub ejection_rate: f64,
 }
@@ -261,7 +261,12 @@ pub fn blow_case(text: &str, end: f64) -> Result<Blow, RunFailure> {
         ));
         if sim.state.time >= 0.5 * end && sim.state.step.is_multiple_of(SPLASH_EVERY) {
             splash.push(measures::detached_above(f, level, dx) as f64 * mass);
-            ejection.push(measures::upward_flux(f, level + 4.0 * dx, dx, mass));
+            ejection.push(measures::upward_flux(
+                f,
+                level + measures::SPLASH_HEIGHT * dx,
+                dx,
+                mass,
+            ));
         }
         for (k, f) in sim.state.fluid.iter().enumerate() {
             accounting &=

@@ -100,10 +100,11 @@ fn splash_rows(checks: &mut Vec<Check>, blows: &[Blow]) {
             ),
             reference: reference.into(),
             result: format!(
-                "N_B = {:.1}: detached water {:.1} g, ejection rate {:.1} g/s (4 spacings above the still level)",
+                "N_B = {:.1}: detached water {:.1} g, ejection rate {:.1} g/s ({} spacings above the still level)",
                 b.blowing_number,
                 1e3 * b.splash_mass,
-                1e3 * b.ejection_rate
+                1e3 * b.ejection_rate,
+                crate::measures::SPLASH_HEIGHT
             ),
             tolerance: "none: judged on the trend".into(),
             status: Status::Info,
