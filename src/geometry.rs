@@ -143,30 +143,6 @@ pub fn wall_sum(dx: Real, h: Real, spacing: Real, layers: u32, w: impl Fn(Real) 
     total / n as Real
 }
 
-/// Distance from a particle dx/2 above a flat wall to the `w`-weighted
-/// centroid of the wall particles it sees, averaged over in-plane offsets:
-/// the nominal value of the wall-normal distance the contact force uses.
-pub fn wall_centroid_distance(
-    dx: Real,
-    h: Real,
-    spacing: Real,
-    layers: u32,
-    w: impl Fn(Real) -> Real,
-) -> Real {
-    let mut sums = [(0.0, 0.0); 16];
-    let n = flat_wall_points(dx, h, spacing, layers, |o, [x, y, z]| {
-        let v = w(x * x + y * y + z * z);
-        sums[o].0 += v;
-        sums[o].1 += v * z;
-    });
-    let total: Real = sums[..n]
-        .iter()
-        .filter(|(sw, _)| *sw > 0.0)
-        .map(|(sw, swz)| swz / sw)
-        .sum();
-    total / n as Real
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -282,7 +282,7 @@ fn wall_terms<M: PairTerms>(
     }
     let nearest2 = near.to_array().into_iter().fold(Real::INFINITY, Real::min);
     let (sw, swd) = (lane_sum(sw), swd.map(lane_sum));
-    let (push, wall_normal) = wall.normal_push(sw, swd, rho_i);
+    let (push, wall_normal) = wall.normal_push(sw, swd, nearest2, rho_i);
     let p_own = wall.contact_pressure(si.pressure, nearest2);
     let p_i = p_own.max(0.0);
     let i_side = Side {

@@ -29,8 +29,8 @@ pub struct Numerics {
     /// 1997 cap beta = 1 + d_B / d_A at 1.5, which leaves the Poiseuille
     /// case 6.7 % fast; measured: +3.4 % at this cap). Default 1.
     pub no_slip_ratio_cap: Real,
-    /// How much closer than nominal to the walls' centroid a particle comes
-    /// before the wall-normal force acts, in spacings: a quarter for gas;
+    /// How much closer than at rest to the nearest wall particle a particle
+    /// comes before the wall-normal force acts, in spacings: a quarter for gas;
     /// half for liquids, whose own pressure holds a resting column (a
     /// smaller slack disturbs it) but not a column a jet drives onto the
     /// floor. Measured on the hydrostatic tank and the converter.

@@ -8,8 +8,9 @@
 //!   between them, never negative ([`mirrored_pressure`]);
 //! * a contact pressure rho0 max(c^2, ...) depth / spacing once closer to the
 //!   nearest wall particle than at rest ([`WallProps::contact_pressure`]);
-//! * a force along the wall normal once closer to the walls' weighted
-//!   centroid than at rest, less a slack ([`WallProps::normal_push`]);
+//! * a force along the wall normal (towards the particle from the walls'
+//!   weighted centroid) once closer to the nearest wall particle than at
+//!   rest, less a slack ([`WallProps::normal_push`]);
 //! * no slip at the wall face (Morris, Fox & Zhu 1997): the wall particle's
 //!   velocity continues the fluid's linearly through the face
 //!   ([`no_slip_velocity`]).
@@ -33,10 +34,9 @@ pub struct WallProps {
     /// and the contact pressure per metre closer (rho0 c^2 / spacing).
     pub contact_distance: Real,
     pub contact_stiffness: Real,
-    /// Nominal distance to the weighted centroid of the walls in view, and
-    /// the phase spacing: closer than that, a particle is pushed back along
-    /// the wall normal with the contact pressure over one spacing.
-    pub normal_distance: Real,
+    /// The phase spacing: a particle closer to the walls than at rest, less
+    /// the slack, is pushed back along the wall normal with the contact
+    /// pressure over one spacing.
     pub spacing: Real,
     /// How much closer than nominal a particle comes before the normal
     /// force acts (`Numerics::wall_normal_slack_gas` and `_liquid`).
@@ -74,7 +74,6 @@ impl WallProps {
             mass,
             contact_distance: 0.5 * (dx + wall_spacing),
             contact_stiffness: stiffness,
-            normal_distance: geometry::wall_centroid_distance(dx, h, wall_spacing, layers, &w),
             spacing: dx,
             normal_slack,
         }
@@ -82,21 +81,28 @@ impl WallProps {
 
     /// The push back along the wall normal of a particle of density
     /// `rho_i` whose walls in view sum `sw` = sum W and `swd` = sum W d
-    /// (d = x_i - x_wall): the acceleration, if the particle is closer to
-    /// the walls' weighted centroid than nominal less the slack, and the
-    /// unit wall normal towards the particle, if walls are in view.
+    /// (d = x_i - x_wall), `nearest2` the squared distance to the nearest:
+    /// the acceleration, if the particle is closer to the nearest wall
+    /// particle than at rest less the slack, and the unit wall normal
+    /// towards the particle (from the walls' weighted centroid), if walls
+    /// are in view.
     ///
     /// The kernel pressure of the wall layers fades as a fast particle
     /// reaches them (the gradient vanishes at r = 0), and a particle level
     /// with the first layer is pushed sideways by it: this force, growing
-    /// with the depth inside the nominal distance, stops it before it
-    /// crosses. The slack: particles at rest against a wall (compressed, or
-    /// off the calibration lattice) feel nothing.
+    /// with the depth inside the rest distance, stops it before it crosses.
+    /// The depth is read from the nearest wall particle, which lies as far
+    /// from a particle at rest in an edge or a corner as at a face; the
+    /// centroid lies nearer there (0.62 and 0.43 of its distance at a face),
+    /// and a depth read from it pushed fluid at rest out of the corners
+    /// (issue 16). The slack: particles at rest against a wall (compressed,
+    /// or off the wall's lattice) feel nothing.
     #[inline(always)]
     pub fn normal_push(
         &self,
         sw: Real,
         swd: [Real; 3],
+        nearest2: Real,
         rho_i: Real,
     ) -> (Option<[Real; 3]>, Option<[Real; 3]>) {
         if !(sw > 0.0) {
@@ -104,7 +110,7 @@ impl WallProps {
         }
         let c = [swd[0] / sw, swd[1] / sw, swd[2] / sw];
         let dn = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-        let depth = self.normal_distance - self.normal_slack - dn;
+        let depth = self.contact_distance - self.normal_slack - nearest2.sqrt();
         let push = (depth > 0.0 && dn > 0.0).then(|| {
             let k = self.contact_stiffness * depth / (rho_i * self.spacing * dn);
             [k * c[0], k * c[1], k * c[2]]
@@ -201,7 +207,6 @@ mod tests {
             mass: 1.0,
             contact_distance: 0.01,
             contact_stiffness: 1e6,
-            normal_distance: 0.02,
             spacing: 0.01,
             normal_slack: 0.005,
         }
@@ -220,20 +225,20 @@ mod tests {
         let walls = geometry::wall_sum(dx, h, ws, 2, |r2: Real| k.w_r(r2.sqrt()));
         assert!((wall.mass * walls - (sums.0 - sums.1)).abs() < 1e-12 * sums.0);
         assert_eq!(wall.contact_distance, 0.01);
-        assert!(wall.normal_distance > 0.5 * ws && wall.normal_distance < h);
     }
 
     #[test]
     fn walls_push_only_when_closer_than_at_rest() {
         let p = props();
-        // The centroid 0.01 below the particle: 0.005 inside the slack-reduced distance.
-        let (push, n) = p.normal_push(2.0, [0.0, 0.0, 0.02], 1000.0);
+        // The nearest wall particle 0.003 away: 0.002 inside the
+        // slack-reduced distance, pushed along the centroid's direction.
+        let (push, n) = p.normal_push(2.0, [0.0, 0.0, 0.02], 0.003 * 0.003, 1000.0);
         assert_eq!(n, Some([0.0, 0.0, 1.0]));
         let push = push.expect("pushed");
-        assert!((push[2] - 1e6 * 0.005 / (1000.0 * 0.01)).abs() < 1e-9);
-        let (far, _) = p.normal_push(2.0, [0.0, 0.0, 0.04], 1000.0);
+        assert!((push[2] - 1e6 * 0.002 / (1000.0 * 0.01)).abs() < 1e-9);
+        let (far, _) = p.normal_push(2.0, [0.0, 0.0, 0.02], 0.006 * 0.006, 1000.0);
         assert_eq!(far, None);
-        assert_eq!(p.normal_push(0.0, [0.0; 3], 1000.0), (None, None));
+        assert_eq!(p.normal_push(0.0, [0.0; 3], 0.0, 1000.0), (None, None));
         assert_eq!(p.contact_pressure(5.0, 0.02 * 0.02), 5.0);
         assert!((p.contact_pressure(5.0, 0.009 * 0.009) - 1e6 * (0.01 - 0.009)).abs() < 1e-6);
         assert_eq!(p.contact_pressure(1e9, 0.0), 1e9);
