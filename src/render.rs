@@ -378,6 +378,9 @@ where
     Ok(())
 }
 
+/// The frame widths `sphdem render --width` takes, in pixels.
+pub const WIDTHS: std::ops::RangeInclusive<i64> = 200..=4000;
+
 /// Frame size for a domain range: `width` across, the height to match (within limits).
 fn frame_size(range: ((f64, f64), (f64, f64)), opts: &Options) -> (u32, u32) {
     let ((x0, x1), (y0, y1)) = range;

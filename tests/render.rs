@@ -94,6 +94,33 @@ fn run_leaves_a_preview_of_the_water_column_and_render_draws_every_snapshot() {
     }
 }
 
+/// An image too large to allocate, or too small to hold a plot, is refused
+/// before anything is read or drawn (issue 17: 1e8 px panicked inside the
+/// plotting library, 1e6 px asked for 9.7 GB, 0 and 1 px gave 200 px).
+#[test]
+fn render_refuses_a_frame_width_out_of_range() {
+    let dir = tempdir("render-width");
+    let out = short_run(&dir, &["--no-preview"]);
+    for width in ["100000000", "1000000", "4001", "0", "1", "199"] {
+        let o = sphdem(&["render", "runs/dam-break", "--width", width], &dir);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "--width {width}: {err}");
+        assert!(
+            err.contains("--width") && err.contains("200..=4000"),
+            "--width {width}: {err}"
+        );
+        assert!(
+            !out.join("render").exists(),
+            "--width {width} drew something"
+        );
+    }
+    let o = sphdem(
+        &["render", "runs/dam-break", "--width", "200", "--step", "0"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn render_without_csv_snapshots_says_what_to_turn_on() {
     let dir = tempdir("render-nocsv");

@@ -18,8 +18,10 @@ pub struct RenderArgs {
     /// Also write RUN_DIR/render/movie.gif of every snapshot.
     #[arg(long)]
     movie: bool,
-    /// Frame width in pixels.
-    #[arg(long, default_value_t = 900)]
+    /// Frame width in pixels, 200 to 4000 (a frame is at most 2.5 times as
+    /// high: 4000 px wide is 120 MB of pixels).
+    #[arg(long, default_value_t = 900,
+          value_parser = clap::value_parser!(u32).range(render::WIDTHS))]
     width: u32,
 }
 
