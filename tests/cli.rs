@@ -134,6 +134,41 @@ fn bad_input_is_exit_2_with_file_line_and_key_and_writes_nothing() {
     assert!(stderr(&o).contains("missing.toml"));
 }
 
+/// A fixed dt that divides the output interval writes one snapshot per
+/// interval, whatever the clock's round-off (issue 17: dt = 5e-5 wrote 35
+/// rows instead of 21, snapshots at steps 40 and 41, 100 and 101, ...).
+#[test]
+fn a_fixed_time_step_writes_one_snapshot_per_interval() {
+    let dir = tempdir("fixed-dt");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let o = sphdem(
+        &[
+            "run",
+            "dam-break.toml",
+            "--set",
+            "simulation.dt=5e-5",
+            "--set",
+            "simulation.end_time=0.02",
+            "--set",
+            "simulation.output_interval=0.001",
+            "--set",
+            "output.format=[\"csv\"]",
+            "--no-preview",
+            "--quiet",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let diag = std::fs::read_to_string(dir.join("runs/dam-break/diagnostics.csv")).unwrap();
+    let steps: Vec<u64> = diag
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let expected: Vec<u64> = (0..=20).map(|k| 20 * k).collect();
+    assert_eq!(steps, expected, "one snapshot every 20 steps of 5e-5 s");
+}
+
 #[test]
 fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
     let dir = tempdir("run");

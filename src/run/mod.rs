@@ -219,7 +219,7 @@ pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary,
     let mut progress = c.run;
     let every = sim.case.checkpoint_interval();
     if every != old_interval {
-        progress.next_checkpoint = every.map(|e| (sim.state.time / e).floor() * e + e);
+        progress.next_checkpoint = every.map(|e| next_multiple(sim.state.time, e));
     }
     // Snapshots after the checkpoint are written again (the same, unless
     // --set changed the run); a diagnosis of a stop after it is stale.
@@ -252,6 +252,17 @@ fn encode(sim: &Simulation, settings: &str, p: &RunProgress) -> checkpoint::Enco
 }
 
 /// The run loop, from a fresh start or a checkpoint.
+/// Slack, in intervals, so an output falling due is not skipped by rounding.
+const SLACK: f64 = 1e-9;
+
+/// The next multiple of `interval` after `time`, counting a time within
+/// the slack under a multiple as that multiple: a clock that sums dt lands
+/// a hair under k x interval, which must not count as k - 1 (snapshots at
+/// steps 40 and 41 with dt = 5e-5, issue 17).
+fn next_multiple(time: f64, interval: f64) -> f64 {
+    ((time / interval + SLACK).floor() + 1.0) * interval
+}
+
 fn drive(
     mut sim: Simulation,
     settings: String,
@@ -274,18 +285,17 @@ fn drive(
     let mut good: Option<checkpoint::Encoded> = None;
     // (step, time) of the last good state on disk or in `good`.
     let mut good_at = resumed_from;
-    // Half a step of slack so a snapshot is not skipped by rounding.
-    let due = |time: f64, next: f64, interval: f64| time >= next - 1e-9 * interval;
+    let due = |time: f64, next: f64, interval: f64| time >= next - SLACK * interval;
     loop {
         let mut wrote = false;
         if due(sim.state.time, p.next_output, interval) {
             snapshot(&sim, out, &mut p)?;
             wrote = true;
-            p.next_output = (sim.state.time / interval).floor() * interval + interval;
+            p.next_output = next_multiple(sim.state.time, interval);
         }
         let periodic = match (every, p.next_checkpoint) {
             (Some(e), Some(next)) if due(sim.state.time, next, e) => {
-                p.next_checkpoint = Some((sim.state.time / e).floor() * e + e);
+                p.next_checkpoint = Some(next_multiple(sim.state.time, e));
                 true
             }
             _ => false,
@@ -317,7 +327,7 @@ fn drive(
         let before = sim.n_fluid() as f64;
         // The surface flag is only written out, so only snapshot steps compute it.
         let next_time = sim.state.time + sim.next_dt();
-        sim.set_need_colour(next_time >= p.next_output - 1e-9 * interval || next_time >= end);
+        sim.set_need_colour(due(next_time, p.next_output, interval) || next_time >= end);
         if let Err(e) = sim.step() {
             if let Some(b) = &bar {
                 b.abandon();
