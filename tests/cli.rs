@@ -646,6 +646,57 @@ fn a_run_writes_each_nozzles_landing_and_depth_and_plot_draws_them() {
     assert!(dir.join("out/plot_cavity_spectrum.png").exists());
 }
 
+/// A case run by a relative path whose `[[initial]]` file is relative (the
+/// user guide's fill-then-blow steps): `settings.toml` names the file so
+/// that it resolves from anywhere, and `render` of the run works from
+/// another folder (issue 17: it stored the path relative to the folder the
+/// run started in, and `render RUN --step N` exited 2).
+#[test]
+fn a_relative_initial_file_resolves_from_the_run_folder_too() {
+    let dir = tempdir("initial-relative");
+    std::fs::create_dir_all(dir.join("cases/fill")).unwrap();
+    std::fs::write(
+        dir.join("cases/fill/bath.csv"),
+        "x,y,z\n0.01,0.01,0.01\n0.013,0.01,0.01\n",
+    )
+    .unwrap();
+    let text = sphdem::examples::find("dam-break").unwrap();
+    let block = &text[text.find("[[block]]").unwrap()..];
+    let end = block[1..].find("\n[").map_or(block.len(), |k| k + 1);
+    let case = text.replacen(
+        &block[..end],
+        "[[initial]]\nphase = \"water\"\nfile = \"fill/bath.csv\"\n",
+        1,
+    );
+    std::fs::write(dir.join("cases/restart.toml"), case).unwrap();
+    let o = sphdem(
+        &[
+            "run",
+            "cases/restart.toml",
+            "--out",
+            "runs/restart",
+            "--set",
+            "simulation.end_time=0.001",
+            "--set",
+            "output.format=[\"csv\"]",
+            "--quiet",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("runs/restart/preview.png").exists(), "no preview");
+    let settings = std::fs::read_to_string(dir.join("runs/restart/settings.toml")).unwrap();
+    let named = settings
+        .lines()
+        .find_map(|l| l.strip_prefix("file = \""))
+        .and_then(|l| l.strip_suffix('"'))
+        .expect("settings.toml names the initial file");
+    assert!(Path::new(named).is_absolute(), "{named}");
+    assert!(Path::new(named).exists(), "{named}");
+    let o = sphdem(&["render", "restart", "--step", "0"], &dir.join("runs"));
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 #[test]
 fn bench_names_its_cases_when_given_an_unknown_one() {
     let dir = tempdir("bench-unknown");

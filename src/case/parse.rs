@@ -167,7 +167,10 @@ pub fn parse_settings(name: &str, text: &str, overrides: &[Override]) -> Result<
     Ok(case)
 }
 
-/// Reads the `[[initial]]` particle files, relative to the case file's folder.
+/// Reads the `[[initial]]` particle files, relative to the case file's
+/// folder, and keeps each path absolute: the run's `settings.toml` is read
+/// again from other folders (`render`, `resume`), where a path relative to
+/// the folder the run was started in would name another file.
 fn read_initial(case: &mut Case, name: &str, text: &str) -> Result<(), ConfigError> {
     let base = Path::new(name).parent().map(Path::to_path_buf);
     for (i, init) in case.initial.iter_mut().enumerate() {
@@ -175,6 +178,9 @@ fn read_initial(case: &mut Case, name: &str, text: &str) -> Result<(), ConfigErr
             && let Some(b) = &base
         {
             init.file = b.join(&init.file);
+        }
+        if let Ok(full) = std::path::absolute(&init.file) {
+            init.file = full;
         }
         let path = key(&["initial", &i.to_string(), "file"]);
         init.rows = crate::io::read_particle_csv(&init.file).map_err(|message| ConfigError {
