@@ -3,7 +3,7 @@
 use super::{Failure, load, overrides, set_threads};
 use clap::Args;
 use sphdem::render;
-use sphdem::run::{self, RunError, RunOptions};
+use sphdem::run::{self, Progress, RunError, RunOptions};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -58,7 +58,7 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "case".into());
     let out = a.out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
-    let progress = !a.quiet && std::io::stderr().is_terminal();
+    let progress = progress(a.quiet);
     catch_signals()?;
     let options = RunOptions {
         out: out.clone(),
@@ -79,7 +79,7 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
 pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
     set_threads(a.threads)?;
     let overrides = overrides(&a.set)?;
-    let progress = !a.quiet && std::io::stderr().is_terminal();
+    let progress = progress(a.quiet);
     catch_signals()?;
     let summary = run::resume(&a.dir, &overrides, progress).map_err(|e| run_failure(e, &a.dir))?;
     if !a.quiet {
@@ -87,6 +87,17 @@ pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
     }
     draw_preview(&a.dir);
     Ok(())
+}
+
+/// A bar on a terminal, a line a minute into a log, nothing when quiet.
+fn progress(quiet: bool) -> Progress {
+    if quiet {
+        Progress::Quiet
+    } else if std::io::stderr().is_terminal() {
+        Progress::Bar
+    } else {
+        Progress::Lines
+    }
 }
 
 /// A picture is a convenience: failing to draw one does not fail the run.

@@ -75,10 +75,24 @@ impl From<std::io::Error> for RunError {
     }
 }
 
+/// How a run shows its progress on stderr.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    Quiet,
+    /// A bar redrawn in place: a terminal.
+    Bar,
+    /// A line every [`PROGRESS_LINE_SECONDS`]: a log file or a pipe, where
+    /// a bar would be lost.
+    Lines,
+}
+
+/// Wall seconds between two progress lines.
+pub const PROGRESS_LINE_SECONDS: f64 = 60.0;
+
 pub struct RunOptions {
     pub out: PathBuf,
     pub force: bool,
-    pub progress: bool,
+    pub progress: Progress,
     /// Stop after this many steps, as if `simulation.end_time` were
     /// reached then (a final snapshot): for trials and scripts.
     pub max_steps: Option<u64>,
@@ -167,7 +181,7 @@ pub const RESUME_KEYS: [&str; 5] = [
 /// Continues the run in `dir` from its `checkpoint.bin`; the outputs are
 /// those of an uninterrupted run. `overrides` may change the keys of
 /// [`RESUME_KEYS`] (a smaller dt after an instability, a later end).
-pub fn resume(dir: &Path, overrides: &[Override], show: bool) -> Result<Summary, RunError> {
+pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summary, RunError> {
     if let Some(o) = overrides
         .iter()
         .find(|o| !RESUME_KEYS.contains(&o.key.as_str()))
@@ -268,7 +282,7 @@ fn drive(
     settings: String,
     mut p: RunProgress,
     out: &Path,
-    show: bool,
+    show: Progress,
     resumed_from: Option<(u64, f64)>,
     max_steps: Option<u64>,
 ) -> Result<Summary, RunError> {
@@ -276,7 +290,8 @@ fn drive(
     let interval = sim.case.simulation.output_interval;
     let every = sim.case.checkpoint_interval();
     let ckpt_path = out.join(checkpoint::FILE);
-    let bar = show.then(progress_bar);
+    let bar = (show == Progress::Bar).then(progress_bar);
+    let mut last_line = Instant::now();
     let start = Instant::now();
     let (step0, snapshots0) = (sim.state.step, p.snapshots);
     let mut fluid_steps = 0.0;
@@ -352,10 +367,11 @@ fn drive(
                 None => eprintln!("{line}"),
             }
         }
-        if let Some(b) = &bar {
+        let line_due =
+            show == Progress::Lines && last_line.elapsed().as_secs_f64() >= PROGRESS_LINE_SECONDS;
+        if bar.is_some() || line_due {
             let secs = start.elapsed().as_secs_f64().max(1e-9);
-            b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
-            b.set_message(format!(
+            let message = format!(
                 "{:.4}/{:.4} s  step {}  particles {}  {:.0} steps/s  {:.2} M particle-steps/s",
                 sim.state.time,
                 end,
@@ -363,7 +379,25 @@ fn drive(
                 sim.n_fluid(),
                 (sim.state.step - step0) as f64 / secs,
                 fluid_steps / secs * 1e-6
-            ));
+            );
+            if let Some(b) = &bar {
+                b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
+                b.set_message(message);
+            } else {
+                last_line = Instant::now();
+                let t0 = resumed_from.map_or(0.0, |(_, t)| t);
+                let done = (sim.state.time - t0) / (end - t0);
+                let eta = if done > 0.0 {
+                    secs * (1.0 - done) / done
+                } else {
+                    f64::NAN
+                };
+                eprintln!(
+                    "t={message}  [{} elapsed, about {} left]",
+                    clock(secs),
+                    clock(eta)
+                );
+            }
         }
     }
     if p.last_written != Some(sim.state.step) {
@@ -403,6 +437,15 @@ fn settled(sim: &Simulation) -> String {
         }
     }
     line
+}
+
+/// Seconds as h:mm:ss ("?" if unknown).
+fn clock(secs: f64) -> String {
+    if !secs.is_finite() {
+        return "?".into();
+    }
+    let s = secs.round() as u64;
+    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
 }
 
 /// The progress bar of a run: simulated time, step, particles, rates, ETA.
