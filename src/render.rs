@@ -25,8 +25,11 @@ pub enum View {
 /// What the particle colour shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Colour {
+    /// One colour per phase.
     Phase,
+    /// |v|, on a colour bar.
     Speed,
+    /// Pressure, on a colour bar.
     Pressure,
 }
 

@@ -697,6 +697,37 @@ fn a_relative_initial_file_resolves_from_the_run_folder_too() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
+/// Every argument of every subcommand says what it is in `-h` (issue 17:
+/// `run CASE`, `resume --threads`, `check --set`, `init --list`, ... were
+/// bare).
+#[test]
+fn every_argument_of_every_subcommand_has_a_line_of_help() {
+    let dir = tempdir("help");
+    let subs = [
+        "run", "resume", "check", "init", "bench", "validate", "render", "plot",
+    ];
+    for sub in subs {
+        let o = sphdem(&[sub, "-h"], &dir);
+        assert!(o.status.success(), "{sub} -h");
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        let mut rows = 0;
+        for line in text.lines().filter(|l| {
+            let t = l.trim_start();
+            l.starts_with("  ") && (t.starts_with('-') || t.starts_with('<') || t.starts_with('['))
+        }) {
+            rows += 1;
+            // The name, then two or more spaces, then its help.
+            let help = line
+                .trim()
+                .split("  ")
+                .skip(1)
+                .any(|f| !f.trim().is_empty());
+            assert!(help, "`sphdem {sub}`: no help for `{}`", line.trim());
+        }
+        assert!(rows >= 1, "{sub}: {text}");
+    }
+}
+
 #[test]
 fn bench_names_its_cases_when_given_an_unknown_one() {
     let dir = tempdir("bench-unknown");

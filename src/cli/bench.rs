@@ -13,8 +13,10 @@ pub struct BenchArgs {
     /// Override a key, as for `run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Steps timed (after the set-up and one warm-up step, which are not).
     #[arg(long, default_value_t = 50)]
     steps: u64,
+    /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
     /// Rescale the resolution to about this many fluid particles.

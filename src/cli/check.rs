@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub struct CheckArgs {
+    /// The case file (TOML) to check.
     case: PathBuf,
+    /// Override a key, as for `run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
 }

@@ -11,6 +11,7 @@ pub struct InitArgs {
     example: Option<String>,
     /// Folder to write it into (default: current folder).
     dir: Option<PathBuf>,
+    /// List the examples with a line on each, and write nothing.
     #[arg(long)]
     list: bool,
 }

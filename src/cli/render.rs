@@ -7,9 +7,12 @@ use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct RenderArgs {
+    /// The run folder (holding settings.toml and csv/).
     run_dir: PathBuf,
+    /// What the frame shows.
     #[arg(long, value_enum, default_value = "cut")]
     view: render::View,
+    /// What colours the particles.
     #[arg(long = "color", value_enum, default_value = "phase")]
     colour: render::Colour,
     /// Only this step (default: every snapshot).
@@ -27,6 +30,7 @@ pub struct RenderArgs {
 
 #[derive(Args)]
 pub struct PlotArgs {
+    /// The run folder (holding diagnostics.csv).
     run_dir: PathBuf,
 }
 

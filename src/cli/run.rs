@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub struct RunArgs {
+    /// The case file (TOML), e.g. one `sphdem init` wrote.
     case: PathBuf,
     /// Output folder (default runs/<case name>).
     #[arg(long)]
@@ -43,8 +44,10 @@ pub struct ResumeArgs {
     /// simulation.max_speed or output.checkpoint_interval.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// No progress bar or summary.
     #[arg(long)]
     quiet: bool,
 }

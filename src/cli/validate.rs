@@ -20,6 +20,7 @@ pub struct ValidateArgs {
     /// Run only this case (repeatable; see the list in README.md).
     #[arg(long = "case", value_name = "NAME")]
     cases: Vec<String>,
+    /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
     /// Write the case files the set runs into DIR (TOML, and CSV for
