@@ -697,6 +697,38 @@ fn a_relative_initial_file_resolves_from_the_run_folder_too() {
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
+/// A fixed dt so small that the run would never end is refused by `check`
+/// and by `run` before anything is written, naming the key (issue 17:
+/// `dt = 1e-300` was accepted and `check` called it fine); `check` prints
+/// every case's estimated length.
+#[test]
+fn a_run_that_would_never_end_is_refused_and_check_estimates_the_length() {
+    let dir = tempdir("never-end");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let o = sphdem(&["check", "dam-break.toml"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(text.contains("estimated at t = 0: 5600 steps"), "{text}");
+    for cmd in ["check", "run"] {
+        let o = sphdem(
+            &[cmd, "dam-break.toml", "--set", "simulation.dt=1e-300"],
+            &dir,
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {e}");
+        assert!(
+            e.contains("dam-break.toml") && e.contains("simulation.dt") && e.contains("never end"),
+            "{cmd}: {e}"
+        );
+    }
+    assert!(!dir.join("runs").exists(), "run wrote something");
+    // Far more threads than cores: refused at once, not a stall.
+    let o = sphdem(&["run", "dam-break.toml", "--threads", "100000"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--threads 100000"), "{}", stderr(&o));
+    assert!(!dir.join("runs").exists(), "run wrote something");
+}
+
 /// Every argument of every subcommand says what it is in `-h` (issue 17:
 /// `run CASE`, `resume --threads`, `check --set`, `init --list`, ... were
 /// bare).

@@ -73,7 +73,36 @@ fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
     );
     let stable = print_limits(&sim, fixed);
     print_warnings(&sim, &jets, fixed, stable, gmag);
+    let threads = rayon::current_num_threads();
+    let length = run::run_length(&sim, threads)
+        .map_err(|m| Failure::BadInput(format!("{}: {m}", path.display())))?;
+    println!(
+        "  estimated at t = 0: {:.0} steps, {:.2e} fluid-particle-steps, about {} on {threads} threads (at {:.1} M fluid-particle-steps/s per thread)",
+        length.steps,
+        length.fluid_particle_steps,
+        duration(length.wall_seconds),
+        run::RATE_PER_THREAD * 1e-6
+    );
+    if length.wall_seconds > DAY {
+        println!(
+            "  warning: the run would take about {} here: a coarser spacing or a shorter end_time first?",
+            duration(length.wall_seconds)
+        );
+    }
     Ok(())
+}
+
+const DAY: f64 = 86_400.0;
+
+/// Seconds in the largest unit that keeps them readable.
+fn duration(secs: f64) -> String {
+    match secs {
+        s if s < 120.0 => format!("{s:.0} s"),
+        s if s < 7_200.0 => format!("{:.0} min", s / 60.0),
+        s if s < 2.0 * DAY => format!("{:.1} h", s / 3_600.0),
+        s if s < 730.0 * DAY => format!("{:.0} days", s / DAY),
+        s => format!("{:.1e} years", s / (365.25 * DAY)),
+    }
 }
 
 /// The time-step limits at t = 0 and the one that binds; returns it. With a

@@ -31,11 +31,22 @@ impl From<ConfigError> for Failure {
     }
 }
 
+/// The most worker threads a core may get.
+const THREADS_PER_CORE: usize = 16;
+
 /// `--threads N`: the global worker pool (default: all cores).
 pub fn set_threads(threads: Option<usize>) -> Result<(), Failure> {
     if let Some(n) = threads {
         if n == 0 {
             return Err(Failure::BadInput("--threads must be at least 1".into()));
+        }
+        // Far more threads than cores only stalls while they are spawned.
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        if n > THREADS_PER_CORE * cores {
+            return Err(Failure::BadInput(format!(
+                "--threads {n}: this machine has {cores} cores; more than {THREADS_PER_CORE} threads a core ({}) is refused",
+                THREADS_PER_CORE * cores
+            )));
         }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)

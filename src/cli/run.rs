@@ -69,7 +69,10 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         progress,
         max_steps: a.max_steps,
     };
-    let summary = run::run(c, &options).map_err(|e| run_failure(e, &out))?;
+    let summary = run::run(c, &options).map_err(|e| match e {
+        RunError::Case(m) => Failure::BadInput(format!("{}: {m}", a.case.display())),
+        e => run_failure(e, &out),
+    })?;
     if !a.quiet {
         print_summary(&summary, &out);
     }
@@ -136,7 +139,7 @@ fn catch_signals() -> Result<(), Failure> {
 
 fn run_failure(e: RunError, out: &Path) -> Failure {
     match e {
-        RunError::Output(m) => Failure::BadInput(m),
+        RunError::Output(m) | RunError::Case(m) => Failure::BadInput(m),
         RunError::Io(e) => Failure::Other(e.to_string()),
         RunError::Unstable(i, note) => Failure::Unstable(format!(
             "{i}\n{note}\n  diagnosis written to {}",

@@ -14,7 +14,9 @@ pub use nozzles::{
     nozzle_table, nozzle_warnings, nozzles_csv,
 };
 pub use progress::{DiagnosticsCsv, RunProgress};
-pub use report::{dt_warnings, resolved_settings, source_report};
+pub use report::{
+    Length, MAX_STEPS, RATE_PER_THREAD, dt_warnings, resolved_settings, run_length, source_report,
+};
 
 use crate::case::{Case, Override};
 use crate::io;
@@ -39,6 +41,10 @@ pub enum RunError {
     /// The output folder cannot be used, the case cannot be set up, or
     /// there is no usable checkpoint to resume (exit 2).
     Output(String),
+    /// The case sets up but cannot be run as set (a run that would never
+    /// end), found before anything is written (exit 2): the message names
+    /// the key.
+    Case(String),
     Io(std::io::Error),
     /// The instability, and where the last good state was kept.
     Unstable(Box<Instability>, String),
@@ -53,7 +59,7 @@ pub enum RunError {
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::Output(m) => write!(f, "{m}"),
+            RunError::Output(m) | RunError::Case(m) => write!(f, "{m}"),
             RunError::Io(e) => write!(f, "{e}"),
             RunError::Unstable(i, note) => write!(f, "{i}\n{note}"),
             RunError::Interrupted {
@@ -131,6 +137,7 @@ fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Resul
 
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
     let sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    run_length(&sim, rayon::current_num_threads()).map_err(RunError::Case)?;
     prepare_output(&opts.out, opts.force)?;
     let out = &opts.out;
     let settings = resolved_settings(&sim);

@@ -1,6 +1,6 @@
 //! What a run reports about its case: the resolved settings, each
 //! source's momentum flow and Banks-Chandrasekhara band, warnings on a
-//! fixed dt.
+//! fixed dt, the run's estimated length.
 
 use crate::case::TimeStep;
 use crate::simulation::Simulation;
@@ -87,4 +87,61 @@ pub fn dt_warnings(sim: &Simulation) -> Vec<String> {
         ));
     }
     out
+}
+
+/// The most steps a run may take: far beyond any real case (the thesis'
+/// converter takes 6,000 for its 3 s, `converter-steel` 23,000), short of
+/// a clock that will not reach its end (`dt = 1e-300`).
+pub const MAX_STEPS: f64 = 1e9;
+
+/// Fluid-particle-steps per second per thread assumed for the wall-time
+/// estimate: `converter-water` benches at 0.38-0.45 M on 2 threads here
+/// (docs/performance.md).
+pub const RATE_PER_THREAD: f64 = 0.2e6;
+
+/// A run's length as seen at t = 0.
+#[derive(Clone, Copy, Debug)]
+pub struct Length {
+    /// Steps to the end time at the fixed dt, or at the binding limit
+    /// at t = 0 (`dt = "auto"`; a flow that speeds up takes more).
+    pub steps: f64,
+    /// Steps times the fluid particles at t = 0 (sources add more).
+    pub fluid_particle_steps: f64,
+    /// At [`RATE_PER_THREAD`] on `threads`.
+    pub wall_seconds: f64,
+}
+
+/// The estimated length of `sim`'s run on `threads` threads, or why it is
+/// refused: more than [`MAX_STEPS`] steps, naming the key to change.
+pub fn run_length(sim: &Simulation, threads: usize) -> Result<Length, String> {
+    let c = &sim.case.simulation;
+    let remaining = (c.end_time - sim.state.time).max(0.0);
+    let (dt, what) = match c.dt {
+        TimeStep::Fixed(dt) => (
+            dt,
+            format!("key `simulation.dt`: the fixed dt = {dt:.3e} s"),
+        ),
+        TimeStep::Auto(_) => {
+            let (stable, binding) = sim.limits().stable_dt();
+            (
+                stable,
+                format!(
+                    "key `simulation.end_time`: the binding time-step limit at t = 0, {binding} {stable:.3e} s,"
+                ),
+            )
+        }
+    };
+    let steps = (remaining / dt).ceil();
+    if !(steps <= MAX_STEPS) {
+        return Err(format!(
+            "{what} needs {steps:.1e} steps to end_time = {:.4} s, beyond the {MAX_STEPS:.0e} a run may take: the run would never end",
+            c.end_time
+        ));
+    }
+    let fluid_particle_steps = steps * sim.n_fluid() as f64;
+    Ok(Length {
+        steps,
+        fluid_particle_steps,
+        wall_seconds: fluid_particle_steps / (RATE_PER_THREAD * threads.max(1) as f64),
+    })
 }
