@@ -440,6 +440,7 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
     assert_eq!(listed, present);
 }
 
+/// Also: particles that would double the mass somewhere are refused.
 #[test]
 fn bad_converter_input_names_file_line_and_key() {
     let dir = tempdir("conv");
@@ -450,10 +451,38 @@ fn bad_converter_input_names_file_line_and_key() {
         "x,y,z\n0.01,0.01,0.01\n0.02,oops,0.01\n",
     )
     .unwrap();
+    // Particles that would double the mass (issue 17): a repeated row, a
+    // row inside a block, a block over a block, a fill over a block.
+    std::fs::write(
+        dir.join("dup.csv"),
+        "x,y,z\n0.1,0.01,0.05\n0.2,0.01,0.05\n0.1,0.01,0.05\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("inblock.csv"),
+        "x,y,z\n0.2,0.01,0.05\n0.01,0.01,0.01\n",
+    )
+    .unwrap();
     let cases = [
         (
             "[[initial]]\nphase = \"water\"\nfile = \"bath.csv\"\n",
             vec!["bath.csv:3", "column `y`", "initial.0.file"],
+        ),
+        (
+            "[[initial]]\nphase = \"water\"\nfile = \"dup.csv\"\n",
+            vec!["dup.csv:4", "repeats line 2", "initial.0.file"],
+        ),
+        (
+            "[[initial]]\nphase = \"water\"\nfile = \"inblock.csv\"\n",
+            vec!["inblock.csv:3", "inside block 0", "initial.0.file"],
+        ),
+        (
+            "[[block]]\nphase = \"water\"\nmin = [0.02, 0.0, 0.0]\nmax = [0.1, 0.02286, 0.05]\n",
+            vec!["case.toml:", "block.1", "overlaps block 0"],
+        ),
+        (
+            "[[fill]]\nphase = \"water\"\nheight = 0.05\n",
+            vec!["case.toml:", "fill.0", "block 0"],
         ),
         (
             "[[lance]]\nphase = \"water\"\ntip_z = 0.1\nspeed = 7.0\nrate = 100.0\nmass_rate = 0.1\n",

@@ -88,8 +88,28 @@ fn check_phases(c: &Case, h: f64) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// No two blocks share a volume: their particles would double the mass
+/// there, and co-located particles move together forever (issue 17).
+fn check_block_overlaps(c: &Case) -> Result<(), Invalid> {
+    for (j, b) in c.blocks.iter().enumerate() {
+        for (i, a) in c.blocks[..j].iter().enumerate() {
+            if (0..3).all(|k| a.min[k].max(b.min[k]) < a.max[k].min(b.max[k])) {
+                return bad(
+                    &["block", &j.to_string()],
+                    format!(
+                        "overlaps block {i} (`{}` from {:?} to {:?}): the particles there would double its mass; make the blocks meet, not overlap",
+                        a.phase, a.min, a.max
+                    ),
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `[[initial]]` and `[[fill]]` name known phases; a fill needs a vessel.
 fn check_starts(c: &Case) -> Result<(), Invalid> {
+    check_block_overlaps(c)?;
     for (i, init) in c.initial.iter().enumerate() {
         known(c, &["initial", &i.to_string(), "phase"], &init.phase)?;
     }
@@ -105,6 +125,26 @@ fn check_starts(c: &Case) -> Result<(), Invalid> {
             return bad(
                 &["fill", &idx, "from"],
                 format!("must lie below the fill's height {}, got {from}", f.height),
+            );
+        }
+        // A block inside the filled height (and, in a box, inside the box)
+        // would double the mass there.
+        let from = f.from.unwrap_or(f64::MIN);
+        let in_box = |b: &super::BlockCfg| {
+            c.boundary.shape != Shape::Box
+                || (0..2).all(|k| b.min[k].max(c.boundary.min[k]) < b.max[k].min(c.boundary.max[k]))
+        };
+        if let Some(j) = c
+            .blocks
+            .iter()
+            .position(|b| b.min[2].max(from) < b.max[2].min(f.height) && in_box(b))
+        {
+            return bad(
+                &["fill", &idx],
+                format!(
+                    "fills the vessel up to {} m where block {j} already holds particles: the mass there would be doubled; set the fill's `from` above the block, or drop one",
+                    f.height
+                ),
             );
         }
         if c.boundary.shape == Shape::None {

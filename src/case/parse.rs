@@ -198,7 +198,68 @@ fn read_initial(case: &mut Case, name: &str, text: &str) -> Result<(), ConfigErr
             });
         }
     }
+    for (i, init) in case.initial.iter().enumerate() {
+        let path = key(&["initial", &i.to_string(), "file"]);
+        if let Some(message) = initial_doubling(case, init) {
+            return Err(ConfigError {
+                source: name.to_string(),
+                line: locate(text, &path),
+                key: path.join("."),
+                message,
+            });
+        }
+    }
     Ok(())
+}
+
+/// Why the rows of `init` would double the mass somewhere, if they would:
+/// a row repeated (the same point twice, here or in an earlier file), or
+/// inside a block, or inside a fill's height range (issue 17: co-located
+/// particles move together forever).
+fn initial_doubling(case: &Case, init: &crate::case::InitialCfg) -> Option<String> {
+    let file = init.file.display();
+    // Line k + 2 of the file holds row k (the header is line 1).
+    let line = |k: usize| k + 2;
+    let mut seen = std::collections::HashMap::new();
+    for other in case.initial.iter().take_while(|o| !std::ptr::eq(*o, init)) {
+        for r in &other.rows {
+            seen.insert(r.pos.map(f64::to_bits), None);
+        }
+    }
+    for (k, r) in init.rows.iter().enumerate() {
+        if let Some(first) = seen.insert(r.pos.map(f64::to_bits), Some(k)) {
+            let earlier = match first {
+                Some(j) => format!("line {}", line(j)),
+                None => "an earlier [[initial]] file".to_string(),
+            };
+            return Some(format!(
+                "{file}:{}: the point {:?} repeats {earlier}: two particles there would double the mass and move together",
+                line(k),
+                r.pos
+            ));
+        }
+        let inside =
+            |min: [f64; 3], max: [f64; 3]| (0..3).all(|c| r.pos[c] > min[c] && r.pos[c] < max[c]);
+        if let Some(b) = case.blocks.iter().position(|b| inside(b.min, b.max)) {
+            return Some(format!(
+                "{file}:{}: the point {:?} lies inside block {b}: the mass there would be doubled",
+                line(k),
+                r.pos
+            ));
+        }
+        if let Some(f) = case
+            .fills
+            .iter()
+            .position(|f| r.pos[2] < f.height && f.from.is_none_or(|from| r.pos[2] > from))
+        {
+            return Some(format!(
+                "{file}:{}: the point {:?} lies within fill {f}'s height: the fill and the file would double the mass there",
+                line(k),
+                r.pos
+            ));
+        }
+    }
+    None
 }
 
 fn apply_override(root: &mut toml::Value, o: &Override) -> Result<(), ConfigError> {
