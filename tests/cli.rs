@@ -758,6 +758,39 @@ fn a_run_that_would_never_end_is_refused_and_check_estimates_the_length() {
     assert!(!dir.join("runs").exists(), "run wrote something");
 }
 
+/// Particles or sources the set-up would delete at step 0 are an error of
+/// `check` and `run`, before anything is written (issue 17: `check` said
+/// "valid" and the run deleted them).
+#[test]
+fn particles_and_sources_outside_the_domain_are_errors() {
+    let dir = tempdir("setup-losses");
+    assert!(
+        sphdem(&["init", "converter-water", "."], &dir)
+            .status
+            .success()
+    );
+    let cases = [
+        (
+            "boundary.converter.barrel_radius=3.0",
+            "223520 particles of `water` start outside the domain",
+        ),
+        ("fill.0.height=1.2", "outside the domain"),
+        ("lance.0.axis=[5.0, 5.0]", "lance.0: nozzle 0's exit"),
+    ];
+    for (set, want) in cases {
+        for cmd in ["check", "run"] {
+            let o = sphdem(&[cmd, "converter-water.toml", "--set", set], &dir);
+            let e = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{cmd} {set}: {e}");
+            assert!(
+                e.contains("converter-water.toml") && e.contains(want),
+                "{cmd} {set}: {e}"
+            );
+        }
+    }
+    assert!(!dir.join("runs").exists(), "run wrote something");
+}
+
 /// Every argument of every subcommand says what it is in `-h` (issue 17:
 /// `run CASE`, `resume --threads`, `check --set`, `init --list`, ... were
 /// bare).

@@ -3,13 +3,13 @@
 mod common;
 use sphdem::simulation::Simulation;
 
-#[test]
-fn particles_leaving_the_domain_are_deleted_and_counted() {
-    let case = common::case(
+/// Phase a, a liquid block moving out of the box through its side.
+fn leaving(extra: &str) -> sphdem::case::Case {
+    common::case(&format!(
         r#"
 [simulation]
 end_time = 0.1
-dt = 1e-3
+dt = 1e-3{extra}
 output_interval = 0.1
 gravity = [0.0, 0.0, 0.0]
 [kernel]
@@ -37,9 +37,14 @@ velocity = [1.0, 0.0, 0.0]
 phase = "b"
 min = [0.0, 0.0, 0.06]
 max = [0.05, 0.1, 0.1]
-"#,
-    );
-    let mut sim = Simulation::new(case);
+"#
+    ))
+}
+
+#[test]
+fn particles_leaving_the_domain_are_deleted_and_counted() {
+    // The loss is meant: allowed by the key.
+    let mut sim = Simulation::new(leaving("\nmax_liquid_loss = 1.0"));
     let start = [
         sim.state.fluid[0].len() as u64,
         sim.state.fluid[1].len() as u64,
@@ -62,6 +67,29 @@ max = [0.05, 0.1, 0.1]
     // periodic y axis deleted nothing.
     assert_eq!(sim.state.deleted, vec![250, 0]);
     assert_eq!(sim.state.fluid[1].len(), 200);
+}
+
+/// A liquid lost gradually, other than over an open top, stops the run
+/// once past simulation.max_liquid_loss (5 %): issue 17, a drop that lost
+/// 76 % of itself exited 0 with nothing said.
+#[test]
+fn a_liquid_that_drains_out_of_the_domain_stops_the_run() {
+    let mut sim = Simulation::new(leaving(""));
+    let e = loop {
+        match sim.step() {
+            Ok(()) => assert!(sim.state.time < 0.1, "ran to the end"),
+            Err(e) => break e,
+        }
+    };
+    println!("{e}");
+    assert_eq!(e.phase, "a");
+    assert!(e.reason.contains("max_liquid_loss"), "{}", e.reason);
+    // 5 % of 250 is 12.5: the first column of 25 past the side stops it.
+    assert!(
+        sim.state.deleted[0] >= 13 && sim.state.deleted[0] <= 50,
+        "{:?}",
+        sim.state.deleted
+    );
 }
 
 #[test]

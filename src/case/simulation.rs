@@ -63,7 +63,16 @@ pub struct SimulationCfg {
     /// 10 x the largest of the sound speeds and sqrt(2 |g| domain height).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<f64>,
+    /// A liquid that loses more than this fraction of its particles other
+    /// than over an open top (out of the domain's other faces or through
+    /// the walls) stops the run as unstable (exit 3). Default 0.05; 1
+    /// allows any loss (a flow meant to leave the domain).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_liquid_loss: Option<f64>,
 }
+
+/// The default of `simulation.max_liquid_loss`.
+pub const MAX_LIQUID_LOSS: f64 = 0.05;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -180,12 +189,25 @@ impl SimulationCfg {
         {
             return bad(&key("max_speed"), "must be positive".into());
         }
+        if let Some(f) = self.max_liquid_loss
+            && !(f > 0.0 && f <= 1.0)
+        {
+            return bad(
+                &key("max_liquid_loss"),
+                format!("must be a fraction in (0, 1], got {f}"),
+            );
+        }
         Ok(())
     }
 
     /// |g| (m/s^2).
     pub fn gravity_norm(&self) -> f64 {
         crate::math::norm(self.gravity)
+    }
+
+    /// `max_liquid_loss` or its default.
+    pub fn liquid_loss_limit(&self) -> f64 {
+        self.max_liquid_loss.unwrap_or(MAX_LIQUID_LOSS)
     }
 }
 

@@ -28,7 +28,8 @@ fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
         TimeStep::Auto(_) => None,
     };
     let gmag = c.simulation.gravity_norm();
-    let sim = Simulation::try_new(c).map_err(Failure::BadInput)?;
+    let sim = Simulation::try_new(c)
+        .map_err(|m| Failure::BadInput(format!("{}: {m}", path.display())))?;
     println!(
         "{}: valid ({:?} scheme)",
         path.display(),

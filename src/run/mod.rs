@@ -136,7 +136,7 @@ fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Resul
 }
 
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
-    let sim = Simulation::try_new(case).map_err(RunError::Output)?;
+    let sim = Simulation::try_new(case).map_err(RunError::Case)?;
     run_length(&sim, rayon::current_num_threads()).map_err(RunError::Case)?;
     prepare_output(&opts.out, opts.force)?;
     let out = &opts.out;

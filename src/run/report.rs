@@ -132,7 +132,8 @@ pub fn run_length(sim: &Simulation, threads: usize) -> Result<Length, String> {
         }
     };
     let steps = (remaining / dt).ceil();
-    if !(steps <= MAX_STEPS) {
+    // NaN (end_time / dt undefined) is refused as well.
+    if steps.is_nan() || steps > MAX_STEPS {
         return Err(format!(
             "{what} needs {steps:.1e} steps to end_time = {:.4} s, beyond the {MAX_STEPS:.0e} a run may take: the run would never end",
             c.end_time

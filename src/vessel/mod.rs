@@ -72,6 +72,16 @@ impl Vessel {
     /// Whether a point lies behind the wall, beyond `depth` from its inner
     /// face: a particle there has leaked through (an open top is no wall).
     /// The grown vessel is built once, for a test of every particle.
+    /// Whether fluid leaving the domain through its top has left the
+    /// vessel the way it is meant to (an open box, the converter's mouth).
+    pub fn open_top(&self) -> bool {
+        match self {
+            Vessel::Box { open_top, .. } => *open_top,
+            Vessel::Converter(_) => true,
+            Vessel::Drum(_) | Vessel::None => false,
+        }
+    }
+
     pub fn leak_test(&self, depth: Real) -> Box<dyn Fn([Real; 3]) -> bool + Sync + '_> {
         match self {
             Vessel::None => Box::new(|_| false),

@@ -115,6 +115,7 @@ impl World {
         let d = &self.case.domain;
         let periodic = [0, 1, 2].map(|a| d.is_periodic(a));
         let leaks = self.setup.vessel.leak_test(self.setup.leak_depth);
+        let open_top = self.setup.vessel.open_top();
         let s = &mut self.state;
         for (a, f) in s.fluid.iter_mut().enumerate() {
             // NaN positions are kept so that the stability check reports them.
@@ -139,6 +140,12 @@ impl World {
                 .position(|k| !*k)
                 .map_or([0.0; 3], |i| f.pos.get(i));
             self.work.lost[a] = (gone as u64, first);
+            let expected = |i: usize| open_top && f.pos.z[i] > d.max[2] && !leaked(i);
+            if let Some(last) = (0..f.len()).rev().find(|&i| !keep[i] && !expected(i)) {
+                let unexpected = (0..f.len()).filter(|&i| !keep[i] && !expected(i)).count();
+                let u = &mut self.work.unexpected[a];
+                *u = (u.0 + unexpected as u64, f.pos.get(last));
+            }
             f.retain(&keep);
             s.deleted[a] += gone as u64;
             s.leaked[a] += through_wall as u64;

@@ -92,6 +92,7 @@ impl World {
             cells: vec![CellList::default(); n],
             wall_cells,
             lost: vec![(0, [0.0; 3]); n],
+            unexpected: vec![(0, [0.0; 3]); n],
             need_colour: true,
             ..Workspace::default()
         };
@@ -121,8 +122,26 @@ impl World {
             init.rows = Vec::new();
         }
         world.delete_outside();
+        world.refuse_start_losses()?;
         world.start_sources()?;
         Ok(world)
+    }
+
+    /// Blocks, fills and rows outside the domain or through the vessel's
+    /// walls would be deleted at step 0, silently changing the case (a
+    /// barrel radius of 3 m in a 0.76 m domain lost 223,520 particles, issue
+    /// 17): an error naming the phase, the count and the first position.
+    fn refuse_start_losses(&self) -> Result<(), String> {
+        for (a, &gone) in self.state.deleted.iter().enumerate() {
+            if gone > 0 {
+                let p = self.work.lost[a].1;
+                return Err(format!(
+                    "{gone} particles of `{}` start outside the domain or beyond the vessel's walls (the first at ({:.4}, {:.4}, {:.4}) m) and would be deleted at step 0: move the blocks, fills or [[initial]] rows inside, or widen the domain",
+                    self.case.phases[a].name, p[0], p[1], p[2]
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The particle counts at the start, the still bath level, the sources,
@@ -142,6 +161,37 @@ impl World {
             .bath_phase
             .and_then(|a| measures::still_level(&s.fluid[a], phases[a].spacing));
         s.emitters = emitters(&self.case, &self.setup.props, s.bath_level.unwrap_or(0.0))?;
+        // A nozzle outside the domain or the vessel seeds particles that
+        // are deleted the step they appear (issue 17: a lance at x, y = 5, 5
+        // was called valid).
+        let d = &self.case.domain;
+        let leaks = self.setup.vessel.leak_test(self.setup.leak_depth);
+        let lances = self.case.lances.len();
+        for (k, (_, e)) in s.emitters.iter().enumerate() {
+            let source = if k < lances {
+                format!("lance.{k}")
+            } else {
+                format!("tuyere.{}", k - lances)
+            };
+            for (j, nozzle) in e.nozzles().iter().enumerate() {
+                let p = nozzle.exit;
+                let outside =
+                    (0..3).any(|c| !(d.is_periodic(c) || (p[c] >= d.min[c] && p[c] <= d.max[c])));
+                if outside || leaks(p) {
+                    return Err(format!(
+                        "{source}: nozzle {j}'s exit at ({:.4}, {:.4}, {:.4}) m lies {}: every particle it seeds would be deleted at once",
+                        p[0],
+                        p[1],
+                        p[2],
+                        if outside {
+                            "outside the domain"
+                        } else {
+                            "beyond the vessel's walls"
+                        }
+                    ));
+                }
+            }
+        }
         s.level_time = self
             .case
             .lances

@@ -3,7 +3,7 @@
 
 use super::{StepLimits, World};
 use crate::Real;
-use crate::case::TimeStep;
+use crate::case::{PhaseKind, TimeStep};
 use rayon::prelude::*;
 use std::fmt;
 
@@ -140,6 +140,26 @@ impl World {
                                 "{gone} of its {} particles ({:.0} %) left the domain or leaked through a wall in one step (the first from here)",
                                 f.len() as u64 + gone,
                                 100.0 * gone as f64 / (f.len() as u64 + gone) as f64
+                            ),
+                        )
+                    })
+            });
+            // A liquid lost gradually, other than over an open top: a drop
+            // that atomises, a bath draining out of a domain without walls.
+            let (unexpected, last) = self.work.unexpected[a];
+            let total = self.state.initial[a] + self.state.seeded[a];
+            let limit = self.case.simulation.liquid_loss_limit();
+            let found = found.or_else(|| {
+                (self.case.phases[a].kind == PhaseKind::Liquid
+                    && limit < 1.0
+                    && unexpected as f64 > limit * total as f64)
+                    .then(|| {
+                        (
+                            last,
+                            format!(
+                                "{unexpected} of its {total} particles ({:.1} %) have left other than over an open top (out of the domain or through the walls; the last from here), more than simulation.max_liquid_loss = {:.1} % allows",
+                                100.0 * unexpected as f64 / total as f64,
+                                100.0 * limit
                             ),
                         )
                     })
