@@ -791,6 +791,106 @@ fn particles_and_sources_outside_the_domain_are_errors() {
     assert!(!dir.join("runs").exists(), "run wrote something");
 }
 
+/// Smaller defects of issue 17, item 8, each as it now answers.
+#[test]
+fn small_defects_of_the_hostile_pass_are_answered() {
+    let dir = tempdir("small-defects");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    // `init` keeps an edited case file unless --force.
+    let case = dir.join("dam-break.toml");
+    let edited = std::fs::read_to_string(&case).unwrap() + "\n# mine\n";
+    std::fs::write(&case, &edited).unwrap();
+    let o = sphdem(&["init", "dam-break", "."], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&case).unwrap(), edited);
+    assert!(
+        sphdem(&["init", "dam-break", ".", "--force"], &dir)
+            .status
+            .success()
+    );
+    let short = [
+        "--set",
+        "simulation.end_time=0.002",
+        "--set",
+        "simulation.output_interval=0.001",
+        "--set",
+        "output.format=[\"csv\"]",
+        "--quiet",
+    ];
+    // An output path that is a file is named as one, with or without --force.
+    std::fs::write(dir.join("afile"), "x").unwrap();
+    for force in [&[][..], &["--force"][..]] {
+        let mut args = vec!["run", "dam-break.toml", "--out", "afile"];
+        args.extend_from_slice(force);
+        args.extend_from_slice(&short);
+        let o = sphdem(&args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("is a file, not a folder"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    // --force clears the old run's pictures.
+    let mut args = vec!["run", "dam-break.toml"];
+    args.extend_from_slice(&short);
+    assert!(sphdem(&args, &dir).status.success());
+    let out = dir.join("runs/dam-break");
+    assert!(out.join("preview.png").exists());
+    assert!(sphdem(&["plot", "runs/dam-break"], &dir).status.success());
+    assert!(
+        sphdem(&["render", "runs/dam-break", "--step", "0"], &dir)
+            .status
+            .success()
+    );
+    args.extend_from_slice(&["--force", "--no-preview"]);
+    assert!(sphdem(&args, &dir).status.success());
+    for old in ["preview.png", "plot_particles.png", "render"] {
+        assert!(!out.join(old).exists(), "{old} left by the old run");
+    }
+    // `resume` refuses an end before the checkpoint, and takes --no-preview.
+    let o = sphdem(
+        &[
+            "resume",
+            "runs/dam-break",
+            "--set",
+            "simulation.end_time=0.001",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("lies before the checkpoint"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sphdem(
+        &[
+            "resume",
+            "runs/dam-break",
+            "--set",
+            "simulation.end_time=0.003",
+            "--quiet",
+            "--no-preview",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("preview.png").exists(), "resume drew a preview");
+    // A lance on a liquid phase is refused.
+    let text = std::fs::read_to_string(&case).unwrap()
+        + "\n[[lance]]\nphase = \"water\"\ntip_z = 0.15\nspeed = 7.0\n";
+    std::fs::write(dir.join("lance.toml"), text).unwrap();
+    let o = sphdem(&["check", "lance.toml"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("lance.0.phase") && stderr(&o).contains("is a liquid"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 /// Every argument of every subcommand says what it is in `-h` (issue 17:
 /// `run CASE`, `resume --threads`, `check --set`, `init --list`, ... were
 /// bare).

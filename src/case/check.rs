@@ -88,6 +88,18 @@ fn check_phases(c: &Case, h: f64) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// A source blows gas: seeding a liquid at jet speed is no model sphdem has
+/// (its walls, contacts and measures take the seeded phase for a gas).
+fn gas(c: &Case, path: &[&str], name: &str) -> Result<(), Invalid> {
+    match c.phases.iter().find(|p| p.name == name) {
+        Some(p) if p.kind == PhaseKind::Liquid => bad(
+            path,
+            format!("`{name}` is a liquid: a lance or tuyere blows a gas phase (kind = \"gas\")"),
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// No two blocks share a volume: their particles would double the mass
 /// there, and co-located particles move together forever (issue 17).
 fn check_block_overlaps(c: &Case) -> Result<(), Invalid> {
@@ -165,11 +177,13 @@ fn check_sources(c: &Case) -> Result<(), Invalid> {
         let idx = i.to_string();
         within(&["lance", &idx], l.check())?;
         known(c, &["lance", &idx, "phase"], &l.phase)?;
+        gas(c, &["lance", &idx, "phase"], &l.phase)?;
     }
     for (i, t) in c.tuyeres.iter().enumerate() {
         let idx = i.to_string();
         within(&["tuyere", &idx], t.check())?;
         known(c, &["tuyere", &idx, "phase"], &t.phase)?;
+        gas(c, &["tuyere", &idx, "phase"], &t.phase)?;
     }
     if c.lances.iter().any(|l| l.height.is_some())
         && !c.phases.iter().any(|p| p.kind == PhaseKind::Liquid)

@@ -50,6 +50,9 @@ pub struct ResumeArgs {
     /// No progress bar or summary.
     #[arg(long)]
     quiet: bool,
+    /// Do not draw DIR/preview.png of the last snapshot.
+    #[arg(long)]
+    no_preview: bool,
 }
 
 pub fn run(a: RunArgs) -> Result<(), Failure> {
@@ -91,7 +94,9 @@ pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
     if !a.quiet {
         print_summary(&summary, &a.dir);
     }
-    draw_preview(&a.dir);
+    if !a.no_preview {
+        draw_preview(&a.dir);
+    }
     Ok(())
 }
 

@@ -18,6 +18,12 @@ const RUN_FILES: [&str; 5] = [
 /// Refuses a non-empty existing folder unless `force`, and a folder sphdem
 /// cannot write to before anything in it is touched; creates the layout.
 pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
+    if out.exists() && !out.is_dir() {
+        return Err(RunError::Output(format!(
+            "{}: is a file, not a folder; choose another --out",
+            out.display()
+        )));
+    }
     if out.exists() {
         let non_empty = std::fs::read_dir(out)
             .map(|mut d| d.next().is_some())
@@ -38,6 +44,17 @@ pub fn prepare_output(out: &Path, force: bool) -> Result<(), RunError> {
         }
         for file in RUN_FILES {
             let _ = std::fs::remove_file(out.join(file));
+        }
+        // The pictures of the old run (`preview.png`, `sphdem render`'s
+        // frames, `sphdem plot`'s figures) would describe another run.
+        let _ = std::fs::remove_dir_all(out.join("render"));
+        if let Ok(entries) = std::fs::read_dir(out) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name == "preview.png" || (name.starts_with("plot_") && name.ends_with(".png")) {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
         }
     }
     std::fs::create_dir_all(out).map_err(|e| {

@@ -237,6 +237,13 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
     let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
     sim.restore(c.state)
         .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))?;
+    let end = sim.case.simulation.end_time;
+    if end < sim.state.time {
+        return Err(RunError::Output(format!(
+            "simulation.end_time = {end} s lies before the checkpoint's t = {:.6} s (step {}): nothing to run; give a later end",
+            sim.state.time, sim.state.step
+        )));
+    }
     let mut progress = c.run;
     let every = sim.case.checkpoint_interval();
     if every != old_interval {
@@ -485,9 +492,15 @@ fn diagnose(
         } else {
             0.5 * e.dt
         };
+        // A dt of zero (or an unknown limit) is no advice: resume as it was.
+        let set = if dt > 0.0 && dt.is_finite() {
+            format!(" --set simulation.dt={dt:.3e}")
+        } else {
+            String::new()
+        };
         write!(
             note,
-            "  the last good state (step {step}, t = {time:.6} s) is in {}: continue from it with\n    sphdem resume {} --set simulation.dt={dt:.2e}",
+            "  the last good state (step {step}, t = {time:.6} s) is in {}: continue from it with\n    sphdem resume {}{set}",
             ckpt_path.display(),
             out.display()
         )
