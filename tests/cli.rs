@@ -758,6 +758,56 @@ fn a_run_that_would_never_end_is_refused_and_check_estimates_the_length() {
     assert!(!dir.join("runs").exists(), "run wrote something");
 }
 
+/// A case too large for this machine's memory, or a nozzle too wide to
+/// build, is refused at once with what it needs (issue 17: these allocated
+/// until the process aborted, after up to 47 s and 6 GB).
+#[test]
+fn a_case_too_large_for_the_machine_is_refused_before_allocating() {
+    let dir = tempdir("too-large");
+    assert!(
+        sphdem(&["init", "converter-water", "."], &dir)
+            .status
+            .success()
+    );
+    for (cmd, set, want) in [
+        ("check", "phase.0.spacing=0.0005", "GB"),
+        ("run", "phase.0.spacing=0.0005", "--no-memory-check"),
+        ("check", "boundary.layers=100000", "wall particles"),
+        (
+            "run",
+            "lance.0.nozzle_diameter=1000",
+            "lance.0.nozzle_diameter",
+        ),
+    ] {
+        let start = std::time::Instant::now();
+        let o = sphdem(&[cmd, "converter-water.toml", "--set", set], &dir);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd} {set}: {e}");
+        assert!(e.contains(want), "{cmd} {set}: {e}");
+        assert!(
+            start.elapsed().as_secs() < 20,
+            "{cmd} {set} took {:?}",
+            start.elapsed()
+        );
+    }
+    let o = sphdem(
+        &[
+            "bench",
+            "dam-break",
+            "--particles",
+            "100000000000",
+            "--steps",
+            "1",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("GB"), "{}", stderr(&o));
+    let o = sphdem(&["bench", "dam-break", "--particles", "0"], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!dir.join("runs").exists(), "run wrote something");
+}
+
 /// Particles or sources the set-up would delete at step 0 are an error of
 /// `check` and `run`, before anything is written (issue 17: `check` said
 /// "valid" and the run deleted them).

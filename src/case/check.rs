@@ -100,6 +100,30 @@ fn gas(c: &Case, path: &[&str], name: &str) -> Result<(), Invalid> {
     }
 }
 
+/// The most particles one exit disc may hold: its seeding order is built
+/// point by point (quadratic), and a nozzle of 1000 m at 0.05 m (3e8
+/// points) never finished (issue 17). Real nozzles hold 1-200.
+pub const MAX_EXIT_POINTS: f64 = 10_000.0;
+
+/// A nozzle whose exit disc holds more than [`MAX_EXIT_POINTS`] particles
+/// of the phase it seeds.
+fn exit_points(c: &Case, path: &[&str], name: &str, diameter: f64) -> Result<(), Invalid> {
+    let Some(p) = c.phases.iter().find(|p| p.name == name) else {
+        return Ok(());
+    };
+    let points = 0.25 * std::f64::consts::PI * (diameter / p.spacing).powi(2);
+    if points > MAX_EXIT_POINTS {
+        return bad(
+            path,
+            format!(
+                "{diameter} m at `{name}`'s spacing {} m puts about {points:.3e} particles on the exit, more than {MAX_EXIT_POINTS:.0}: a nozzle that wide is a boundary inflow, not a nozzle",
+                p.spacing
+            ),
+        );
+    }
+    Ok(())
+}
+
 /// No two blocks share a volume: their particles would double the mass
 /// there, and co-located particles move together forever (issue 17).
 fn check_block_overlaps(c: &Case) -> Result<(), Invalid> {
@@ -178,12 +202,19 @@ fn check_sources(c: &Case) -> Result<(), Invalid> {
         within(&["lance", &idx], l.check())?;
         known(c, &["lance", &idx, "phase"], &l.phase)?;
         gas(c, &["lance", &idx, "phase"], &l.phase)?;
+        exit_points(
+            c,
+            &["lance", &idx, "nozzle_diameter"],
+            &l.phase,
+            l.nozzle_diameter,
+        )?;
     }
     for (i, t) in c.tuyeres.iter().enumerate() {
         let idx = i.to_string();
         within(&["tuyere", &idx], t.check())?;
         known(c, &["tuyere", &idx, "phase"], &t.phase)?;
         gas(c, &["tuyere", &idx, "phase"], &t.phase)?;
+        exit_points(c, &["tuyere", &idx, "diameter"], &t.phase, t.diameter)?;
     }
     if c.lances.iter().any(|l| l.height.is_some())
         && !c.phases.iter().any(|p| p.kind == PhaseKind::Liquid)

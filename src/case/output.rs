@@ -36,7 +36,10 @@ pub struct OutputCfg {
 
 /// `output.checkpoint_interval`: seconds of simulated time, or "off".
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "must be seconds of simulated time (a number, e.g. 0.1) or \"off\""
+)]
 pub enum CheckpointInterval {
     Every(f64),
     Off(OffTag),

@@ -335,12 +335,30 @@ fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> ConfigError {
     // whole file, no line or key (line 1 may be a comment).
     let span = e.span().filter(|s| *s != (0..0));
     let line = span.clone().map(|s| line_of(text, s.start));
-    let key = span.map(|s| key_at(text, s.start)).unwrap_or_default();
+    let key = span
+        .clone()
+        .map(|s| key_at(text, s.start))
+        .unwrap_or_default();
+    // `key =` with nothing after it reads to the parser as an unquoted
+    // string; say what is missing.
+    let bare = span.is_some_and(|s| {
+        let start = text[..s.start.min(text.len())]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let line = text[start..].lines().next().unwrap_or("");
+        line.split_once('=')
+            .is_some_and(|(_, v)| v.split('#').next().unwrap_or("").trim().is_empty())
+    });
+    let message = if bare {
+        "no value after `=`: give one (a number, a quoted string, true or false, an array)".into()
+    } else {
+        e.message().trim().to_string()
+    };
     ConfigError {
         source: name.to_string(),
         line,
         key,
-        message: e.message().trim().to_string(),
+        message,
     }
 }
 

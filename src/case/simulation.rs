@@ -21,7 +21,10 @@ pub enum Scheme {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "must be a time step in seconds (a number, e.g. 5e-4) or \"auto\""
+)]
 pub enum TimeStep {
     Fixed(f64),
     Auto(AutoTag),
@@ -123,8 +126,9 @@ impl DomainCfg {
                     &["domain", "periodic"],
                     format!(
                         "a periodic axis must span at least 3 h = {} m, axis {a} spans {}",
-                        3.0 * h,
-                        hi - lo
+                        // Rounded to a nanometre: 3 x 0.025 printed 0.07500000000000001.
+                        (3.0 * h * 1e9).round() / 1e9,
+                        ((hi - lo) * 1e9).round() / 1e9
                     ),
                 );
             }

@@ -1,6 +1,6 @@
 //! `sphdem bench`: throughput on a named case, an example or a case file.
 
-use super::{Failure, load, set_threads};
+use super::{Failure, check_size, load, set_threads};
 use clap::Args;
 use sphdem::case::{self, Override};
 use sphdem::{bench, examples};
@@ -19,9 +19,12 @@ pub struct BenchArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
-    /// Rescale the resolution to about this many fluid particles.
+    /// Rescale the resolution to about this many fluid particles (at least 1).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    particles: Option<u64>,
+    /// Run even if the case's estimated memory exceeds what is free.
     #[arg(long)]
-    particles: Option<usize>,
+    no_memory_check: bool,
     /// Append the result row to this CSV file.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -34,6 +37,7 @@ pub fn bench(a: BenchArgs) -> Result<(), Failure> {
         steps,
         threads,
         particles,
+        no_memory_check,
         csv,
     } = a;
     set_threads(threads)?;
@@ -72,9 +76,10 @@ pub fn bench(a: BenchArgs) -> Result<(), Failure> {
         }
         None => load(Path::new(&name), &overrides)?,
     };
-    if let Some(n) = particles.or(scale) {
+    if let Some(n) = particles.map(|n| n as usize).or(scale) {
         bench::scale_to(&mut c, n).map_err(Failure::BadInput)?;
     }
+    check_size(Path::new(&name), &c, no_memory_check)?;
     let scratch = std::env::temp_dir().join(format!("sphdem-bench-{}", std::process::id()));
     let r = bench::run(&name, c, steps, &scratch).map_err(Failure::BadInput)?;
     print_result(&r);

@@ -1,7 +1,7 @@
 //! `sphdem check`: a case's particles, interactions, sources and time-step
 //! limits, without running it.
 
-use super::{Failure, load};
+use super::{Failure, check_size, load};
 use clap::Args;
 use sphdem::case::TimeStep;
 use sphdem::run;
@@ -15,14 +15,18 @@ pub struct CheckArgs {
     /// Override a key, as for `run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Set the case up even if its estimated memory exceeds what is free.
+    #[arg(long)]
+    no_memory_check: bool,
 }
 
 pub fn check(a: CheckArgs) -> Result<(), Failure> {
-    report(&a.case, &a.set)
+    report(&a.case, &a.set, a.no_memory_check)
 }
 
-fn report(path: &Path, set: &[String]) -> Result<(), Failure> {
+fn report(path: &Path, set: &[String], unchecked: bool) -> Result<(), Failure> {
     let c = load(path, set)?;
+    check_size(path, &c, unchecked)?;
     let fixed = match c.simulation.dt {
         TimeStep::Fixed(dt) => Some(dt),
         TimeStep::Auto(_) => None,

@@ -64,6 +64,20 @@ pub fn overrides(set: &[String]) -> Result<Vec<Override>, Failure> {
         .collect::<Result<Vec<_>, _>>()?)
 }
 
+/// Refuses a case that will not fit in this machine's free memory, before
+/// anything is allocated, unless `unchecked` (`--no-memory-check`).
+pub fn check_size(path: &Path, case: &case::Case, unchecked: bool) -> Result<(), Failure> {
+    use sphdem::world::size;
+    if unchecked {
+        return Ok(());
+    }
+    match size::available_memory() {
+        Some(free) => size::check_fits(&size::estimate(case), free)
+            .map_err(|m| Failure::BadInput(format!("{}: {m}", path.display()))),
+        None => Ok(()),
+    }
+}
+
 /// A case file with its overrides.
 pub fn load(path: &Path, set: &[String]) -> Result<case::Case, Failure> {
     Ok(case::load(path, &overrides(set)?)?)

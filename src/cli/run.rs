@@ -1,6 +1,6 @@
 //! `sphdem run` and `sphdem resume`.
 
-use super::{Failure, load, overrides, set_threads};
+use super::{Failure, check_size, load, overrides, set_threads};
 use clap::Args;
 use sphdem::render;
 use sphdem::run::{self, Progress, RunError, RunOptions};
@@ -34,6 +34,9 @@ pub struct RunArgs {
     /// reached then.
     #[arg(long, value_name = "N")]
     max_steps: Option<u64>,
+    /// Run even if the case's estimated memory exceeds what is free.
+    #[arg(long)]
+    no_memory_check: bool,
 }
 
 #[derive(Args)]
@@ -58,6 +61,7 @@ pub struct ResumeArgs {
 pub fn run(a: RunArgs) -> Result<(), Failure> {
     set_threads(a.threads)?;
     let c = load(&a.case, &a.set)?;
+    check_size(&a.case, &c, a.no_memory_check)?;
     let stem = a
         .case
         .file_stem()

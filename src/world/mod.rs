@@ -9,6 +9,7 @@ mod domain;
 mod limits;
 mod motion;
 mod setup;
+pub mod size;
 mod stability;
 mod state;
 

@@ -1,0 +1,183 @@
+//! How large a case's world will be, estimated from the case alone before
+//! anything is allocated: a tiny spacing, `layers = 100000` or a huge
+//! nozzle otherwise allocate until the process aborts (issue 17).
+
+use crate::Real;
+use crate::case::{Case, Shape};
+
+/// Bytes a particle costs, fluid and walls with their workspace: 228 at
+/// 1 M particles, 304 at 50 k (docs/performance.md); the larger, for a
+/// bound.
+pub const BYTES_PER_PARTICLE: Real = 304.0;
+
+/// Bytes per cell of the neighbour grid per phase (a count and a start).
+const BYTES_PER_CELL: Real = 16.0;
+
+/// Bytes per point of a nozzle's exit pattern (two offsets).
+const BYTES_PER_EXIT_POINT: Real = 16.0;
+
+/// An upper estimate of a case's particles and memory at t = 0.
+#[derive(Clone, Copy, Debug)]
+pub struct Size {
+    pub fluid: Real,
+    pub walls: Real,
+    pub cells: Real,
+    /// Points of the sources' exit patterns, one per spacing^2 of disc.
+    pub exit_points: Real,
+    pub bytes: Real,
+}
+
+/// The particles a case starts with (blocks and `[[initial]]` rows
+/// exactly, fills as the vessel's bounding box up to their height), its
+/// wall particles (the vessel's bounding surface times the layers), its
+/// grid cells, and the bytes they take. In floating point: nothing
+/// overflows, whatever the spacing.
+pub fn estimate(case: &Case) -> Size {
+    let spacing = |phase: &str| {
+        case.phases
+            .iter()
+            .find(|p| p.name == phase)
+            .map_or(Real::INFINITY, |p| p.spacing)
+    };
+    let count = |min: [Real; 3], max: [Real; 3], dx: Real| -> Real {
+        (0..3)
+            .map(|a| ((max[a] - min[a]) / dx).max(0.0).floor())
+            .product()
+    };
+    let (lo, hi, area) = vessel_box(case);
+    let blocks: Real = case
+        .blocks
+        .iter()
+        .map(|b| count(b.min, b.max, spacing(&b.phase)))
+        .sum();
+    let fills: Real = case
+        .fills
+        .iter()
+        .map(|f| {
+            let top = f.height.min(hi[2]);
+            let bottom = f.from.unwrap_or(lo[2]).max(lo[2]);
+            count(
+                [lo[0], lo[1], bottom],
+                [hi[0], hi[1], top],
+                spacing(&f.phase),
+            )
+        })
+        .sum();
+    let rows: usize = case.initial.iter().map(|i| i.rows.len()).sum();
+    let fluid = blocks + fills + rows as Real;
+    let min_spacing = case
+        .phases
+        .iter()
+        .map(|p| p.spacing)
+        .fold(Real::INFINITY, Real::min);
+    let ws = case.boundary.spacing.unwrap_or(min_spacing);
+    let walls = if case.boundary.shape == Shape::None {
+        0.0
+    } else {
+        area * case.boundary.layers as Real / (ws * ws)
+    };
+    let d = &case.domain;
+    let cells: Real = (0..3)
+        .map(|a| ((d.max[a] - d.min[a]) / case.kernel.h).ceil().max(1.0))
+        .product();
+    let disc = |d: Real, dx: Real| 0.25 * std::f64::consts::PI * (d / dx).powi(2) + 1.0;
+    let exit_points: Real = case
+        .lances
+        .iter()
+        .map(|l| l.nozzles as Real * disc(l.nozzle_diameter, spacing(&l.phase)))
+        .chain(
+            case.tuyeres
+                .iter()
+                .map(|t| disc(t.diameter, spacing(&t.phase))),
+        )
+        .sum();
+    let bytes = (fluid + walls) * BYTES_PER_PARTICLE
+        + cells * BYTES_PER_CELL * case.phases.len().max(1) as Real
+        + exit_points * BYTES_PER_EXIT_POINT;
+    Size {
+        fluid,
+        walls,
+        cells,
+        exit_points,
+        bytes,
+    }
+}
+
+/// The vessel's bounding box (the domain without one) and the area of its
+/// bounding surface.
+fn vessel_box(case: &Case) -> ([Real; 3], [Real; 3], Real) {
+    let b = &case.boundary;
+    let box_area = |lo: [Real; 3], hi: [Real; 3]| {
+        let e = [0, 1, 2].map(|a| (hi[a] - lo[a]).max(0.0));
+        2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0])
+    };
+    match (&b.shape, &b.converter, &b.drum) {
+        (Shape::Converter, Some(c), _) => {
+            let r = c.barrel_radius.max(c.bottom_radius);
+            let top = c.top_z.unwrap_or(c.barrel_top_z).max(c.barrel_top_z);
+            let lo = [c.axis[0] - r, c.axis[1] - r, c.floor_z - c.dish_depth];
+            let hi = [c.axis[0] + r, c.axis[1] + r, top];
+            (lo, hi, box_area(lo, hi))
+        }
+        (Shape::Drum, _, Some(dr)) => {
+            let r = dr.radius;
+            let l = 0.5 * dr.length;
+            let lo = [0, 1, 2].map(|a| dr.centre[a] - r.max(l));
+            let hi = [0, 1, 2].map(|a| dr.centre[a] + r.max(l));
+            (lo, hi, box_area(lo, hi))
+        }
+        (Shape::Box, _, _) => (b.min, b.max, box_area(b.min, b.max)),
+        _ => (case.domain.min, case.domain.max, 0.0),
+    }
+}
+
+/// The memory this machine has free (Linux: MemAvailable), if known.
+pub fn available_memory() -> Option<Real> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: Real = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses a case whose estimate exceeds the free memory, saying how much
+/// it needs and what to change.
+pub fn check_fits(size: &Size, available: Real) -> Result<(), String> {
+    if size.bytes.is_nan() || size.bytes > available {
+        return Err(format!(
+            "the case needs about {:.3} GB ({:.3e} fluid and {:.3e} wall particles, {:.3e} grid cells, {:.3e} nozzle exit points) and this machine has {:.3} GB free: coarsen a spacing, raise kernel.h, fewer boundary.layers, a smaller domain or nozzle; or pass --no-memory-check",
+            size.bytes / 1e9,
+            size.fluid,
+            size.walls,
+            size.cells,
+            size.exit_points,
+            available / 1e9
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_case_that_cannot_fit_is_refused_and_an_example_fits() {
+        let text = crate::examples::find("converter-water").unwrap();
+        let case = crate::case::parse("converter-water.toml", text, &[]).unwrap();
+        let size = estimate(&case);
+        // 29,164 water and 63,509 wall particles built: the estimate bounds them.
+        assert!(
+            size.fluid >= 29_164.0 && size.fluid < 3.0 * 29_164.0,
+            "{size:?}"
+        );
+        assert!(
+            size.walls >= 63_509.0 && size.walls < 3.0 * 63_509.0,
+            "{size:?}"
+        );
+        assert!(check_fits(&size, 1e9).is_ok());
+        let sets = [crate::case::Override::parse("phase.0.spacing=1e-5").unwrap()];
+        let tiny = crate::case::parse("converter-water.toml", text, &sets).unwrap();
+        let e = check_fits(&estimate(&tiny), 24e9).unwrap_err();
+        assert!(e.contains("--no-memory-check"), "{e}");
+    }
+}
