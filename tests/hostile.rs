@@ -181,6 +181,49 @@ proptest! {
         }
         check_csv("mutated", mutate(&text, &edits).as_bytes())?;
     }
+
+    /// A real checkpoint with its state bytes flipped, cut or padded and
+    /// the header's length and checksum made to match, so the decoder
+    /// itself meets the damage: Ok or a message, never a panic or a
+    /// runaway allocation (issue 17, item 11).
+    #[test]
+    fn crc_valid_mutations_of_a_checkpoint(
+        flips in prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 0..6),
+        cut in prop::option::of(any::<prop::sample::Index>()),
+        pad in prop::collection::vec(any::<u8>(), 0..8),
+    ) {
+        let mut payload = checkpoint_payload().to_vec();
+        for (at, byte) in flips {
+            let k = at.index(payload.len());
+            payload[k] ^= byte.max(1);
+        }
+        if let Some(at) = cut {
+            payload.truncate(at.index(payload.len()));
+        }
+        payload.extend(pad);
+        let mut bytes = CHECKPOINT.with(|c| c[..HEADER].to_vec());
+        bytes[12..20].copy_from_slice(&(payload.len() as u64).to_le_bytes());
+        bytes[20..24].copy_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+        bytes.extend(&payload);
+        if let Err(m) = sphdem::run::checkpoint::decode(&bytes) {
+            prop_assert!(m.starts_with("corrupt checkpoint"), "{m}");
+        }
+    }
+}
+
+/// The checkpoint header: magic, version, payload length, CRC-32.
+const HEADER: usize = 24;
+
+thread_local! {
+    static CHECKPOINT: Vec<u8> = std::fs::read(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/checkpoint-2d21794/checkpoint.bin"),
+    )
+    .unwrap();
+}
+
+/// The state bytes of the fixture checkpoint.
+fn checkpoint_payload() -> Vec<u8> {
+    CHECKPOINT.with(|c| c[HEADER..].to_vec())
 }
 
 /// A CSV file of its own for each test (tests run in parallel threads).
