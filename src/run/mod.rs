@@ -305,6 +305,16 @@ fn drive(
     let every = sim.case.checkpoint_interval();
     let ckpt_path = out.join(checkpoint::FILE);
     let bar = (show == Progress::Bar).then(progress_bar);
+    // The first frame, before a step has been timed.
+    if let Some(b) = &bar {
+        b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
+        b.set_message(format!(
+            "{:.4}/{end:.4} s  step {}  particles {}",
+            sim.state.time,
+            sim.state.step,
+            sim.n_fluid()
+        ));
+    }
     let mut last_line = Instant::now();
     let start = Instant::now();
     let (step0, snapshots0) = (sim.state.step, p.snapshots);
