@@ -99,8 +99,17 @@ fn a_settled_fill_is_at_rest_flat_and_stays_there() {
     // The stage does the work: without it the same fill is far from rest.
     let mut free = Simulation::new(common::case(&tank("", 0.5)));
     run_to(&mut free, 0.5);
+    // Collapsing onto the floor, the soft fill stays inside its walls: 4 of
+    // 1,200 through the floor in 0.5 s (52 with the wall-normal depth read
+    // from the walls' centroid, 108 from the nearest wall particle with half
+    // a spacing of slack).
+    let lost = free.state.deleted[0];
+    assert!(
+        lost * 100 < n as u64,
+        "{lost} of {n} left through the floor"
+    );
     let free = free.rest(0).unwrap();
-    println!("without settling at 0.5 s: {free:?}");
+    println!("without settling at 0.5 s: {free:?}, {lost} lost");
     assert!(
         free.rms_speed > wave_speed(depth),
         "undamped fill moves: {free:?}"

@@ -30,10 +30,15 @@ pub struct Numerics {
     /// case 6.7 % fast; measured: +3.4 % at this cap). Default 1.
     pub no_slip_ratio_cap: Real,
     /// How much closer than at rest to the nearest wall particle a particle
-    /// comes before the wall-normal force acts, in spacings: a quarter for gas;
-    /// half for liquids, whose own pressure holds a resting column (a
-    /// smaller slack disturbs it) but not a column a jet drives onto the
-    /// floor. Measured on the hydrostatic tank and the converter.
+    /// comes before the wall-normal force acts, in spacings: a quarter for
+    /// gas and for liquids (the force then starts a quarter spacing above
+    /// the wall face, where a resting column's bottom layer never comes:
+    /// the hydrostatic tank is unchanged at 2.68 % L2). With the depth read
+    /// from the walls' centroid the liquids took half, as a smaller slack
+    /// disturbed a resting column; read from the nearest wall particle, half
+    /// let a k = 12 fill collapsing onto a box floor lose 108 of 1,200
+    /// particles through it in 0.5 s, a quarter 4 (`tests/settling.rs`'s
+    /// tank without the stage; 52 with the centroid).
     pub wall_normal_slack_gas: Real,
     pub wall_normal_slack_liquid: Real,
     /// The wall contact stiffness stops the deepest hydrostatic load: a
@@ -79,7 +84,7 @@ impl Default for Numerics {
             buoyancy_fade_width: 0.2,
             no_slip_ratio_cap: 1.0,
             wall_normal_slack_gas: 0.25,
-            wall_normal_slack_liquid: 0.5,
+            wall_normal_slack_liquid: 0.25,
             wall_load_factor: 10.0,
             wall_impact_factor: 20.0,
             leak_depth: 0.5,
