@@ -16,6 +16,7 @@
 
 mod common;
 use sphdem::simulation::Simulation;
+use sphdem::validate::cases::radius_p99;
 use std::f64::consts::PI;
 
 const SIDE: f64 = 0.1;
@@ -25,21 +26,6 @@ fn thesis_droplet() -> Simulation {
         "droplet",
         &["simulation.scheme=\"thesis\""],
     ))
-}
-
-/// Distances of the particles from their centroid, sorted.
-fn radii(sim: &Simulation) -> Vec<f64> {
-    let f = &sim.state.fluid[0];
-    let n = f.len() as f64;
-    let c = [&f.pos.x, &f.pos.y, &f.pos.z].map(|v| v.iter().sum::<f64>() / n);
-    let mut r: Vec<f64> = (0..f.len())
-        .map(|i| {
-            let p = f.pos.get(i);
-            ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt()
-        })
-        .collect();
-    r.sort_by(f64::total_cmp);
-    r
 }
 
 fn equal_volume_radius() -> f64 {
@@ -76,12 +62,11 @@ fn the_thesis_surface_tension_rounds_its_zero_gravity_cube() {
     let mut sim = thesis_droplet();
     let n = sim.state.fluid[0].len();
     let r0 = equal_volume_radius();
-    let p99 = |r: &[f64]| r[(0.99 * (r.len() - 1) as f64) as usize] / r0;
-    let start = p99(&radii(&sim));
+    let start = radius_p99(&sim) / r0;
     while sim.state.time < 0.25 {
         sim.step().unwrap();
     }
-    let end = p99(&radii(&sim));
+    let end = radius_p99(&sim) / r0;
     println!("99th-percentile radius / R: {start:.3} at 0, {end:.3} at 0.25 s");
     // A cube's corners stand at 1.2 R; a sphere's surface particles at 1.
     assert!(start > 1.15, "start {start}");

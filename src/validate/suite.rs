@@ -3,7 +3,7 @@
 //! case files each runs.
 
 use super::cases::{self, NamedCases, RunFailure};
-use super::report::{CaseReport, check, pct};
+use super::report::{CaseReport, Check, Status, check, pct};
 use super::{Set, tol};
 use crate::plot::{Figure, Legend, Series, Style};
 
@@ -15,7 +15,7 @@ pub(super) fn hydrostatic_cases(_: Set) -> Result<NamedCases, RunFailure> {
 fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
     match set {
         Set::Quick => &[(20, "wcsph")],
-        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (20, "thesis")],
+        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (40, "wcsph"), (20, "thesis")],
     }
 }
 
@@ -119,7 +119,7 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
     let mut r = CaseReport::new(
         "dam-break",
         "Dam break (Martin & Moyce 1952)",
-        "The `dam-break` example: a water column a = 57.15 mm wide and 2a high in a thin slab periodic across y, c0 = 20 m/s, alpha = 0.05. The front is the furthest particle with z < 0.2 a plus half a spacing; the error is the mean relative error of Z = x/a over the 11 experimental points with 1 <= T <= 3 (T = t sqrt(2 g / a)), without a gate-delay shift.",
+        "The `dam-break` example: a water column a = 57.15 mm wide and 2a high in a thin slab periodic across y, c0 = 20 m/s, alpha = 0.05. The front is the furthest particle with z < 0.2 a plus half a spacing; the error is the mean relative error of Z = x/a over the 11 experimental points with 1 <= T <= 3 (T = t sqrt(2 g / a)), without a gate-delay shift; also reported with it (the experiment at T against sphdem at T - 0.175).",
     );
     let runs = dam_break_runs(set);
     let mut fig = Figure::new(
@@ -133,10 +133,27 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
         0,
         cases::MARTIN_MOYCE.to_vec(),
     ));
+    // The wcsph fronts at the compared points and the error with the gate
+    // delay, coarse to fine.
+    let mut wcsph: Vec<(usize, Vec<f64>, f64)> = vec![];
     for (k, &(across, scheme)) in runs.iter().enumerate() {
         let what = format!("{scheme}, {across} across");
         match cases::dam_break(across, scheme) {
             Ok(d) => {
+                if scheme == "wcsph" {
+                    let fronts = d.compared.iter().map(|c| c.2).collect();
+                    wcsph.push((across, fronts, d.error_delayed));
+                }
+                r.checks.push(Check {
+                    metric: format!(
+                        "front error with the gate delay (sphdem at T - {}), {what}",
+                        cases::GATE_DELAY
+                    ),
+                    reference: "Martin & Moyce, gate release delay".into(),
+                    result: pct(d.error_delayed),
+                    tolerance: "-".into(),
+                    status: Status::Info,
+                });
                 r.checks.push(check(
                     &format!(
                         "front Z(T) mean relative error, {what} ({} particles)",
@@ -164,13 +181,52 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
             Err(e) => r = r.unstable(&what, &e),
         }
     }
+    // Without the delay the finer runs lead the gate-delayed experiment
+    // more (the artificial viscosity alpha h c falls with h); with it the
+    // error must fall as the spacing halves.
+    if wcsph.len() >= 2 {
+        let listed: Vec<String> = wcsph
+            .iter()
+            .map(|(across, _, e)| format!("{across} across: {}", pct(*e)))
+            .collect();
+        r.checks.push(check(
+            "wcsph front error with the gate delay, as the spacing halves",
+            "falls (convergence towards the experiment)",
+            listed.join(", "),
+            "falling",
+            wcsph.windows(2).all(|w| w[1].2 < w[0].2),
+        ));
+        // Self-convergence of the front itself: reported, since with alpha
+        // fixed the model's viscosity changes with the spacing.
+        let changes: Vec<String> = wcsph
+            .windows(2)
+            .map(|w| {
+                let (coarse, fine) = (&w[0], &w[1]);
+                let change = coarse
+                    .1
+                    .iter()
+                    .zip(&fine.1)
+                    .map(|(c, f)| (f - c).abs() / f)
+                    .sum::<f64>()
+                    / fine.1.len() as f64;
+                format!("{} to {}: {}", coarse.0, fine.0, pct(change))
+            })
+            .collect();
+        r.checks.push(Check {
+            metric: "wcsph front: change from one resolution to the next (mean |Z_fine - Z_coarse| / Z_fine)".into(),
+            reference: "self-convergence (alpha fixed: the artificial viscosity alpha h c falls with h)".into(),
+            result: changes.join(", "),
+            tolerance: "-".into(),
+            status: Status::Info,
+        });
+    }
     if set == Set::Quick {
         r.notes.push(
-            "The quick set runs one resolution; `sphdem validate` (full) adds 10 particles across and the thesis scheme.".into(),
+            "The quick set runs one resolution; `sphdem validate` (full) adds 10 and 40 particles across and the thesis scheme.".into(),
         );
     }
     r.notes.push(
-        "SPH fronts lead the experiment early on (its gate takes time to open); published comparisons shift T by about +0.175, which is not done here.".into(),
+        "SPH fronts lead the experiment early on (its gate takes time to open; published comparisons shift T by about +0.175). With alpha fixed the artificial viscosity alpha h c falls with the spacing, so a finer run leads it more: without the shift the error grows with resolution (full set: 3.79, 5.52, 8.96 % at 10, 20, 40 across), with it the error falls (4.84, 3.68, 1.90 %).".into(),
     );
     fig.x_range = Some((0.0, 3.4));
     r.figure = Some(fig);

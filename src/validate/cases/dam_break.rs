@@ -26,6 +26,11 @@ pub const MARTIN_MOYCE: [(f64, f64); 16] = [
 /// The points compared: 1 <= T <= 3 (the gate's opening delays the
 /// experiment's start, so the early points are left out).
 pub const MARTIN_MOYCE_COMPARED: std::ops::Range<usize> = 3..14;
+/// The delay of the experiment's gate release in T: published comparisons
+/// shift the simulated T by about +0.175 (`shared/reference/validation.md`,
+/// case 1), i.e. compare the experiment at T with the simulation at T -
+/// 0.175.
+pub const GATE_DELAY: f64 = 0.175;
 pub const DAM_A: f64 = 0.05715;
 
 pub struct DamBreak {
@@ -38,6 +43,9 @@ pub struct DamBreak {
     pub compared: Vec<(f64, f64, f64)>,
     /// Mean relative front error over the compared points.
     pub error: f64,
+    /// The same with the experiment's gate delay: the front at T -
+    /// [`GATE_DELAY`] against the experiment at T.
+    pub error_delayed: f64,
     pub deleted: u64,
 }
 
@@ -87,17 +95,22 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, RunFailure> {
             + 0.5 * dx;
         track.push((sim.state.time * scale, front / a));
     }
-    let mut compared = vec![];
-    let mut err = 0.0;
-    for &(t, z) in &MARTIN_MOYCE[MARTIN_MOYCE_COMPARED] {
+    // The tracked front at T, linear between steps.
+    let at = |t: f64| {
         let k = track
             .iter()
             .position(|p| p.0 >= t)
             .expect("tracked to T = 3.05");
         let (t0, z0) = if k == 0 { (0.0, 1.0) } else { track[k - 1] };
         let (t1, z1) = track[k];
-        let sim_z = z0 + (z1 - z0) * (t - t0) / (t1 - t0);
+        z0 + (z1 - z0) * (t - t0) / (t1 - t0)
+    };
+    let mut compared = vec![];
+    let (mut err, mut delayed) = (0.0, 0.0);
+    for &(t, z) in &MARTIN_MOYCE[MARTIN_MOYCE_COMPARED] {
+        let sim_z = at(t);
         err += (sim_z - z).abs() / z;
+        delayed += (at(t - GATE_DELAY) - z).abs() / z;
         compared.push((t, z, sim_z));
     }
     Ok(DamBreak {
@@ -106,6 +119,7 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, RunFailure> {
         particles,
         track,
         error: err / compared.len() as f64,
+        error_delayed: delayed / compared.len() as f64,
         compared,
         deleted: sim.state.deleted[0],
     })

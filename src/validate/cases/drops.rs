@@ -28,7 +28,9 @@ fn centroid(sim: &Simulation) -> [f64; 3] {
     ]
 }
 
-fn radius_p99(sim: &Simulation) -> f64 {
+/// The 99th percentile of the distances of phase 0's particles from their
+/// centroid.
+pub fn radius_p99(sim: &Simulation) -> f64 {
     let f = &sim.state.fluid[0];
     let c = centroid(sim);
     let mut r: Vec<f64> = (0..f.len())

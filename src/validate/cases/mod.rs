@@ -12,9 +12,11 @@ mod poiseuille;
 use crate::case::{self, Case, Override};
 use crate::simulation::Simulation;
 pub use dam_break::{
-    DAM_A, DamBreak, MARTIN_MOYCE, MARTIN_MOYCE_COMPARED, dam_break, dam_break_case,
+    DAM_A, DamBreak, GATE_DELAY, MARTIN_MOYCE, MARTIN_MOYCE_COMPARED, dam_break, dam_break_case,
 };
-pub use drops::{DropOscillation, Droplet, drop_case, drop_oscillation, droplet, droplet_case};
+pub use drops::{
+    DropOscillation, Droplet, drop_case, drop_oscillation, droplet, droplet_case, radius_p99,
+};
 pub use hydrostatic::{HYDROSTATIC_CASE, Hydrostatic, hydrostatic, hydrostatic_case};
 pub use pair::{
     PAIR_CONTACT, PAIR_MASSES, PAIR_SPEED, PAIR_STIFFNESS, Pair, TSUJI, contact_restitution,
