@@ -299,6 +299,7 @@ max = [0.2, 0.2, 0.05]
 [[fill]]
 phase = "water"
 height = 0.1
+from = 0.05
 [[interaction]]
 phases = ["water", "air"]
 model = "dem"
@@ -362,6 +363,8 @@ phases = ["water", "boundary"]
             ),
             ("output.splash_height=0.0", "output.splash_height"),
             ("fill.0.from=1.0e3", "fill.0.from"),
+            // The fill below the block's top doubles the water there.
+            ("fill.0.from=0.0", "fill.0"),
             ("kernel.h=0.0", "kernel.h"),
             ("domain.max=[0.2, 0.2, -1.0]", "domain.max"),
             ("domain.max=[0.06, 0.2, 0.4]", "domain.periodic"),
