@@ -344,9 +344,11 @@ fn init_lists_examples_and_check_reports_limits() {
     );
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
-        text.contains("respects every limit") && !text.contains("warning"),
+        text.contains("respects every limit") && !text.contains("exceeds"),
         "{text}"
     );
+    // 1.5e7 steps of 8,000 particles: days, and check says so.
+    assert!(text.contains("warning: the run would take about"), "{text}");
 }
 
 #[test]
