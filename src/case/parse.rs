@@ -198,65 +198,64 @@ fn read_initial(case: &mut Case, name: &str, text: &str) -> Result<(), ConfigErr
             });
         }
     }
-    for (i, init) in case.initial.iter().enumerate() {
+    if let Some((i, message)) = initial_doubling(case) {
         let path = key(&["initial", &i.to_string(), "file"]);
-        if let Some(message) = initial_doubling(case, init) {
-            return Err(ConfigError {
-                source: name.to_string(),
-                line: locate(text, &path),
-                key: path.join("."),
-                message,
-            });
-        }
+        return Err(ConfigError {
+            source: name.to_string(),
+            line: locate(text, &path),
+            key: path.join("."),
+            message,
+        });
     }
     Ok(())
 }
 
-/// Why the rows of `init` would double the mass somewhere, if they would:
-/// a row repeated (the same point twice, here or in an earlier file), or
-/// inside a block, or inside a fill's height range (issue 17: co-located
-/// particles move together forever).
-fn initial_doubling(case: &Case, init: &crate::case::InitialCfg) -> Option<String> {
-    let file = init.file.display();
-    // Line k + 2 of the file holds row k (the header is line 1).
+/// The first `[[initial]]` file whose rows would double the mass
+/// somewhere, and why: a row repeated (the same point twice, in its file or
+/// an earlier one), inside a block, or inside a fill's height range (issue
+/// 17: co-located particles move together forever).
+fn initial_doubling(case: &Case) -> Option<(usize, String)> {
+    // Line k + 2 of a file holds row k (the header is line 1).
     let line = |k: usize| k + 2;
+    // Every point read so far: its file and row.
     let mut seen = std::collections::HashMap::new();
-    for other in case.initial.iter().take_while(|o| !std::ptr::eq(*o, init)) {
-        for r in &other.rows {
-            seen.insert(r.pos.map(f64::to_bits), None);
-        }
-    }
-    for (k, r) in init.rows.iter().enumerate() {
-        if let Some(first) = seen.insert(r.pos.map(f64::to_bits), Some(k)) {
-            let earlier = match first {
-                Some(j) => format!("line {}", line(j)),
-                None => "an earlier [[initial]] file".to_string(),
+    for (i, init) in case.initial.iter().enumerate() {
+        let file = init.file.display();
+        let why = |m: String| Some((i, m));
+        for (k, r) in init.rows.iter().enumerate() {
+            if let Some((f, j)) = seen.insert(r.pos.map(f64::to_bits), (i, k)) {
+                let earlier = if f == i {
+                    format!("line {}", line(j))
+                } else {
+                    format!("line {} of initial.{f}.file", line(j))
+                };
+                return why(format!(
+                    "{file}:{}: the point {:?} repeats {earlier}: two particles there would double the mass and move together",
+                    line(k),
+                    r.pos
+                ));
+            }
+            let inside = |min: [f64; 3], max: [f64; 3]| {
+                (0..3).all(|c| r.pos[c] > min[c] && r.pos[c] < max[c])
             };
-            return Some(format!(
-                "{file}:{}: the point {:?} repeats {earlier}: two particles there would double the mass and move together",
-                line(k),
-                r.pos
-            ));
-        }
-        let inside =
-            |min: [f64; 3], max: [f64; 3]| (0..3).all(|c| r.pos[c] > min[c] && r.pos[c] < max[c]);
-        if let Some(b) = case.blocks.iter().position(|b| inside(b.min, b.max)) {
-            return Some(format!(
-                "{file}:{}: the point {:?} lies inside block {b}: the mass there would be doubled",
-                line(k),
-                r.pos
-            ));
-        }
-        if let Some(f) = case
-            .fills
-            .iter()
-            .position(|f| r.pos[2] < f.height && f.from.is_none_or(|from| r.pos[2] > from))
-        {
-            return Some(format!(
-                "{file}:{}: the point {:?} lies within fill {f}'s height: the fill and the file would double the mass there",
-                line(k),
-                r.pos
-            ));
+            if let Some(b) = case.blocks.iter().position(|b| inside(b.min, b.max)) {
+                return why(format!(
+                    "{file}:{}: the point {:?} lies inside block {b}: the mass there would be doubled",
+                    line(k),
+                    r.pos
+                ));
+            }
+            if let Some(f) = case
+                .fills
+                .iter()
+                .position(|f| r.pos[2] < f.height && f.from.is_none_or(|from| r.pos[2] > from))
+            {
+                return why(format!(
+                    "{file}:{}: the point {:?} lies within fill {f}'s height: the fill and the file would double the mass there",
+                    line(k),
+                    r.pos
+                ));
+            }
         }
     }
     None

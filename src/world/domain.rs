@@ -141,10 +141,9 @@ impl World {
                 .map_or([0.0; 3], |i| f.pos.get(i));
             self.work.lost[a] = (gone as u64, first);
             let expected = |i: usize| open_top && f.pos.z[i] > d.max[2] && !leaked(i);
-            if let Some(last) = (0..f.len()).rev().find(|&i| !keep[i] && !expected(i)) {
-                let unexpected = (0..f.len()).filter(|&i| !keep[i] && !expected(i)).count();
-                let u = &mut self.work.unexpected[a];
-                *u = (u.0 + unexpected as u64, f.pos.get(last));
+            let u = &mut self.work.unexpected[a];
+            for i in (0..f.len()).filter(|&i| !keep[i] && !expected(i)) {
+                *u = (u.0 + 1, f.pos.get(i));
             }
             f.retain(&keep);
             s.deleted[a] += gone as u64;
