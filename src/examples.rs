@@ -8,7 +8,7 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "converter-water",
-        "cold water-air model of the converter at 1:4 scale: an air jet digs a cavity (wcsph, SPH-DEM)",
+        "cold water model of the converter at 1:4 scale: a one-particle gas jet digs a cavity (wcsph, SPH-DEM), 1 s",
         include_str!("../examples/converter-water.toml"),
     ),
     (

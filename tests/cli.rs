@@ -529,7 +529,7 @@ fn check_reports_the_interface_and_the_jet() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
     for want in [
-        "water - air: Dem",
+        "water - gas: Dem",
         "momentum flow M =",
         "J = ",
         "Banks-Chandrasekhara depth",
@@ -1184,7 +1184,7 @@ fn check_warns_that_a_tuyere_under_the_bath_seeds_nothing() {
     );
     let path = dir.join("converter-water.toml");
     let text = std::fs::read_to_string(&path).unwrap()
-        + "\n[[tuyere]]\nphase = \"air\"\nposition = [0.0, 0.0, 0.04]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
+        + "\n[[tuyere]]\nphase = \"gas\"\nposition = [0.0, 0.0, 0.04]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
     std::fs::write(&path, text).unwrap();
     let o = sphdem(&["check", "converter-water.toml"], &dir);
     let out = String::from_utf8_lossy(&o.stdout);
