@@ -169,6 +169,36 @@ fn a_fixed_time_step_writes_one_snapshot_per_interval() {
     assert_eq!(steps, expected, "one snapshot every 20 steps of 5e-5 s");
 }
 
+/// The last step lands on `end_time` instead of passing it (issue 17:
+/// `end_time = 1e-9` ran a whole step of about 2.7e-5 s).
+#[test]
+fn the_last_step_ends_at_the_end_time() {
+    let dir = tempdir("end-time");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    for end in ["1e-9", "0.0123"] {
+        let o = sphdem(
+            &[
+                "run",
+                "dam-break.toml",
+                "--set",
+                &format!("simulation.end_time={end}"),
+                "--set",
+                "output.format=[\"csv\"]",
+                "--no-preview",
+                "--quiet",
+                "--force",
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let diag = std::fs::read_to_string(dir.join("runs/dam-break/diagnostics.csv")).unwrap();
+        let last = diag.lines().last().unwrap();
+        let time: f64 = last.split(',').nth(1).unwrap().parse().unwrap();
+        let want: f64 = end.parse().unwrap();
+        assert!((time - want).abs() <= 1e-12 * want, "end {end}: last row {last}");
+    }
+}
+
 #[test]
 fn run_writes_the_documented_outputs_and_refuses_to_overwrite() {
     let dir = tempdir("run");

@@ -364,6 +364,8 @@ fn drive(
             break;
         }
         let before = sim.n_fluid() as f64;
+        let left = end - sim.state.time;
+        sim.cap_next_dt(Some(left));
         // The surface flag is only written out, so only snapshot steps compute it.
         let next_time = sim.state.time + sim.next_dt();
         sim.set_need_colour(due(next_time, p.next_output, interval) || next_time >= end);

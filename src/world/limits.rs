@@ -142,11 +142,13 @@ impl World {
         self.dt_within(&self.limits())
     }
 
-    /// The step the scheme takes under `limits`: fixed, or the stable one.
+    /// The step the scheme takes under `limits`: fixed, or the stable one,
+    /// within the caller's cap.
     pub fn dt_within(&self, limits: &StepLimits) -> Real {
-        match self.case.simulation.dt {
+        let dt = match self.case.simulation.dt {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Auto(_) => limits.stable_dt().0,
-        }
+        };
+        self.work.dt_cap.map_or(dt, |cap| dt.min(cap))
     }
 }

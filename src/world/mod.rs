@@ -74,6 +74,9 @@ pub struct Workspace {
     /// Compute the colour field (surface flag) without surface tension:
     /// off outside output steps saves time.
     pub need_colour: bool,
+    /// The longest step the caller allows next (the run's end time less
+    /// the time): the last step lands on the end instead of passing it.
+    pub dt_cap: Option<Real>,
 }
 
 /// Wall-clock time spent per stage, for `bench` and the run summary.
@@ -119,6 +122,11 @@ impl World {
     /// for phases without surface tension.
     pub fn set_need_colour(&mut self, on: bool) {
         self.work.need_colour = on;
+    }
+
+    /// The next step takes at most `cap` (None: no cap).
+    pub fn cap_next_dt(&mut self, cap: Option<Real>) {
+        self.work.dt_cap = cap;
     }
 
     /// Fastest particle the sources seed (m/s): the limits see the jet
