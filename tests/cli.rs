@@ -472,6 +472,45 @@ fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
     assert_eq!(listed, present);
 }
 
+/// Messages say what is allowed, in plain numbers (issue 17 item 9): an
+/// untagged enum's error names its forms, a bare `key =` is a missing
+/// value, and 3 x 0.025 prints 0.075, not 0.07500000000000001.
+#[test]
+fn messages_name_the_allowed_values_in_rounded_numbers() {
+    let dir = tempdir("messages");
+    assert!(sphdem(&["init", "dam-break", "."], &dir).status.success());
+    let text = std::fs::read_to_string(dir.join("dam-break.toml")).unwrap();
+    let bare: String = text
+        .lines()
+        .map(|l| if l.starts_with("end_time") { "end_time =" } else { l })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(dir.join("bare.toml"), bare).unwrap();
+    let cases: [(&[&str], &[&str]); 3] = [
+        (
+            &["check", "dam-break.toml", "--set", "simulation.dt=\"fast\""],
+            &["simulation.dt", "a number, e.g. 5e-4", "\"auto\""],
+        ),
+        (
+            &["check", "bare.toml"],
+            &["bare.toml:", "simulation.end_time", "no value after `=`"],
+        ),
+        (
+            &["check", "dam-break.toml", "--set", "kernel.h=0.025"],
+            &["domain.periodic", "3 h = 0.075 m", "spans 0.02286"],
+        ),
+    ];
+    for (args, wants) in cases {
+        let o = sphdem(args, &dir);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        for w in wants {
+            assert!(e.contains(w), "{args:?}: `{w}` in {e}");
+        }
+        assert!(!e.contains("untagged") && !e.contains("000000000"), "{e}");
+    }
+}
+
 /// Also: particles that would double the mass somewhere are refused.
 #[test]
 fn bad_converter_input_names_file_line_and_key() {
