@@ -195,7 +195,10 @@ fn the_last_step_ends_at_the_end_time() {
         let last = diag.lines().last().unwrap();
         let time: f64 = last.split(',').nth(1).unwrap().parse().unwrap();
         let want: f64 = end.parse().unwrap();
-        assert!((time - want).abs() <= 1e-12 * want, "end {end}: last row {last}");
+        assert!(
+            (time - want).abs() <= 1e-12 * want,
+            "end {end}: last row {last}"
+        );
     }
 }
 
@@ -482,7 +485,13 @@ fn messages_name_the_allowed_values_in_rounded_numbers() {
     let text = std::fs::read_to_string(dir.join("dam-break.toml")).unwrap();
     let bare: String = text
         .lines()
-        .map(|l| if l.starts_with("end_time") { "end_time =" } else { l })
+        .map(|l| {
+            if l.starts_with("end_time") {
+                "end_time ="
+            } else {
+                l
+            }
+        })
         .collect::<Vec<_>>()
         .join("\n");
     std::fs::write(dir.join("bare.toml"), bare).unwrap();

@@ -130,7 +130,12 @@ fn the_7000_to_1_tank_holds_for_three_seconds() {
         r.reached, r.deleted, r.first_loss, r.drift_max, r.max_speed.1
     );
     assert!(r.stable(), "{:?} lost {:?}", r.unstable, r.deleted);
-    assert!(!r.mixed() && r.drift_max < 1.0, "drift {} mixed {}", r.drift_max, r.mixed());
+    assert!(
+        !r.mixed() && r.drift_max < 1.0,
+        "drift {} mixed {}",
+        r.drift_max,
+        r.mixed()
+    );
 }
 
 /// The whole density-ratio ladder, the largest particle speed included:
