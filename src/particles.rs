@@ -93,6 +93,11 @@ pub struct PhaseParticles {
     pub normal: Vec<[Real; 3]>,
     /// 1 where the colour-field normal exceeds the surface threshold.
     pub surface: Vec<u8>,
+    /// Inertial mass over the particle's own mass: 1, or more for a jet
+    /// particle that stands for the ambient gas its free jet has entrained
+    /// (`crate::physics::entrainment`). Every force accelerates it by
+    /// F / (m inertia); its density and weight stay its own.
+    pub inertia: Vec<Real>,
 }
 
 impl PhaseParticles {
@@ -105,6 +110,7 @@ impl PhaseParticles {
     pub fn push(&mut self, p: [Real; 3], v: [Real; 3]) {
         self.pos.push(p);
         self.vel.push(v);
+        self.inertia.push(1.0);
     }
     /// Calls `f(i, position, velocity, acceleration)` for every particle, in
     /// parallel; the position and velocity written back.
@@ -157,6 +163,7 @@ impl PhaseParticles {
         retain(&mut self.pressure_term, keep);
         retain(&mut self.surface, keep);
         retain(&mut self.normal, keep);
+        retain(&mut self.inertia, keep);
     }
 }
 

@@ -92,6 +92,34 @@ fn a_liquid_that_drains_out_of_the_domain_stops_the_run() {
     );
 }
 
+/// The loss counts from t = 0 across a resume: a checkpoint taken after
+/// the first loss and resumed stops at the step the uninterrupted run stops
+/// at (it counted from the resume before checkpoint format 2).
+#[test]
+fn the_liquid_loss_limit_counts_from_the_start_across_a_resume() {
+    let stop_step = |sim: &mut Simulation| loop {
+        if let Err(e) = sim.step() {
+            assert!(e.reason.contains("max_liquid_loss"), "{}", e.reason);
+            break sim.state.step;
+        }
+        assert!(sim.state.time < 0.1, "ran to the end");
+    };
+    // The block leaves two columns (20 %) in its first loss, more later.
+    let limit = "\nmax_liquid_loss = 0.3";
+    let direct = stop_step(&mut Simulation::new(leaving(limit)));
+    let mut first = Simulation::new(leaving(limit));
+    while first.state.deleted[0] == 0 {
+        first.step().unwrap();
+    }
+    assert!(
+        first.state.step < direct,
+        "the first loss comes before the stop"
+    );
+    let mut resumed = Simulation::new(leaving(limit));
+    resumed.restore(first.save()).unwrap();
+    assert_eq!(stop_step(&mut resumed), direct);
+}
+
 #[test]
 fn a_phase_flung_out_of_the_domain_in_one_step_is_an_instability() {
     // 40 m/s over dt = 1 ms: four of the block's five columns leave the

@@ -163,7 +163,7 @@ impl Contacts {
             let (p, v) = (me.pos.get(i), me.vel.get(i));
             self.pos.push(p);
             self.vel.push(v);
-            self.mass.push(src.phases[a].mass);
+            self.mass.push(src.phases[a].mass * me.inertia[i]);
             for &(_, (b, j, shift)) in &lists[a][run.clone()] {
                 let q = src.fluid[b].pos.get(j);
                 let w = src.fluid[b].vel.get(j);

@@ -25,6 +25,11 @@ pub struct Numerics {
     /// Defaults 0.3 and 0.2 (full at half immersed).
     pub buoyancy_fade_start: Real,
     pub buoyancy_fade_width: Real,
+    /// The last stretch of a lance jet before the still bath, in kernel
+    /// radii h, over which its particles take the free jet's entrained
+    /// inertia (`physics::entrainment`): one h, the reach of the bath's
+    /// particles, taken before any run. Default 1.
+    pub entrainment_stretch: Real,
     /// Cap of d_B / d_A in the no-slip wall velocity (Morris, Fox & Zhu
     /// 1997 cap beta = 1 + d_B / d_A at 1.5, which leaves the Poiseuille
     /// case 6.7 % fast; measured: +3.4 % at this cap). Default 1.
@@ -82,6 +87,7 @@ impl Default for Numerics {
             buoyancy_gradient_cap: 2.0,
             buoyancy_fade_start: 0.3,
             buoyancy_fade_width: 0.2,
+            entrainment_stretch: 1.0,
             no_slip_ratio_cap: 1.0,
             wall_normal_slack_gas: 0.25,
             wall_normal_slack_liquid: 0.25,

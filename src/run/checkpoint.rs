@@ -14,8 +14,9 @@ use std::path::Path;
 /// The file's name in the run folder.
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"SPHDEMCK";
-/// Raised whenever the layout of [`Checkpoint`] changes.
-pub const VERSION: u32 = 1;
+/// Raised whenever the layout of [`Checkpoint`] changes; older versions
+/// that [`decode`] still reads are converted (`v1`).
+pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -79,9 +80,9 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
         return Err("not a sphdem checkpoint (no SPHDEMCK header)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-    if version != VERSION {
+    if version != VERSION && version != 1 {
         return Err(format!(
-            "checkpoint format version {version}, but this sphdem ({}) reads version {VERSION}: resume it with the sphdem that wrote it",
+            "checkpoint format version {version}, but this sphdem ({}) reads versions 1 to {VERSION}: resume it with the sphdem that wrote it",
             env!("CARGO_PKG_VERSION")
         ));
     }
@@ -97,5 +98,116 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     if crc32fast::hash(payload) != crc {
         return Err("corrupt checkpoint: the checksum does not match".into());
     }
-    postcard::from_bytes(payload).map_err(|e| format!("corrupt checkpoint: {e}"))
+    let corrupt = |e: postcard::Error| format!("corrupt checkpoint: {e}");
+    if version == 1 {
+        return postcard::from_bytes::<v1::Checkpoint>(payload)
+            .map(v1::Checkpoint::upgrade)
+            .map_err(corrupt);
+    }
+    postcard::from_bytes(payload).map_err(corrupt)
+}
+
+/// Format version 1, before the particles' inertia (a free jet's entrained
+/// gas) and the count of liquid lost other than over an open top joined
+/// the state: read and converted, so that its runs resume.
+mod v1 {
+    use crate::Real;
+    use crate::particles::{PhaseParticles, Vec3s};
+    use crate::run::RunProgress;
+    use crate::sources::Emitter;
+    use crate::world::SavedState;
+    use serde::Deserialize;
+
+    #[derive(Deserialize)]
+    pub struct Checkpoint {
+        sphdem_version: String,
+        settings: String,
+        state: State,
+        run: RunProgress,
+    }
+
+    #[derive(Deserialize)]
+    struct State {
+        time: f64,
+        step: u64,
+        dt: Real,
+        fluid: Vec<Particles>,
+        moving_walls: Option<(crate::particles::BoundaryParticles, Vec<[Real; 3]>)>,
+        n_boundary: u64,
+        deleted: Vec<u64>,
+        leaked: Vec<u64>,
+        seeded: Vec<u64>,
+        initial: Vec<u64>,
+        emitters: Vec<(u64, Emitter)>,
+        bath_phase: Option<u64>,
+        bath_level: Option<Real>,
+        level_time: Option<f64>,
+        dem_substeps: u64,
+        pair_count: u64,
+    }
+
+    #[derive(Deserialize)]
+    struct Particles {
+        pos: Vec3s,
+        vel: Vec3s,
+        acc: Vec<[Real; 3]>,
+        density: Vec<Real>,
+        drho: Vec<Real>,
+        pressure: Vec<Real>,
+        inv_density: Vec<Real>,
+        pressure_term: Vec<Real>,
+        normal: Vec<[Real; 3]>,
+        surface: Vec<u8>,
+    }
+
+    impl Checkpoint {
+        /// Every particle at its own inertia (version 1 had no entrainment);
+        /// the liquid lost before the checkpoint is not known, so the
+        /// resumed run counts it from there, as version 1 did.
+        pub fn upgrade(self) -> super::Checkpoint {
+            let s = self.state;
+            let phases = s.fluid.len();
+            let fluid = s
+                .fluid
+                .into_iter()
+                .map(|p| PhaseParticles {
+                    inertia: vec![1.0; p.pos.len()],
+                    pos: p.pos,
+                    vel: p.vel,
+                    acc: p.acc,
+                    density: p.density,
+                    drho: p.drho,
+                    pressure: p.pressure,
+                    inv_density: p.inv_density,
+                    pressure_term: p.pressure_term,
+                    normal: p.normal,
+                    surface: p.surface,
+                })
+                .collect();
+            super::Checkpoint {
+                sphdem_version: self.sphdem_version,
+                settings: self.settings,
+                run: self.run,
+                state: SavedState {
+                    time: s.time,
+                    step: s.step,
+                    dt: s.dt,
+                    fluid,
+                    moving_walls: s.moving_walls,
+                    n_boundary: s.n_boundary,
+                    deleted: s.deleted,
+                    leaked: s.leaked,
+                    seeded: s.seeded,
+                    unexpected: vec![0; phases],
+                    initial: s.initial,
+                    emitters: s.emitters,
+                    bath_phase: s.bath_phase,
+                    bath_level: s.bath_level,
+                    level_time: s.level_time,
+                    dem_substeps: s.dem_substeps,
+                    pair_count: s.pair_count,
+                },
+            }
+        }
+    }
 }

@@ -172,6 +172,7 @@ impl TimeScheme for Thesis {
         w.work.kept = kept;
         let t = Instant::now();
         w.buoyancy(&self.pairs);
+        w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.density += density_time;
         w.timers.forces += force_time + t.elapsed();

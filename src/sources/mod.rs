@@ -11,6 +11,7 @@ mod jet;
 use crate::Real;
 use crate::case::{Invalid, LanceCfg, Spread, TuyereCfg};
 use crate::math::{add, cross, dot, scale};
+use crate::physics::entrainment::FreeJet;
 pub use jet::{JetBand, K_BAND, banks_chandrasekhara_depth, momentum_number};
 use rand_pcg::Pcg64;
 use rand_pcg::rand_core::Rng;
@@ -337,6 +338,38 @@ impl Emitter {
             SpreadLaw::Gaussian => (GAUSSIAN_CUT * self.spread).powi(2),
         };
         (self.speed.powi(2) + transverse).sqrt()
+    }
+
+    /// The free jets of the nozzles, for a lance whose particles leave with
+    /// the free jet's spread (none for a uniform spread, a tuyere's), their
+    /// gas of rest density `rest_density`, over a bath at `bath_level`, the
+    /// particles taking their inertia over the last `stretch` before it.
+    pub fn free_jets(
+        &self,
+        rest_density: Real,
+        bath_level: Option<Real>,
+        stretch: Real,
+    ) -> Vec<FreeJet> {
+        if self.law != SpreadLaw::Gaussian {
+            return Vec::new();
+        }
+        let per_nozzle = self.momentum_flow() / self.nozzles.len() as Real;
+        let diameter = (4.0 * per_nozzle / (PI * rest_density * self.speed.powi(2))).sqrt();
+        self.nozzles
+            .iter()
+            .map(|nz| {
+                let reach = bath_level
+                    .and_then(|level| nz.landing(level))
+                    .map_or(Real::INFINITY, |l| l.path);
+                FreeJet {
+                    exit: nz.exit,
+                    axis: nz.axis,
+                    diameter,
+                    reach,
+                    landing: reach - stretch,
+                }
+            })
+            .collect()
     }
 
     /// The gas phase the particles join.

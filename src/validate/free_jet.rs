@@ -107,7 +107,7 @@ pub struct FreeJet {
     pub window: (f64, f64),
 }
 
-/// Sums, over the blow, of dt m u^2 / slab in a slab one spacing thick
+/// Sums, over the blow, of dt m* u^2 / slab (m* the particle's inertia) in a slab one spacing thick
 /// about each station: the flux, its second moment in r, its core.
 #[derive(Clone, Copy, Default)]
 struct Sums {
@@ -155,7 +155,7 @@ pub fn free_jet_run(text: &str, end: f64) -> Result<FreeJet, RunFailure> {
             let u = dot(f.vel.get(i), nozzle.axis);
             for (s, &x) in sums.iter_mut().zip(&STATIONS) {
                 if (along - x).abs() < 0.5 * slab {
-                    let w = dt * mass * u * u / slab;
+                    let w = dt * mass * f.inertia[i] * u * u / slab;
                     s.flux += w;
                     s.r2 += w * r2;
                     if r2 < (CORE * SPREADING_RATE * x).powi(2) {

@@ -4,6 +4,8 @@
 
 use super::World;
 use crate::Real;
+use crate::math::dot;
+use crate::physics::entrainment::FreeJet;
 use crate::vessel::Vessel;
 use rayon::prelude::*;
 
@@ -13,6 +15,7 @@ impl World {
     /// of the step, periodic wrapping and deletion.
     pub fn after_move(&mut self, dt: Real) {
         self.emit_sources(self.state.time, dt);
+        self.entrain();
         self.move_walls(self.state.time + dt);
         self.wrap_periodic();
         self.work.lost.fill((0, [0.0; 3]));
@@ -66,6 +69,50 @@ impl World {
             self.state.seeded[*a] += batch.len() as u64;
         }
         self.work.emitted = batch;
+    }
+
+    /// Raises the inertia of every lance particle on the last stretch before
+    /// the bath to its free jet's entrainment there, its momentum kept
+    /// (`crate::physics::entrainment`). Only while it moves away from the
+    /// exit (gas coming back up from the bath is no longer the jet); the
+    /// inertia never falls, so nothing is sped up.
+    fn entrain(&mut self) {
+        let stretch = self.setup.numerics.entrainment_stretch * self.case.kernel.h;
+        for a in 0..self.state.fluid.len() {
+            let rho = self.setup.props[a].rest_density;
+            let jets: Vec<FreeJet> = (self.state.emitters.iter())
+                .filter(|(b, _)| *b == a)
+                .flat_map(|(_, e)| e.free_jets(rho, self.state.bath_level, stretch))
+                .collect();
+            if jets.is_empty() {
+                continue;
+            }
+            let f = &mut self.state.fluid[a];
+            let (pos, vel) = (&f.pos, &f.vel);
+            let raised: Vec<Real> = (0..f.len())
+                .into_par_iter()
+                .with_min_len(4096)
+                .map(|i| {
+                    let (p, v) = (pos.get(i), vel.get(i));
+                    // The jet whose axis the particle lies closest to in angle.
+                    jets.iter()
+                        .filter(|j| dot(v, j.axis) > 0.0)
+                        .map(|j| (j, j.coordinates(p)))
+                        .filter(|&(_, (x, _))| x > 0.0)
+                        .min_by(|(_, a), (_, b)| a.1.total_cmp(&b.1))
+                        .and_then(|(j, (x, _))| j.inertia(x))
+                        .unwrap_or(0.0)
+                })
+                .collect();
+            for (i, &target) in raised.iter().enumerate() {
+                let old = f.inertia[i];
+                if target > old {
+                    let v = f.vel.get(i);
+                    f.vel.set(i, v.map(|c| c * old / target));
+                    f.inertia[i] = target;
+                }
+            }
+        }
     }
 
     /// Places a rotating drum at time `t` and re-sorts its particles.
@@ -141,9 +188,9 @@ impl World {
                 .map_or([0.0; 3], |i| f.pos.get(i));
             self.work.lost[a] = (gone as u64, first);
             let expected = |i: usize| open_top && f.pos.z[i] > d.max[2] && !leaked(i);
-            let u = &mut self.work.unexpected[a];
             for i in (0..f.len()).filter(|&i| !keep[i] && !expected(i)) {
-                *u = (u.0 + 1, f.pos.get(i));
+                s.unexpected[a] += 1;
+                self.work.last_unexpected[a] = f.pos.get(i);
             }
             f.retain(&keep);
             s.deleted[a] += gone as u64;

@@ -68,9 +68,9 @@ pub struct Workspace {
     /// Per phase, the particles the last deletion removed and where the
     /// first was.
     lost: Vec<(u64, [Real; 3])>,
-    /// Per phase, the particles lost other than over an open top since the
-    /// run (or its resume) began, and where the last went.
-    unexpected: Vec<(u64, [Real; 3])>,
+    /// Per phase, where the last particle lost other than over an open
+    /// top went.
+    last_unexpected: Vec<[Real; 3]>,
     /// Compute the colour field (surface flag) without surface tension:
     /// off outside output steps saves time.
     pub need_colour: bool,

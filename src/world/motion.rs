@@ -81,6 +81,7 @@ impl World {
             // The continuity pass reads the neighbours' 1/rho before the
             // pressure update refreshes it: it must follow the new order.
             particles::permute(&mut f.inv_density, &work.order, &mut work.scratch);
+            particles::permute(&mut f.inertia, &work.order, &mut work.scratch);
             f.fit_derived(self.setup.continuity);
         }
     }
@@ -102,6 +103,19 @@ impl World {
             let mut acc = std::mem::take(&mut self.state.fluid[a].acc);
             buoyancy_pass(model, &self.sets(), a, liquids, cap, &numerics, &mut acc);
             self.state.fluid[a].acc = acc;
+        }
+    }
+
+    /// Turns every force per unit own mass into the acceleration of the
+    /// particle's inertia (the gas a jet particle has entrained); the last
+    /// thing an evaluation does.
+    pub fn divide_by_inertia(&mut self) {
+        for f in &mut self.state.fluid {
+            for (a, &m) in f.acc.iter_mut().zip(&f.inertia) {
+                if m != 1.0 {
+                    *a = a.map(|c| c / m);
+                }
+            }
         }
     }
 }

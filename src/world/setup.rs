@@ -79,6 +79,7 @@ impl World {
             wall_reference,
             deleted: vec![0; n],
             leaked: vec![0; n],
+            unexpected: vec![0; n],
             seeded: vec![0; n],
             initial: Vec::new(),
             emitters: Vec::new(),
@@ -92,7 +93,7 @@ impl World {
             cells: vec![CellList::default(); n],
             wall_cells,
             lost: vec![(0, [0.0; 3]); n],
-            unexpected: vec![(0, [0.0; 3]); n],
+            last_unexpected: vec![[0.0; 3]; n],
             need_colour: true,
             ..Workspace::default()
         };

@@ -6,9 +6,9 @@ use crate::Real;
 use crate::case::{Case, Shape};
 
 /// Bytes a particle costs, fluid and walls with their workspace: 228 at
-/// 1 M particles, 304 at 50 k (docs/performance.md); the larger, for a
-/// bound.
-pub const BYTES_PER_PARTICLE: Real = 304.0;
+/// 1 M particles, 304 at 50 k (docs/performance.md), before a fluid
+/// particle's inertia added 8; the larger, for a bound.
+pub const BYTES_PER_PARTICLE: Real = 312.0;
 
 /// Bytes per cell of the neighbour grid per phase (a count and a start).
 const BYTES_PER_CELL: Real = 16.0;

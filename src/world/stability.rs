@@ -146,7 +146,7 @@ impl World {
             });
             // A liquid lost gradually, other than over an open top: a drop
             // that atomises, a bath draining out of a domain without walls.
-            let (unexpected, last) = self.work.unexpected[a];
+            let (unexpected, last) = (self.state.unexpected[a], self.work.last_unexpected[a]);
             let total = self.state.initial[a] + self.state.seeded[a];
             let limit = self.case.simulation.liquid_loss_limit();
             let found = found.or_else(|| {

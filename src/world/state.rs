@@ -25,6 +25,9 @@ pub struct State {
     pub deleted: Vec<u64>,
     pub leaked: Vec<u64>,
     pub seeded: Vec<u64>,
+    /// Per phase, the particles lost other than over an open top since t = 0
+    /// (what `simulation.max_liquid_loss` bounds).
+    pub unexpected: Vec<u64>,
     /// Particles of each phase at the start: present = initial + seeded - deleted.
     pub initial: Vec<u64>,
     /// Lances and tuyeres, each with the phase it seeds.
@@ -60,6 +63,7 @@ pub struct SavedState {
     pub deleted: Vec<u64>,
     pub leaked: Vec<u64>,
     pub seeded: Vec<u64>,
+    pub unexpected: Vec<u64>,
     pub initial: Vec<u64>,
     /// Lances and tuyeres with their random generators and batch counters.
     pub emitters: Vec<(u64, Emitter)>,
@@ -85,6 +89,7 @@ impl World {
             n_boundary: s.boundary.len() as u64,
             deleted: s.deleted.clone(),
             leaked: s.leaked.clone(),
+            unexpected: s.unexpected.clone(),
             seeded: s.seeded.clone(),
             initial: s.initial.clone(),
             emitters: s
@@ -142,6 +147,7 @@ impl World {
         live.fluid = state.fluid;
         live.deleted = state.deleted;
         live.leaked = state.leaked;
+        live.unexpected = state.unexpected;
         live.seeded = state.seeded;
         live.initial = state.initial;
         live.emitters = state
@@ -181,9 +187,15 @@ impl World {
     fn check_saved(&self, state: &SavedState) -> Result<(), String> {
         let n = self.state.fluid.len();
         if state.fluid.len() != n
-            || [&state.deleted, &state.leaked, &state.seeded, &state.initial]
-                .iter()
-                .any(|c| c.len() != n)
+            || [
+                &state.deleted,
+                &state.leaked,
+                &state.seeded,
+                &state.unexpected,
+                &state.initial,
+            ]
+            .iter()
+            .any(|c| c.len() != n)
         {
             return Err(format!(
                 "the checkpoint holds {} phases, the case {n}",
@@ -204,6 +216,7 @@ impl World {
                 f.inv_density.len(),
                 f.pressure_term.len(),
                 f.surface.len(),
+                f.inertia.len(),
             ];
             // The continuity arrays are empty in the thesis scheme.
             let continuity = [f.drho.len(), f.normal.len()];
