@@ -185,16 +185,14 @@ fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band_and_every_particle_is_
 /// degrees, each jet's depth where it lands within 35 % of its own
 /// Banks-Chandrasekhara band along its axis, its cavity centred within a
 /// spacing of r + h tan(theta), and shallower than one vertical jet of the
-/// same momentum flow. Known miss (1300 s, since the jet stopped
-/// stiffening the water's walls): the inclined jets dig 27-38 mm, inside
-/// 35 % of their bands (36.3-47.9 and 34.4-45.5 mm); three of eight
-/// centres lie beyond a spacing of r + h tan(theta) (76.0, 75.3 and
-/// 90.7 mm against 51.9 and 67.3); the vertical 30 m/s jet reads 20.2 mm,
-/// 0.22 of its band (its hole is steeper than the measure's cover cone; it
-/// read 58.1 mm with the stiff walls), so four jets no longer read
-/// shallower than one.
+/// same momentum flow. Known miss (503 s on 2 threads, with the entrained
+/// jet of issue 14): the inclined jets dig 28-35 mm, inside 35 % of their
+/// bands (36.3-47.9 and 34.4-45.5 mm), the vertical 30 m/s jet 81.5 mm
+/// (0.88 of its band), so four jets dig shallower than one; two of eight
+/// centres lie beyond a spacing of r + h tan(theta) (90.9 and 86.8 mm
+/// against 67.3 mm at 17.5 degrees).
 #[test]
-#[ignore = "known miss, full set only (22 min): three of eight cavity centres beyond a spacing of r + h tan(theta) (76.0, 75.3, 90.7 mm); the vertical 30 m/s jet reads 20.2 mm, 0.22 of its band"]
+#[ignore = "known miss, full set only (8.5 min): two of eight cavity centres beyond a spacing of r + h tan(theta) (90.9 and 86.8 mm against 67.3 mm at 17.5 degrees)"]
 fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
     let mut reports = validate::run_cases(Set::Full, &["lance-cavities".to_string()], |_| {});
     let r = reports.remove(0);
