@@ -188,7 +188,7 @@ fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band_and_every_particle_is_
 /// same momentum flow. Known miss (503 s on 2 threads, with the entrained
 /// jet of issue 14): the inclined jets dig 28-35 mm, inside 35 % of their
 /// bands (36.3-47.9 and 34.4-45.5 mm), the vertical 30 m/s jet 81.5 mm
-/// (0.88 of its band), so four jets dig shallower than one; two of eight
+/// (0.88 of its band's shallow edge), so four jets dig shallower than one; two of eight
 /// centres lie beyond a spacing of r + h tan(theta) (90.9 and 86.8 mm
 /// against 67.3 mm at 17.5 degrees).
 #[test]
