@@ -185,14 +185,15 @@ fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band_and_every_particle_is_
 /// degrees, each jet's depth where it lands within 35 % of its own
 /// Banks-Chandrasekhara band along its axis, its cavity centred within a
 /// spacing of r + h tan(theta), and shallower than one vertical jet of the
-/// same momentum flow. Known miss (503 s on 2 threads, with the entrained
+/// same momentum flow. Known miss (743 s on 2 threads, with the entrained
 /// jet of issue 14): the inclined jets dig 28-35 mm, inside 35 % of their
 /// bands (36.3-47.9 and 34.4-45.5 mm), the vertical 30 m/s jet 81.5 mm
-/// (0.88 of its band's shallow edge), so four jets dig shallower than one; two of eight
-/// centres lie beyond a spacing of r + h tan(theta) (90.9 and 86.8 mm
-/// against 67.3 mm at 17.5 degrees).
+/// (0.88 of its band's shallow edge), so four jets dig shallower than one;
+/// the time-averaged cavities' deepest points lie within a spacing of
+/// r + h tan(theta) for six of eight jets, two just beyond (67.3 mm against
+/// 51.9 mm at 12 degrees, 82.6 mm against 67.3 mm at 17.5 degrees).
 #[test]
-#[ignore = "known miss, full set only (8.5 min): two of eight cavity centres beyond a spacing of r + h tan(theta) (90.9 and 86.8 mm against 67.3 mm at 17.5 degrees)"]
+#[ignore = "known miss, full set only (12 min): two of eight time-averaged cavities' deepest points just beyond a spacing of r + h tan(theta) (67.3 mm against 51.9 mm at 12 degrees, 82.6 mm against 67.3 mm at 17.5 degrees; 15.4 and 15.3 mm out)"]
 fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
     let mut reports = validate::run_cases(Set::Full, &["lance-cavities".to_string()], |_| {});
     let r = reports.remove(0);

@@ -62,9 +62,13 @@ pub struct Jet {
     /// Distance of its landing point from the lance axis (m).
     pub landing_radius: f64,
     pub mean_depth: f64,
-    /// Mean distance from the lance axis of the deepest point near the
-    /// landing point (m).
+    /// Distance from the lance axis of the deepest point of the
+    /// time-averaged cavity near the landing point (m): averaging the depth
+    /// first keeps one particle's dip at the search's rim from moving it.
     pub centre_radius: f64,
+    /// Distance from the lance axis of the time-averaged cavity's
+    /// depth-weighted centroid within the search (m), reported only.
+    pub centroid_radius: f64,
 }
 
 pub struct LanceBlow {
@@ -104,7 +108,7 @@ pub fn blow(nozzles: u32, inclination: f64, speed: f64, end: f64) -> Result<Lanc
             .map(|p| [0.5 * SPACING * p[0], 0.5 * SPACING * p[1]])
             .collect()
     };
-    let mut sums = vec![(0.0, 0.0); landings.len()];
+    let mut sums = vec![(0.0, vec![0.0; search.len()]); landings.len()];
     let (mut axis_sum, mut span) = (0.0, 0.0);
     while sim.state.time < end - 1e-9 {
         let t0 = sim.state.time;
@@ -117,13 +121,9 @@ pub fn blow(nozzles: u32, inclination: f64, speed: f64, end: f64) -> Result<Lanc
         for (s, l) in sums.iter_mut().zip(&landings) {
             let at = [l.point[0], l.point[1]];
             s.0 += dt * measures::depth_at(f, at, level, SPACING);
-            let deepest = search
-                .iter()
-                .map(|o| [at[0] + o[0], at[1] + o[1]])
-                .map(|p| (p, measures::depth_at(f, p, level, SPACING)))
-                .max_by(|x, y| x.1.total_cmp(&y.1))
-                .expect("search points");
-            s.1 += dt * deepest.0[0].hypot(deepest.0[1]);
+            for (d, o) in s.1.iter_mut().zip(&search) {
+                *d += dt * measures::depth_at(f, [at[0] + o[0], at[1] + o[1]], level, SPACING);
+            }
         }
         axis_sum += dt * measures::depth_at(f, [0.0, 0.0], level, SPACING);
         span += dt;
@@ -131,11 +131,33 @@ pub fn blow(nozzles: u32, inclination: f64, speed: f64, end: f64) -> Result<Lanc
     let jets = landings
         .iter()
         .zip(&sums)
-        .map(|(l, s)| Jet {
-            band: JetBand::new(share, RHO_WATER, g, l.path, l.cos),
-            landing_radius: l.point[0].hypot(l.point[1]),
-            mean_depth: s.0 / span,
-            centre_radius: s.1 / span,
+        .map(|(l, s)| {
+            let points: Vec<[f64; 2]> = search
+                .iter()
+                .map(|o| [l.point[0] + o[0], l.point[1] + o[1]])
+                .collect();
+            let (deepest, _) = points
+                .iter()
+                .zip(&s.1)
+                .max_by(|x, y| x.1.total_cmp(y.1))
+                .expect("search points");
+            let (mut weight, mut centroid) = (0.0, [0.0; 2]);
+            for (p, &d) in points.iter().zip(&s.1).filter(|(_, d)| **d > 0.0) {
+                weight += d;
+                centroid = [centroid[0] + d * p[0], centroid[1] + d * p[1]];
+            }
+            let centroid_radius = if weight > 0.0 {
+                centroid[0].hypot(centroid[1]) / weight
+            } else {
+                f64::NAN
+            };
+            Jet {
+                band: JetBand::new(share, RHO_WATER, g, l.path, l.cos),
+                landing_radius: l.point[0].hypot(l.point[1]),
+                mean_depth: s.0 / span,
+                centre_radius: deepest[0].hypot(deepest[1]),
+                centroid_radius,
+            }
         })
         .collect();
     Ok(LanceBlow {
@@ -168,7 +190,7 @@ pub fn report(set: Set) -> CaseReport {
         "lance-cavities",
         "A real lance: inclined nozzles against Banks-Chandrasekhara per jet",
         &format!(
-            "The jet-cavity case's water ({BATH_DEPTH} m deep, 15 mm particles) in a {:.2} m square tank; lances {HEIGHT} m over the still bath: four one-particle nozzles on a {:.0} mm circle at 12 and 17.5 degrees ({SPEED} m/s, 0.506 N each), and one vertical nozzle at {SINGLE_SPEED} m/s (the four's 2.02 N). Each blow lasts {BLOW} s, averaged over its second half. Per jet: the depth where its axis lands against Banks-Chandrasekhara along the axis (J = (M/N) / (rho g L^3), L = h / cos theta, the depth projected on the vertical), within 35 % of the band; the deepest point within {SEARCH} spacings of the landing point against r_circle + h tan theta, within one spacing. Full set only (about 14 minutes on 2 cores).",
+            "The jet-cavity case's water ({BATH_DEPTH} m deep, 15 mm particles) in a {:.2} m square tank; lances {HEIGHT} m over the still bath: four one-particle nozzles on a {:.0} mm circle at 12 and 17.5 degrees ({SPEED} m/s, 0.506 N each), and one vertical nozzle at {SINGLE_SPEED} m/s (the four's 2.02 N). Each blow lasts {BLOW} s, averaged over its second half. Per jet: the depth where its axis lands against Banks-Chandrasekhara along the axis (J = (M/N) / (rho g L^3), L = h / cos theta, the depth projected on the vertical), within 35 % of the band; the deepest point of the time-averaged cavity within {SEARCH} spacings of the landing point against r_circle + h tan theta, within one spacing (its depth-weighted centroid reported beside it). Full set only (about 14 minutes on 2 cores).",
             2.0 * HALF_WIDTH,
             1e3 * CIRCLE,
         ),
@@ -212,7 +234,11 @@ pub fn report(set: Set) -> CaseReport {
                 r.checks.push(check(
                     &format!("cavity centre of jet {k}, distance from the lance axis, {what}"),
                     &format!("{:.1} mm (r + h tan theta)", 1e3 * j.landing_radius),
-                    format!("{:.1} mm", 1e3 * j.centre_radius),
+                    format!(
+                        "{:.1} mm (centroid {:.1} mm)",
+                        1e3 * j.centre_radius,
+                        1e3 * j.centroid_radius
+                    ),
                     "within one spacing (15 mm)",
                     (j.centre_radius - j.landing_radius).abs() <= SPACING,
                 ));
