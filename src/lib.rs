@@ -10,6 +10,7 @@ pub mod interaction;
 pub mod io;
 pub mod math;
 pub mod measures;
+pub mod mixing;
 pub mod neighbors;
 pub mod output;
 pub mod particles;

@@ -98,6 +98,9 @@ pub struct PhaseParticles {
     /// (`crate::physics::entrainment`). Every force accelerates it by
     /// F / (m inertia); its density and weight stay its own.
     pub inertia: Vec<Real>,
+    /// The passive tracer each particle carries (`case::TracerCfg`); None
+    /// where the case gives this phase none.
+    pub tracer: Option<Vec<Real>>,
 }
 
 impl PhaseParticles {
@@ -111,6 +114,9 @@ impl PhaseParticles {
         self.pos.push(p);
         self.vel.push(v);
         self.inertia.push(1.0);
+        if let Some(t) = &mut self.tracer {
+            t.push(0.0);
+        }
     }
     /// Calls `f(i, position, velocity, acceleration)` for every particle, in
     /// parallel; the position and velocity written back.
@@ -164,6 +170,9 @@ impl PhaseParticles {
         retain(&mut self.surface, keep);
         retain(&mut self.normal, keep);
         retain(&mut self.inertia, keep);
+        if let Some(t) = &mut self.tracer {
+            retain(t, keep);
+        }
     }
 }
 

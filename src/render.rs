@@ -595,7 +595,74 @@ pub fn plot_diagnostics(run: &Path) -> Result<Vec<PathBuf>, String> {
         plot::render(&fig, &out)?;
         written.push(out);
     }
+    if let Some(fig) = mixing_figure(run, time, &header, &columns)? {
+        let out = run.join("plot_mixing.png");
+        plot::render(&fig, &out)?;
+        written.push(out);
+    }
     Ok(written)
+}
+
+/// Each probe's reading over the probed phase's mean tracer against time,
+/// with the mixing time's band about 1 (`[mixing]` of the run's
+/// settings). `None` for a run without probes.
+fn mixing_figure(
+    run: &Path,
+    time: &[f64],
+    header: &[&str],
+    columns: &[Vec<f64>],
+) -> Result<Option<Figure>, String> {
+    // A folder without settings (or of an sphdem older than the tracer)
+    // has no probes.
+    let path = run.join("settings.toml");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(None);
+    };
+    let Some(m) = crate::case::parse_settings("settings.toml", &text, &[])
+        .ok()
+        .and_then(|c| c.mixing)
+    else {
+        return Ok(None);
+    };
+    let col = |name: &str| header.iter().position(|h| *h == name).map(|i| &columns[i]);
+    let Some(mean) = col(&format!("tracer_mean_{}", m.phase)) else {
+        return Ok(None);
+    };
+    let mut fig = Figure::new(
+        format!(
+            "Tracer of `{}` at the probes, over the bath's mean",
+            m.phase
+        ),
+        "time (s)",
+        "probe reading / mean",
+    );
+    fig.legend = Legend::UpperRight;
+    for k in 0..m.probes.len() {
+        let Some(reading) = col(&format!("probe_{k}")) else {
+            continue;
+        };
+        let points = time
+            .iter()
+            .zip(reading.iter().zip(mean))
+            .map(|(&t, (&c, &mean))| (t, c / mean))
+            .collect();
+        fig.series.push(Series::new(
+            format!("probe {k}"),
+            Style::Line,
+            k + 1,
+            points,
+        ));
+    }
+    let t_end = time.iter().copied().fold(0.0, f64::max);
+    for edge in [1.0 - m.band, 1.0 + m.band] {
+        fig.series.push(Series::new(
+            format!("{edge:.2}"),
+            Style::Dashed,
+            0,
+            vec![(0.0, edge), (t_end, edge)],
+        ));
+    }
+    Ok(Some(fig))
 }
 
 /// A nozzle's depth column as a legend label: "lance0 nozzle1".

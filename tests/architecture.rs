@@ -22,6 +22,7 @@ const LAYERS: &[&str] = &[
     "vessel",
     "sources",
     "measures",
+    "mixing",
     "passes",
     "world",
     "scheme",

@@ -115,6 +115,13 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
             jet_case("wcsph").replace("speed_spread = 2.0\n", ""),
         ),
         ("drum", DRUM.to_string()),
+        // The tracer and its probes: per-particle state and diagnostics
+        // columns that must continue across the checkpoint.
+        (
+            "jet-tracer",
+            jet_case("wcsph")
+                + "[[tracer]]\nphase = \"water\"\nmin = [-0.09, -0.09, 0.0]\nmax = [0.0, 0.09, 0.06]\n[mixing]\nphase = \"water\"\nprobes = [[-0.03, 0.0, 0.03], [0.03, 0.0, 0.03]]\n",
+        ),
     ];
     for (name, text) in cases {
         let case = dir.join(format!("{name}.toml"));

@@ -55,6 +55,7 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
     check_starts(c)?;
     check_sources(c)?;
     check_settling(c)?;
+    check_tracers(c)?;
     c.boundary.check(h)?;
     for name in c.output.phases.iter().flatten() {
         if name != "boundary" && c.phase_index(name).is_none() {
@@ -249,6 +250,29 @@ fn check_settling(c: &Case) -> Result<(), Invalid> {
 }
 
 /// The phase `name`, at key `path`, is one of the case's.
+/// Each tracer box names a phase and lies in the domain; the probes read a
+/// phase that carries a tracer.
+fn check_tracers(c: &Case) -> Result<(), Invalid> {
+    for (i, t) in c.tracers.iter().enumerate() {
+        known(c, &["tracer", &i.to_string(), "phase"], &t.phase)?;
+        t.check(i, &c.domain)?;
+    }
+    if let Some(m) = &c.mixing {
+        known(c, &["mixing", "phase"], &m.phase)?;
+        if !c.carries_tracer(&m.phase) {
+            return bad(
+                &["mixing", "phase"],
+                format!(
+                    "`{}` carries no tracer: add a [[tracer]] table for it (the region the pulse starts in)",
+                    m.phase
+                ),
+            );
+        }
+        m.check(&c.domain)?;
+    }
+    Ok(())
+}
+
 fn known(c: &Case, path: &[&str], name: &str) -> Result<(), Invalid> {
     if c.phase_index(name).is_none() {
         return bad(

@@ -14,6 +14,7 @@ mod parse;
 mod phase;
 mod settling;
 mod simulation;
+mod tracer;
 
 pub use boundary::{Bottom, BoundaryCfg, ConverterCfg, DrumAxis, DrumCfg, Shape, Slip};
 pub use check::{Invalid, check};
@@ -25,6 +26,7 @@ pub use parse::{ConfigError, Override, load, parse, parse_settings, split_key};
 pub use phase::{EosKind, PhaseCfg, PhaseKind};
 pub use settling::SettlingCfg;
 pub use simulation::{AutoTag, Axis, DomainCfg, KernelCfg, Scheme, SimulationCfg, TimeStep};
+pub use tracer::{MixingCfg, TracerCfg};
 
 use serde::{Deserialize, Serialize};
 
@@ -60,11 +62,22 @@ pub struct Case {
     /// A damped stage that brings the fill to rest before the run goes on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settling: Option<SettlingCfg>,
+    /// Passive tracer values the particles start with (a tracer pulse).
+    #[serde(rename = "tracer", default, skip_serializing_if = "Vec::is_empty")]
+    pub tracers: Vec<TracerCfg>,
+    /// The probes that read the tracer, and the mixing time's band.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mixing: Option<MixingCfg>,
 }
 
 impl Case {
     pub fn phase_index(&self, name: &str) -> Option<usize> {
         self.phases.iter().position(|p| p.name == name)
+    }
+    /// Whether the particles of `phase` carry a tracer (a `[[tracer]]`
+    /// names it).
+    pub fn carries_tracer(&self, phase: &str) -> bool {
+        self.tracers.iter().any(|t| t.phase == phase)
     }
 }
 

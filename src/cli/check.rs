@@ -51,6 +51,32 @@ fn report(path: &Path, set: &[String], unchecked: bool) -> Result<(), Failure> {
         "  boundary           {:>9} particles",
         sim.state.boundary.len()
     );
+    for (p, f) in sim.setup.props.iter().zip(&sim.state.fluid) {
+        if let (Some(t), Some((mean, _))) = (&f.tracer, sphdem::mixing::spread(f)) {
+            let marked = t.iter().filter(|&&c| c != 0.0).count();
+            println!(
+                "  tracer of {:12} {marked:>7} particles marked, mean {mean:.4e}",
+                p.name
+            );
+        }
+    }
+    if let Some(m) = &sim.case.mixing {
+        let a = sim.case.phase_index(&m.phase).expect("checked phase name");
+        let readings: Vec<String> = m
+            .probes
+            .iter()
+            .map(|&q| {
+                let c = sphdem::mixing::probe(&sim.state.fluid[a], q, sim.case.kernel.h);
+                format!("{:.4}", c.unwrap_or(f64::NAN))
+            })
+            .collect();
+        println!(
+            "  mixing probes ({}, band +-{} %): read {} at the start",
+            m.phase,
+            100.0 * m.band,
+            readings.join(", ")
+        );
+    }
     let n = sim.setup.props.len();
     for a in 0..n {
         for b in a + 1..n {

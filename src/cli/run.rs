@@ -173,4 +173,7 @@ fn print_summary(summary: &run::Summary, out: &Path) {
         summary.wall_seconds,
         summary.fluid_particle_steps / summary.wall_seconds.max(1e-9) * 1e-6
     );
+    if let Some(m) = &summary.mixing {
+        eprintln!("{m}");
+    }
 }

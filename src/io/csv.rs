@@ -11,8 +11,9 @@ use std::io::{self, Write};
 use std::path::Path;
 
 /// The CSV header: x,y,z and the selected among velocity, density and
-/// pressure (the columns a restart reads, and the pressure).
-pub fn csv_header(fields: &[Field]) -> String {
+/// pressure (the columns a restart reads, and the pressure), and the
+/// tracer where the phase carries one.
+pub fn csv_header(fields: &[Field], tracer: bool) -> String {
     let mut h = String::from("x,y,z");
     for (f, cols) in [
         (Field::Velocity, ",vx,vy,vz"),
@@ -22,6 +23,9 @@ pub fn csv_header(fields: &[Field]) -> String {
         if fields.contains(&f) {
             h.push_str(cols);
         }
+    }
+    if tracer && fields.contains(&Field::Tracer) {
+        h.push_str(",tracer");
     }
     h
 }
@@ -36,6 +40,10 @@ pub fn write_phase_csv(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io:
     const BATCH: usize = 8 * ROWS;
     let [vel, rho, pressure] =
         [Field::Velocity, Field::Density, Field::Pressure].map(|f| fields.contains(&f));
+    let tracer = p
+        .tracer
+        .as_ref()
+        .filter(|_| fields.contains(&Field::Tracer));
     let format_rows = |start: usize, end: usize| {
         let mut s = String::with_capacity((end - start) * 160);
         let mut buf = ryu::Buffer::new();
@@ -52,6 +60,9 @@ pub fn write_phase_csv(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io:
             if pressure {
                 row.push(p.pressure[i]);
             }
+            if let Some(t) = tracer {
+                row.push(t[i]);
+            }
             for (k, value) in row.iter().enumerate() {
                 if k > 0 {
                     s.push(',');
@@ -63,7 +74,7 @@ pub fn write_phase_csv(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io:
         s
     };
     write_atomic(path, |w| {
-        writeln!(w, "{}", csv_header(fields))?;
+        writeln!(w, "{}", csv_header(fields, tracer.is_some()))?;
         let n = p.len();
         for batch in (0..n).step_by(BATCH) {
             let end = (batch + BATCH).min(n);

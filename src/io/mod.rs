@@ -48,15 +48,18 @@ pub enum Field {
     Density,
     Pressure,
     Surface,
+    /// The passive tracer, written for the phases that carry one.
+    Tracer,
 }
 
 impl Field {
-    pub const ALL: [Field; 5] = [
+    pub const ALL: [Field; 6] = [
         Field::Velocity,
         Field::Acceleration,
         Field::Density,
         Field::Pressure,
         Field::Surface,
+        Field::Tracer,
     ];
     /// The array name in VTU and VTK files.
     pub fn name(self) -> &'static str {
@@ -66,6 +69,7 @@ impl Field {
             Field::Density => "density",
             Field::Pressure => "pressure",
             Field::Surface => "surface",
+            Field::Tracer => "tracer",
         }
     }
 }

@@ -47,11 +47,13 @@ pub fn write_phase_vtk(
                     writeln!(w, "VECTORS acceleration float")?;
                     f32s(w, &mut (0..n).flat_map(|i| p.acc[i]))?;
                 }
-                Field::Density | Field::Pressure | Field::Surface => {
+                Field::Tracer if p.tracer.is_none() => {}
+                Field::Density | Field::Pressure | Field::Surface | Field::Tracer => {
                     writeln!(w, "SCALARS {} float 1\nLOOKUP_TABLE default", f.name())?;
-                    match f {
-                        Field::Density => f32s(w, &mut p.density.iter().copied())?,
-                        Field::Pressure => f32s(w, &mut p.pressure.iter().copied())?,
+                    match (f, &p.tracer) {
+                        (Field::Density, _) => f32s(w, &mut p.density.iter().copied())?,
+                        (Field::Pressure, _) => f32s(w, &mut p.pressure.iter().copied())?,
+                        (Field::Tracer, Some(t)) => f32s(w, &mut t.iter().copied())?,
                         _ => f32s(w, &mut p.surface.iter().map(|&s| s as Real))?,
                     }
                 }

@@ -117,15 +117,16 @@ pub fn write_phase_vtu(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io:
     let arrays: Vec<(&str, Data)> = Field::ALL
         .into_iter()
         .filter(|f| fields.contains(f))
-        .map(|f| {
+        .filter_map(|f| {
             let data = match f {
                 Field::Velocity => Data::Vec3s(&p.vel),
                 Field::Acceleration => Data::Rows(&p.acc),
                 Field::Density => Data::Reals(&p.density),
                 Field::Pressure => Data::Reals(&p.pressure),
                 Field::Surface => Data::Bytes(&p.surface),
+                Field::Tracer => Data::Reals(p.tracer.as_ref()?),
             };
-            (f.name(), data)
+            Some((f.name(), data))
         })
         .collect();
     write_vtu(path, &p.pos, &arrays)

@@ -15,8 +15,8 @@ use std::path::Path;
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"SPHDEMCK";
 /// Raised whenever the layout of [`Checkpoint`] changes; older versions
-/// that [`decode`] still reads are converted (`v1`).
-pub const VERSION: u32 = 2;
+/// that [`decode`] still reads are converted (`v1`, `v2`).
+pub const VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -80,7 +80,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
         return Err("not a sphdem checkpoint (no SPHDEMCK header)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-    if version != VERSION && version != 1 {
+    if !(1..=VERSION).contains(&version) {
         return Err(format!(
             "checkpoint format version {version}, but this sphdem ({}) reads versions 1 to {VERSION}: resume it with the sphdem that wrote it",
             env!("CARGO_PKG_VERSION")
@@ -99,17 +99,126 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
         return Err("corrupt checkpoint: the checksum does not match".into());
     }
     let corrupt = |e: postcard::Error| format!("corrupt checkpoint: {e}");
-    if version == 1 {
-        return postcard::from_bytes::<v1::Checkpoint>(payload)
+    match version {
+        1 => postcard::from_bytes::<v1::Checkpoint>(payload)
             .map(v1::Checkpoint::upgrade)
-            .map_err(corrupt);
+            .map_err(corrupt),
+        2 => postcard::from_bytes::<v2::Checkpoint>(payload)
+            .map(v2::Checkpoint::upgrade)
+            .map_err(corrupt),
+        _ => postcard::from_bytes(payload).map_err(corrupt),
     }
-    postcard::from_bytes(payload).map_err(corrupt)
+}
+
+/// Format version 2, before the particles' tracer: read and converted, so
+/// that its runs resume (a case of then has no `[[tracer]]`). Version 1
+/// (before the entrainment's inertia) has its own conversion, `v1`.
+mod v2 {
+    use crate::Real;
+    use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
+    use crate::run::RunProgress;
+    use crate::sources::Emitter;
+    use crate::world::SavedState;
+    use serde::Deserialize;
+
+    #[derive(Deserialize)]
+    pub struct Checkpoint {
+        sphdem_version: String,
+        settings: String,
+        state: State,
+        run: RunProgress,
+    }
+
+    #[derive(Deserialize)]
+    struct State {
+        time: f64,
+        step: u64,
+        dt: Real,
+        fluid: Vec<Particles>,
+        moving_walls: Option<(BoundaryParticles, Vec<[Real; 3]>)>,
+        n_boundary: u64,
+        deleted: Vec<u64>,
+        leaked: Vec<u64>,
+        seeded: Vec<u64>,
+        unexpected: Vec<u64>,
+        initial: Vec<u64>,
+        emitters: Vec<(u64, Emitter)>,
+        bath_phase: Option<u64>,
+        bath_level: Option<Real>,
+        level_time: Option<f64>,
+        dem_substeps: u64,
+        pair_count: u64,
+    }
+
+    #[derive(Deserialize)]
+    struct Particles {
+        pos: Vec3s,
+        vel: Vec3s,
+        acc: Vec<[Real; 3]>,
+        density: Vec<Real>,
+        drho: Vec<Real>,
+        pressure: Vec<Real>,
+        inv_density: Vec<Real>,
+        pressure_term: Vec<Real>,
+        normal: Vec<[Real; 3]>,
+        surface: Vec<u8>,
+        inertia: Vec<Real>,
+    }
+
+    impl Checkpoint {
+        /// Every phase without a tracer, as every case of version 2 was.
+        pub fn upgrade(self) -> super::Checkpoint {
+            let s = self.state;
+            let fluid = s
+                .fluid
+                .into_iter()
+                .map(|p| PhaseParticles {
+                    pos: p.pos,
+                    vel: p.vel,
+                    acc: p.acc,
+                    density: p.density,
+                    drho: p.drho,
+                    pressure: p.pressure,
+                    inv_density: p.inv_density,
+                    pressure_term: p.pressure_term,
+                    normal: p.normal,
+                    surface: p.surface,
+                    inertia: p.inertia,
+                    tracer: None,
+                })
+                .collect();
+            super::Checkpoint {
+                sphdem_version: self.sphdem_version,
+                settings: self.settings,
+                run: self.run,
+                state: SavedState {
+                    time: s.time,
+                    step: s.step,
+                    dt: s.dt,
+                    fluid,
+                    moving_walls: s.moving_walls,
+                    n_boundary: s.n_boundary,
+                    deleted: s.deleted,
+                    leaked: s.leaked,
+                    seeded: s.seeded,
+                    unexpected: s.unexpected,
+                    initial: s.initial,
+                    emitters: s.emitters,
+                    bath_phase: s.bath_phase,
+                    bath_level: s.bath_level,
+                    level_time: s.level_time,
+                    dem_substeps: s.dem_substeps,
+                    pair_count: s.pair_count,
+                },
+            }
+        }
+    }
 }
 
 /// Format version 1, before the particles' inertia (a free jet's entrained
 /// gas) and the count of liquid lost other than over an open top joined
-/// the state: read and converted, so that its runs resume.
+/// the state: read and converted, so that its runs resume (without a
+/// tracer, which no case of then had).
 mod v1 {
     use crate::Real;
     use crate::particles::{PhaseParticles, Vec3s};
@@ -182,6 +291,7 @@ mod v1 {
                     pressure_term: p.pressure_term,
                     normal: p.normal,
                     surface: p.surface,
+                    tracer: None,
                 })
                 .collect();
             super::Checkpoint {

@@ -13,7 +13,7 @@ pub use nozzles::{
     NOZZLES_CSV_HEADER, NOZZLES_FILE, NozzleJet, PROFILE_DIR, cavity_profile_csv, nozzle_jets,
     nozzle_table, nozzle_warnings, nozzles_csv,
 };
-pub use progress::{DiagnosticsCsv, RunProgress};
+pub use progress::{DiagnosticsCsv, MixingReport, RunProgress};
 pub use report::{
     Length, MAX_STEPS, RATE_PER_THREAD, dt_warnings, resolved_settings, run_length, source_report,
 };
@@ -114,6 +114,8 @@ pub struct Summary {
     pub fluid_particle_steps: f64,
     /// The step and time a resumed run started from.
     pub resumed_from: Option<(u64, f64)>,
+    /// The probes' mixing time, where the case has `[mixing]`.
+    pub mixing: Option<MixingReport>,
 }
 
 fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
@@ -439,6 +441,7 @@ fn drive(
         wall_seconds: start.elapsed().as_secs_f64(),
         fluid_particle_steps: fluid_steps,
         resumed_from,
+        mixing: p.diagnostics.mixing(&sim.case),
     })
 }
 

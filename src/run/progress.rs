@@ -2,7 +2,9 @@
 //! as written so far, the snapshot series and what is due next.
 
 use super::nozzles::{NozzleJet, nozzle_jets};
+use crate::case::Case;
 use crate::measures;
+use crate::mixing;
 use crate::simulation::Simulation;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -51,6 +53,12 @@ impl DiagnosticsCsv {
             for j in &jets {
                 write!(text, ",{}", j.column()).unwrap();
             }
+        }
+        for p in case.phases.iter().filter(|p| case.carries_tracer(&p.name)) {
+            write!(text, ",tracer_mean_{0},tracer_spread_{0}", p.name).unwrap();
+        }
+        for k in 0..case.mixing.as_ref().map_or(0, |m| m.probes.len()) {
+            write!(text, ",probe_{k}").unwrap();
         }
         text.push('\n');
         Self { text, cavity }
@@ -117,7 +125,104 @@ impl DiagnosticsCsv {
                 write!(t, ",{d}").unwrap();
             }
         }
+        for f in &sim.state.fluid {
+            if f.tracer.is_some() {
+                let (mean, spread) = mixing::spread(f).unwrap_or((f64::NAN, f64::NAN));
+                write!(t, ",{mean},{spread}").unwrap();
+            }
+        }
+        if let Some(m) = &sim.case.mixing {
+            let a = sim.case.phase_index(&m.phase).expect("checked phase name");
+            for &p in &m.probes {
+                let c = mixing::probe(&sim.state.fluid[a], p, sim.case.kernel.h);
+                write!(t, ",{}", c.unwrap_or(f64::NAN)).unwrap();
+            }
+        }
         t.push('\n');
+    }
+
+    /// The mixing time of the probes recorded so far (`case::MixingCfg`),
+    /// against the probed phase's mean tracer at each snapshot.
+    pub fn mixing(&self, case: &Case) -> Option<MixingReport> {
+        let m = case.mixing.as_ref()?;
+        let mut lines = self.text.lines();
+        let head: Vec<&str> = lines.next()?.split(',').collect();
+        let column = |name: &str| head.iter().position(|h| *h == name);
+        let (time, mean) = (
+            column("time")?,
+            column(&format!("tracer_mean_{}", m.phase))?,
+        );
+        let spread = column(&format!("tracer_spread_{}", m.phase))?;
+        let probes: Vec<usize> = (0..m.probes.len())
+            .map(|k| column(&format!("probe_{k}")))
+            .collect::<Option<_>>()?;
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        let samples: Vec<(f64, f64, Vec<Option<f64>>)> = rows
+            .iter()
+            .map(|r| {
+                let readings = probes.iter().map(|&c| Some(r[c]).filter(|v| v.is_finite()));
+                (r[time], r[mean], readings.collect())
+            })
+            .collect();
+        let last = rows.last()?;
+        Some(MixingReport {
+            phase: m.phase.clone(),
+            band: m.band,
+            time: mixing::mixing_time(&samples, m.band),
+            end: last[time],
+            spread: last[spread],
+            readings: probes.iter().map(|&c| last[c] / last[mean]).collect(),
+        })
+    }
+}
+
+/// What the probes of `[mixing]` recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MixingReport {
+    pub phase: String,
+    pub band: f64,
+    /// The mixing time (s from the start); None: not mixed by `end`.
+    pub time: Option<f64>,
+    pub end: f64,
+    /// The bath-wide spread (coefficient of variation) at the end.
+    pub spread: f64,
+    /// Each probe's last reading over the mean.
+    pub readings: Vec<f64>,
+}
+
+impl std::fmt::Display for MixingReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pct = 100.0 * self.band;
+        match self.time {
+            Some(t) => write!(
+                f,
+                "mixing time of `{}` ({:.0} %): {t:.3} s, every probe within +-{pct} % of the mean from then on",
+                self.phase,
+                100.0 - pct
+            )?,
+            None => write!(
+                f,
+                "`{}` not mixed within +-{pct} % by t = {:.3} s",
+                self.phase, self.end
+            )?,
+        }
+        let (lo, hi) = self
+            .readings
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &r| {
+                (lo.min(r), hi.max(r))
+            });
+        write!(
+            f,
+            "; at the end the probes read {lo:.3}-{hi:.3} of the mean, the bath-wide spread (standard deviation over mean) is {:.3}",
+            self.spread
+        )
     }
 }
 

@@ -82,6 +82,9 @@ impl World {
             // pressure update refreshes it: it must follow the new order.
             particles::permute(&mut f.inv_density, &work.order, &mut work.scratch);
             particles::permute(&mut f.inertia, &work.order, &mut work.scratch);
+            if let Some(t) = &mut f.tracer {
+                particles::permute(t, &work.order, &mut work.scratch);
+            }
             f.fit_derived(self.setup.continuity);
         }
     }

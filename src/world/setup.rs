@@ -8,6 +8,7 @@ use crate::case::{Case, PhaseCfg, PhaseKind};
 use crate::geometry;
 use crate::interaction::Interactions;
 use crate::measures;
+use crate::mixing;
 use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::physics::contact::Contact;
@@ -124,6 +125,7 @@ impl World {
         }
         world.delete_outside();
         world.refuse_start_losses()?;
+        world.start_tracers()?;
         world.start_sources()?;
         Ok(world)
     }
@@ -140,6 +142,47 @@ impl World {
                     "{gone} particles of `{}` start outside the domain or beyond the vessel's walls (the first at ({:.4}, {:.4}, {:.4}) m) and would be deleted at step 0: move the blocks, fills or [[initial]] rows inside, or widen the domain",
                     self.case.phases[a].name, p[0], p[1], p[2]
                 ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The tracer values of the `[[tracer]]` boxes; an error for a box that
+    /// holds no particle of its phase, or a probe with no particle of the
+    /// probed phase within h (it would read nothing).
+    fn start_tracers(&mut self) -> Result<(), String> {
+        for (a, phase) in self.case.phases.iter().enumerate() {
+            if self.case.carries_tracer(&phase.name) {
+                self.state.fluid[a].tracer = Some(vec![0.0; self.state.fluid[a].len()]);
+            }
+        }
+        for (k, t) in self.case.tracers.iter().enumerate() {
+            let a = self.case.phase_index(&t.phase).expect("checked phase name");
+            let f = &mut self.state.fluid[a];
+            let tracer = f.tracer.as_mut().expect("allocated above");
+            let mut marked = 0;
+            for (i, c) in tracer.iter_mut().enumerate() {
+                if t.contains(f.pos.get(i)) {
+                    *c = t.value;
+                    marked += 1;
+                }
+            }
+            if marked == 0 {
+                return Err(format!(
+                    "tracer.{k}: the box ({}, {}, {}) .. ({}, {}, {}) holds no particle of `{}` at the start: move it into the bath",
+                    t.min[0], t.min[1], t.min[2], t.max[0], t.max[1], t.max[2], t.phase
+                ));
+            }
+        }
+        if let Some(m) = &self.case.mixing {
+            let a = self.case.phase_index(&m.phase).expect("checked phase name");
+            for (k, &p) in m.probes.iter().enumerate() {
+                if mixing::probe(&self.state.fluid[a], p, self.case.kernel.h).is_none() {
+                    return Err(format!(
+                        "mixing.probes: probe {k} at ({}, {}, {}) has no particle of `{}` within h = {} m at the start: place it inside the bath",
+                        p[0], p[1], p[2], m.phase, self.case.kernel.h
+                    ));
+                }
             }
         }
         Ok(())

@@ -7,7 +7,9 @@ use crate::case::{Case, Shape};
 
 /// Bytes a particle costs, fluid and walls with their workspace: 228 at
 /// 1 M particles, 304 at 50 k (docs/performance.md), before a fluid
-/// particle's inertia added 8; the larger, for a bound.
+/// particle's inertia added 8; the larger, for a bound. A phase that
+/// carries a tracer adds 8 more, inside the margin of the fill estimate
+/// (the vessel's bounding box, about twice the fill of a converter).
 pub const BYTES_PER_PARTICLE: Real = 312.0;
 
 /// Bytes per cell of the neighbour grid per phase (a count and a start).

@@ -218,6 +218,12 @@ impl World {
                 f.surface.len(),
                 f.inertia.len(),
             ];
+            if f.tracer.as_ref().map(Vec::len) != self.case.carries_tracer(&p.name).then_some(m) {
+                return Err(format!(
+                    "phase {}: the checkpoint's tracer does not match the case's [[tracer]] tables",
+                    p.name
+                ));
+            }
             // The continuity arrays are empty in the thesis scheme.
             let continuity = [f.drho.len(), f.normal.len()];
             if lens.iter().any(|&l| l != m) || continuity.iter().any(|&l| l != m && l != 0) {
