@@ -98,6 +98,10 @@ pub struct PhaseParticles {
     /// (`crate::physics::entrainment`). Every force accelerates it by
     /// F / (m inertia); its density and weight stay its own.
     pub inertia: Vec<Real>,
+    /// The liquid a gas particle drags along, over its own mass (set by the
+    /// buoyancy pass, `crate::physics::buoyancy`): its inertia is
+    /// m (inertia + added_mass) for every force, the DEM contact too.
+    pub added_mass: Vec<Real>,
     /// The passive tracer each particle carries (`case::TracerCfg`); None
     /// where the case gives this phase none.
     pub tracer: Option<Vec<Real>>,
@@ -114,6 +118,7 @@ impl PhaseParticles {
         self.pos.push(p);
         self.vel.push(v);
         self.inertia.push(1.0);
+        self.added_mass.push(0.0);
         if let Some(t) = &mut self.tracer {
             t.push(0.0);
         }
@@ -170,6 +175,7 @@ impl PhaseParticles {
         retain(&mut self.surface, keep);
         retain(&mut self.normal, keep);
         retain(&mut self.inertia, keep);
+        retain(&mut self.added_mass, keep);
         if let Some(t) = &mut self.tracer {
             retain(t, keep);
         }

@@ -114,14 +114,12 @@ fn density_ratio_ladder_sph_dem_holds_the_tank_that_pure_sph_does_not() {
 
 /// Issue 16 item 3: the 7000:1 tank (steel under a gas of density 1) for
 /// the full set's 3 s: nothing lost, no particle across the interface, the
-/// interface drifting less than a spacing. The buoyancy divides by the
-/// gas's own density and is capped at 2 rho_l g: gas particles of the
-/// bottom layer that settle into the hollows of the steel's top layer are
-/// lifted at up to 14,000 g and leave the domain. Known miss (docs/validation.md,
-/// the ladder's known gaps): the added mass must be the particle's inertia
-/// for every force, not only the buoyancy's.
+/// interface drifting less than a spacing. With the buoyancy divided by the
+/// gas's own density and capped at 2 rho_l g, gas particles of the bottom
+/// layer that settled into the hollows of the steel's top layer were lifted
+/// at up to 14,000 g and 78 left the domain from 1.79 s; with the displaced
+/// liquid's added mass as their inertia nothing is lost (24 s here).
 #[test]
-#[ignore = "known miss: 30 gas particles of the 7000:1 tank leave from 1.49 s (largest gas speed 38 m/s), lifted at up to 2 (rho_l / rho_g) g = 14,000 g"]
 fn the_7000_to_1_tank_holds_for_three_seconds() {
     use sphdem::validate::ladder::{LONG_RUN, Mode, Tank, rung};
     let r = rung(&Tank::new(7000.0, 7000.0, Mode::SphDem, LONG_RUN)).unwrap();

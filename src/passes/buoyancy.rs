@@ -1,31 +1,42 @@
 //! The buoyancy pass: each gas particle of a phase fits the pressure of the
-//! liquids it meets (`crate::physics::buoyancy`) and is lifted by it.
+//! liquids it meets (`crate::physics::buoyancy`), is lifted by the part of
+//! it under their surface, and drags that part's added mass.
 
 use super::ParticleSets;
 use crate::Real;
-use crate::physics::buoyancy::PressureFit;
-use crate::physics::numerics::Numerics;
+use crate::physics::buoyancy::{Immersion, PressureFit};
 use crate::physics::pair::PairTerms;
 use rayon::prelude::*;
 
-/// Adds the buoyancy of gas phase `a` among `liquids` to `acc`: weights
-/// V_j W_ij with the scheme's density kernel, the fitted gradient capped at
-/// `max_gradient` (Pa/m).
+/// What lifts a gas phase: the immersion table of the density kernel, the
+/// phase's spacing (its particles' cell height) and C_a rho_l.
+pub struct Lift<'a> {
+    pub immersion: &'a Immersion,
+    pub spacing: Real,
+    pub added_mass_density: Real,
+}
+
+/// Adds the buoyancy -f V_i G of gas phase `a` among `liquids` to `acc`
+/// (per unit own mass), sets `added` to C_a f rho_l / rho_i and `coverage`
+/// to the liquids' sum V_j W_ij: weights with the scheme's density kernel,
+/// f the immersed part.
+#[allow(clippy::too_many_arguments)]
 pub fn buoyancy_pass<M: PairTerms>(
     model: &M,
     src: &ParticleSets,
     a: usize,
     liquids: &[usize],
-    max_gradient: Real,
-    numerics: &Numerics,
+    lift: &Lift,
     acc: &mut [[Real; 3]],
+    added: &mut [Real],
+    coverage: &mut [Real],
 ) {
     let me = &src.fluid[a];
-    let fade = (numerics.buoyancy_fade_start, numerics.buoyancy_fade_width);
     acc.par_iter_mut()
+        .zip(added.par_iter_mut().zip(coverage.par_iter_mut()))
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, out)| {
+        .for_each(|(i, (out, (added, coverage)))| {
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let mut fit = PressureFit::default();
@@ -37,10 +48,54 @@ pub fn buoyancy_pass<M: PairTerms>(
                     fit.add(w, d, other.pressure[j]);
                 });
             }
-            if let Some(lift) = fit.acceleration(me.inv_density[i], fade, max_gradient) {
-                for k in 0..3 {
-                    out[k] += lift[k];
+            *coverage = fit.coverage();
+            let f = lift.immersion.fraction(*coverage, lift.spacing);
+            *added = lift.added_mass_density * f * me.inv_density[i];
+            if f > 0.0
+                && let Some(g) = fit.gradient()
+            {
+                let k = -f * me.inv_density[i];
+                for c in 0..3 {
+                    out[c] += k * g[c];
                 }
             }
         });
+}
+
+/// Adds to `dv` (per particle of liquid `b`) the velocity change of the
+/// momentum `released` (per gas particle of phase `a`, kg m/s) that the
+/// gas's added mass leaves behind, shared among each gas particle's liquid
+/// neighbours by V_j W_ij / coverage_i, which sum to 1: the momentum is
+/// handed over exactly. Sequential over the few gas particles that
+/// release anything, in their order, so the sums do not depend on the
+/// thread count.
+pub fn release_pass<M: PairTerms>(
+    model: &M,
+    src: &ParticleSets,
+    b: usize,
+    a: usize,
+    coverage: &[Real],
+    released: &[[Real; 3]],
+    dv: &mut [[Real; 3]],
+) {
+    let (gas, liquid) = (&src.fluid[a], &src.fluid[b]);
+    for (i, p) in released.iter().enumerate() {
+        if *p == [0.0; 3] || coverage[i] <= 0.0 {
+            continue;
+        }
+        let cell = src.cells[a].coords(src.grid, i);
+        src.gather(
+            cell,
+            gas.pos.get(i),
+            &liquid.pos,
+            &src.cells[b],
+            |j, _, r2| {
+                // V_j W_ij / coverage_i of p, over m_j: the mass cancels V_j's.
+                let k = model.density_w(r2) * liquid.inv_density[j] / coverage[i];
+                for c in 0..3 {
+                    dv[j][c] += k * p[c];
+                }
+            },
+        );
+    }
 }

@@ -24,8 +24,7 @@ struct Partner {
 }
 
 /// The fastest a particle of a phase with DEM partners can move within a
-/// step `dt` under its SPH acceleration (buoyancy lifts gas by up to 2
-/// rho_l g / rho_g).
+/// step `dt` under its SPH acceleration.
 fn top_speed(src: &ParticleSets, dt: Real) -> Real {
     let mut vmax: Real = 0.0;
     for (a, f) in src.fluid.iter().enumerate() {
@@ -163,7 +162,8 @@ impl Contacts {
             let (p, v) = (me.pos.get(i), me.vel.get(i));
             self.pos.push(p);
             self.vel.push(v);
-            self.mass.push(src.phases[a].mass * me.inertia[i]);
+            self.mass
+                .push(src.phases[a].mass * (me.inertia[i] + me.added_mass[i]));
             for &(_, (b, j, shift)) in &lists[a][run.clone()] {
                 let q = src.fluid[b].pos.get(j);
                 let w = src.fluid[b].vel.get(j);

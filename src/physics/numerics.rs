@@ -14,17 +14,10 @@ pub struct Numerics {
     /// drive it to zero and below; the floor keeps 1/rho finite, as
     /// DualSPHysics' `RhopOutMin` does. Default 0.5.
     pub density_floor: Real,
-    /// Largest liquid pressure gradient a gas particle's buoyancy takes, in
-    /// rho_l |g|: larger fitted gradients are taken for noise of the fit.
-    /// Chosen by experiment (the density-ratio ladder); the interface issue
-    /// replaces it by the displaced liquid's added mass. Default 2.
-    pub buoyancy_gradient_cap: Real,
-    /// Liquid kernel coverage sum V_j W_ij at which a gas particle's
-    /// buoyancy starts, and over which it fades in to full: a gas particle
-    /// merely touching the bath is not lifted. Chosen by experiment.
-    /// Defaults 0.3 and 0.2 (full at half immersed).
-    pub buoyancy_fade_start: Real,
-    pub buoyancy_fade_width: Real,
+    /// The added mass of a gas particle among liquid, as a fraction of the
+    /// liquid its cell displaces (`physics::buoyancy`): 1/2, a sphere's
+    /// (Lamb 1932, Hydrodynamics, art. 92). Default 0.5.
+    pub added_mass_coefficient: Real,
     /// The last stretch of a lance jet before the still bath, in kernel
     /// radii h, over which its particles take the free jet's entrained
     /// inertia (`physics::entrainment`): one h, the reach of the bath's
@@ -84,9 +77,7 @@ impl Default for Numerics {
     fn default() -> Self {
         Self {
             density_floor: 0.5,
-            buoyancy_gradient_cap: 2.0,
-            buoyancy_fade_start: 0.3,
-            buoyancy_fade_width: 0.2,
+            added_mass_coefficient: 0.5,
             entrainment_stretch: 1.0,
             no_slip_ratio_cap: 1.0,
             wall_normal_slack_gas: 0.25,

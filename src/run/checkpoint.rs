@@ -173,6 +173,7 @@ mod v2 {
                 .fluid
                 .into_iter()
                 .map(|p| PhaseParticles {
+                    added_mass: vec![0.0; p.pos.len()],
                     pos: p.pos,
                     vel: p.vel,
                     acc: p.acc,
@@ -281,6 +282,7 @@ mod v1 {
                 .into_iter()
                 .map(|p| PhaseParticles {
                     inertia: vec![1.0; p.pos.len()],
+                    added_mass: vec![0.0; p.pos.len()],
                     pos: p.pos,
                     vel: p.vel,
                     acc: p.acc,

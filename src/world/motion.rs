@@ -5,7 +5,8 @@
 use super::World;
 use crate::Real;
 use crate::particles::{self, PhaseParticles};
-use crate::passes::buoyancy::buoyancy_pass;
+use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
+use crate::physics::buoyancy::{Immersion, hand_over};
 use crate::physics::pair::PairTerms;
 
 impl World {
@@ -82,6 +83,7 @@ impl World {
             // pressure update refreshes it: it must follow the new order.
             particles::permute(&mut f.inv_density, &work.order, &mut work.scratch);
             particles::permute(&mut f.inertia, &work.order, &mut work.scratch);
+            particles::permute(&mut f.added_mass, &work.order, &mut work.scratch);
             if let Some(t) = &mut f.tracer {
                 particles::permute(t, &work.order, &mut work.scratch);
             }
@@ -90,9 +92,12 @@ impl World {
     }
 
     /// Adds the buoyancy of every gas phase among the liquids the
-    /// interaction table lifts it by, with the scheme's density kernel.
+    /// interaction table lifts it by, with the scheme's density kernel, and
+    /// sets each gas particle's added mass.
     pub fn buoyancy(&mut self, model: &impl PairTerms) {
-        let numerics = self.setup.numerics;
+        let h = self.case.kernel.h;
+        let immersion = Immersion::new(h, |r2| model.density_w(r2));
+        let c_a = self.setup.numerics.added_mass_coefficient;
         for a in 0..self.state.fluid.len() {
             let liquids = &self.setup.interactions.buoyancy[a];
             if liquids.is_empty() {
@@ -102,19 +107,64 @@ impl World {
                 .iter()
                 .map(|&b| self.setup.props[b].rest_density)
                 .fold(0.0, Real::max);
-            let cap = numerics.buoyancy_gradient_cap * rho_l * self.case.simulation.gravity_norm();
-            let mut acc = std::mem::take(&mut self.state.fluid[a].acc);
-            buoyancy_pass(model, &self.sets(), a, liquids, cap, &numerics, &mut acc);
-            self.state.fluid[a].acc = acc;
+            let lift = Lift {
+                immersion: &immersion,
+                spacing: self.case.phases[a].spacing,
+                added_mass_density: c_a * rho_l,
+            };
+            let n = self.state.fluid[a].len();
+            let f = &mut self.state.fluid[a];
+            let old = f.added_mass.clone();
+            let (mut acc, mut added) = (
+                std::mem::take(&mut f.acc),
+                std::mem::take(&mut f.added_mass),
+            );
+            let mut coverage = vec![0.0; n];
+            buoyancy_pass(
+                model,
+                &self.sets(),
+                a,
+                liquids,
+                &lift,
+                &mut acc,
+                &mut added,
+                &mut coverage,
+            );
+            let mass = self.setup.props[a].mass;
+            let f = &mut self.state.fluid[a];
+            let mut released = vec![[0.0; 3]; n];
+            for i in 0..n {
+                let (before, now) = (f.inertia[i] + old[i], f.inertia[i] + added[i]);
+                if before != now {
+                    let (v, left) = hand_over(before, now, f.vel.get(i));
+                    f.vel.set(i, v);
+                    released[i] = left.map(|c| mass * c);
+                }
+            }
+            (f.acc, f.added_mass) = (acc, added);
+            if released.iter().all(|p| *p == [0.0; 3]) {
+                continue;
+            }
+            for b in self.setup.interactions.buoyancy[a].clone() {
+                let mut dv = vec![[0.0; 3]; self.state.fluid[b].len()];
+                release_pass(model, &self.sets(), b, a, &coverage, &released, &mut dv);
+                let liquid = &mut self.state.fluid[b];
+                for (j, d) in dv.iter().enumerate() {
+                    let v = liquid.vel.get(j);
+                    liquid.vel.set(j, [0, 1, 2].map(|c| v[c] + d[c]));
+                }
+            }
         }
     }
 
     /// Turns every force per unit own mass into the acceleration of the
-    /// particle's inertia (the gas a jet particle has entrained); the last
-    /// thing an evaluation does.
+    /// particle's inertia (the gas a jet particle has entrained, the
+    /// liquid a gas particle drags); the last thing an evaluation does.
     pub fn divide_by_inertia(&mut self) {
         for f in &mut self.state.fluid {
-            for (a, &m) in f.acc.iter_mut().zip(&f.inertia) {
+            for (a, (&inertia, &added)) in f.acc.iter_mut().zip(f.inertia.iter().zip(&f.added_mass))
+            {
+                let m = inertia + added;
                 if m != 1.0 {
                     *a = a.map(|c| c / m);
                 }

@@ -217,6 +217,7 @@ impl World {
                 f.pressure_term.len(),
                 f.surface.len(),
                 f.inertia.len(),
+                f.added_mass.len(),
             ];
             if f.tracer.as_ref().map(Vec::len) != self.case.carries_tracer(&p.name).then_some(m) {
                 return Err(format!(
