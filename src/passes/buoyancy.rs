@@ -18,8 +18,11 @@ pub struct Lift<'a> {
 
 /// Adds the buoyancy -f V_i G of gas phase `a` among `liquids` to `acc`
 /// (per unit own mass), sets `added` to C_a f rho_l / rho_i and `coverage`
-/// to the liquids' sum V_j W_ij: weights with the scheme's density kernel,
-/// f the immersed part.
+/// to the liquids' sum of rest volumes (m_j / rho0_j) W_ij, the liquid's
+/// volume about the particle (a lone droplet particle, whose summed
+/// density falls far below rest, does not read as a bath), f the immersed
+/// part it gives; the pressure fit weighs by V_j W_ij. The scheme's
+/// density kernel throughout.
 #[allow(clippy::too_many_arguments)]
 pub fn buoyancy_pass<M: PairTerms>(
     model: &M,
@@ -40,15 +43,17 @@ pub fn buoyancy_pass<M: PairTerms>(
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let mut fit = PressureFit::default();
+            *coverage = 0.0;
             for &b in liquids {
                 let other = &src.fluid[b];
                 let mass = src.phases[b].mass;
+                let rest_volume = mass / src.phases[b].rest_density;
                 src.gather(cell, q, &other.pos, &src.cells[b], |j, d, r2| {
-                    let w = mass * other.inv_density[j] * model.density_w(r2);
-                    fit.add(w, d, other.pressure[j]);
+                    let w = model.density_w(r2);
+                    fit.add(mass * other.inv_density[j] * w, d, other.pressure[j]);
+                    *coverage += rest_volume * w;
                 });
             }
-            *coverage = fit.coverage();
             let f = lift.immersion.fraction(*coverage, lift.spacing);
             *added = lift.added_mass_density * f * me.inv_density[i];
             if f > 0.0
@@ -65,7 +70,8 @@ pub fn buoyancy_pass<M: PairTerms>(
 /// Adds to `dv` (per particle of liquid `b`) the velocity change of the
 /// momentum `released` (per gas particle of phase `a`, kg m/s) that the
 /// gas's added mass leaves behind, shared among each gas particle's liquid
-/// neighbours by V_j W_ij / coverage_i, which sum to 1: the momentum is
+/// neighbours by (m_j / rho0_j) W_ij / coverage_i, which sum to 1 over the
+/// liquids (each liquid's pass hands over its share): the momentum is
 /// handed over exactly. Sequential over the few gas particles that
 /// release anything, in their order, so the sums do not depend on the
 /// thread count.
@@ -79,6 +85,7 @@ pub fn release_pass<M: PairTerms>(
     dv: &mut [[Real; 3]],
 ) {
     let (gas, liquid) = (&src.fluid[a], &src.fluid[b]);
+    let inv_rest_density = 1.0 / src.phases[b].rest_density;
     for (i, p) in released.iter().enumerate() {
         if *p == [0.0; 3] || coverage[i] <= 0.0 {
             continue;
@@ -90,8 +97,8 @@ pub fn release_pass<M: PairTerms>(
             &liquid.pos,
             &src.cells[b],
             |j, _, r2| {
-                // V_j W_ij / coverage_i of p, over m_j: the mass cancels V_j's.
-                let k = model.density_w(r2) * liquid.inv_density[j] / coverage[i];
+                // (m_j / rho0_j) W_ij / coverage_i of p, over m_j.
+                let k = model.density_w(r2) * inv_rest_density / coverage[i];
                 for c in 0..3 {
                     dv[j][c] += k * p[c];
                 }

@@ -40,11 +40,6 @@ impl PressureFit {
         }
     }
 
-    /// The liquid's kernel coverage sum V_j W_ij at the particle.
-    pub fn coverage(&self) -> Real {
-        self.m[0][0]
-    }
-
     /// The fitted pressure gradient G; None when the fit is singular
     /// (neighbours on a plane or a line).
     #[inline(always)]
@@ -217,7 +212,6 @@ mod tests {
         let grad = fit.gradient().unwrap();
         assert!(grad[0].abs() < 1e-9 && grad[1].abs() < 1e-9);
         assert!((grad[2] / (-rho_l * g) - 1.0).abs() < 1e-9, "{grad:?}");
-        assert!((fit.coverage() - 75.0 * 0.02).abs() < 1e-12);
     }
 
     /// The momentum m (inertia + added) v of the gas with its liquid, plus
