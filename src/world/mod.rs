@@ -24,6 +24,7 @@ use crate::interaction::Interactions;
 use crate::neighbors::{CellList, Grid, HitStore};
 use crate::passes::ParticleSets;
 use crate::passes::contacts::Contacts;
+use crate::physics::buoyancy::Immersion;
 use crate::physics::contact::Contact;
 use crate::physics::numerics::Numerics;
 use crate::physics::phase::PhaseProps;
@@ -77,6 +78,9 @@ pub struct Workspace {
     /// The longest step the caller allows next (the run's end time less
     /// the time): the last step lands on the end instead of passing it.
     pub dt_cap: Option<Real>,
+    /// The buoyancy's immersion table of the scheme's density kernel,
+    /// built at the first buoyancy pass (the kernel is the scheme's).
+    immersion: Option<Immersion>,
 }
 
 /// Wall-clock time spent per stage, for `bench` and the run summary.

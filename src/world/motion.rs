@@ -96,7 +96,11 @@ impl World {
     /// sets each gas particle's added mass.
     pub fn buoyancy(&mut self, model: &impl PairTerms) {
         let h = self.case.kernel.h;
-        let immersion = Immersion::new(h, |r2| model.density_w(r2));
+        let immersion = self
+            .work
+            .immersion
+            .take()
+            .unwrap_or_else(|| Immersion::new(h, |r2| model.density_w(r2)));
         let c_a = self.setup.numerics.added_mass_coefficient;
         for a in 0..self.state.fluid.len() {
             let liquids = &self.setup.interactions.buoyancy[a];
@@ -155,6 +159,7 @@ impl World {
                 }
             }
         }
+        self.work.immersion = Some(immersion);
     }
 
     /// Turns every force per unit own mass into the acceleration of the
