@@ -42,6 +42,11 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
         include_str!("../examples/converter-fill.toml"),
     ),
     (
+        "ladle-water",
+        "a water model of a gas-stirred ladle: one bottom nozzle blows into a 0.3 m cylinder of water (tuyere seeding, 2 s)",
+        include_str!("../examples/ladle-water.toml"),
+    ),
+    (
         "droplet",
         "a water cube in zero gravity pulled into a sphere by surface tension",
         include_str!("../examples/droplet.toml"),

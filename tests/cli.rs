@@ -1250,10 +1250,10 @@ fn a_read_only_output_folder_is_refused_and_left_intact() {
     assert_eq!(listing(&out), before);
 }
 
-/// A tuyere under the still bath seeds nothing yet (every seed point is in
-/// the liquid's contact range): `check` says so by name.
+/// A tuyere blows into the bath from below; one above the still bath blows
+/// into the head space, and `check` says so by name.
 #[test]
-fn check_warns_that_a_tuyere_under_the_bath_seeds_nothing() {
+fn check_warns_of_a_tuyere_above_the_bath() {
     let dir = tempdir("tuyerecheck");
     assert!(
         sphdem(&["init", "converter-water", "."], &dir)
@@ -1262,15 +1262,12 @@ fn check_warns_that_a_tuyere_under_the_bath_seeds_nothing() {
     );
     let path = dir.join("converter-water.toml");
     let text = std::fs::read_to_string(&path).unwrap()
-        + "\n[[tuyere]]\nphase = \"gas\"\nposition = [0.0, 0.0, 0.04]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
+        + "\n[[tuyere]]\nphase = \"gas\"\nposition = [0.0, 0.0, 0.08]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
     std::fs::write(&path, text).unwrap();
     let o = sphdem(&["check", "converter-water.toml"], &dir);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        out.contains("warning: tuyere.0: its exit at z = 0.0400 m lies under the still bath"),
-        "{out}"
-    );
+    assert!(!out.contains("warning: tuyere"), "{out}");
     let o = sphdem(
         &[
             "check",
@@ -1282,5 +1279,8 @@ fn check_warns_that_a_tuyere_under_the_bath_seeds_nothing() {
     );
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!out.contains("warning: tuyere"), "{out}");
+    assert!(
+        out.contains("warning: tuyere.0: its exit at z = 0.9000 m lies above the still bath"),
+        "{out}"
+    );
 }

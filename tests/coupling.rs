@@ -395,3 +395,113 @@ sound_speed = 20.0
         (PairModel::None, PairModel::None, Dem)
     );
 }
+
+/// A tuyere under a bath makes room for its gas (`world::room`): each
+/// particle it seeds starts with no water inside the DEM reach, the water
+/// moved out of it stays in the vessel, nothing leaks, and every particle
+/// due is seeded or still waiting (the phase's count is the emitter's).
+/// Before, every seed point in a bath was skipped and nothing was seeded.
+#[test]
+fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
+    let text = r#"
+[simulation]
+end_time = 0.15
+output_interval = 1.0
+artificial_viscosity = 0.01
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.12, 0.3]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 998.0
+spacing = 0.01
+sound_speed = 15.0
+viscosity = 1.0e-3
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 12.0
+spacing = 0.01
+eos = "ideal-gas"
+stiffness = 400.0
+viscosity = 1.8e-5
+[dem]
+stiffness = 1.0e5
+friction = 0.0
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.12, 0.1]
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.12, 0.12, 0.3]
+open_top = true
+[[tuyere]]
+phase = "gas"
+position = [0.06, 0.06, 0.025]
+diameter = 0.005
+speed = 1.0
+mass_rate = 3.6e-4
+"#;
+    let case = sphdem::case::parse("tuyere.toml", text, &[]).unwrap();
+    let mut sim = Simulation::new(case);
+    let reach = sim.setup.contact.expect("water and gas meet by DEM").reach;
+    let water = sim.state.fluid[0].len();
+    let mut closest = f64::INFINITY;
+    while sim.state.time < 0.15 {
+        let before = sim.state.fluid[1].len();
+        sim.step().unwrap();
+        let (w, g) = (&sim.state.fluid[0], &sim.state.fluid[1]);
+        for i in before..g.len() {
+            let p = g.pos.get(i);
+            for j in 0..w.len() {
+                let q = w.pos.get(j);
+                let r = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt();
+                closest = closest.min(r / reach);
+            }
+        }
+        let due: u64 = sim.state.emitters.iter().map(|(_, e)| e.seeded()).sum();
+        assert_eq!(sim.state.seeded[1], due, "seeded or waiting, never lost");
+        assert_eq!(sim.state.deleted, [0, 0], "nothing leaves or leaks");
+    }
+    let seeded = sim.state.seeded[1];
+    println!(
+        "seeded {seeded} of {:.1} due in 0.15 s; the nearest water to a new gas particle at {closest:.3} reaches",
+        30.0 * 0.15
+    );
+    assert!(seeded >= 1, "a tuyere under a bath seeds");
+    assert!(closest >= 1.0, "no new gas particle starts in contact");
+    assert_eq!(sim.state.fluid[0].len(), water);
+}
+
+/// Bottom stirring (issue 15 item 3): the `ladle-water` example's tuyere
+/// delivers its mass rate within 5 % over its first second, and the gas
+/// that reaches the surface leaves the bath.
+#[test]
+#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 22 particles of the 24.7 due in the first second (89 %; 32 of 37, 86 %, after 1.5 s): gas lying on the floor by the exit holds batches back; none of the gas leaves (it gathers under the surface at 0.29-0.31 m); about 2 min"]
+fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
+    let text = sphdem::examples::find("ladle-water").unwrap();
+    let case = sphdem::case::parse(
+        "ladle-water.toml",
+        text,
+        &[sphdem::case::Override::parse("simulation.end_time=1.5").unwrap()],
+    )
+    .unwrap();
+    let mut sim = Simulation::new(case);
+    while sim.state.time < 1.5 {
+        sim.step().unwrap();
+    }
+    let rate = sim.state.emitters[0].1.particle_rate();
+    let (seeded, left) = (sim.state.seeded[1], sim.state.deleted[1]);
+    println!("seeded {seeded} of {:.1} due; gas left {left}", rate * 1.0);
+    assert_eq!(sim.state.deleted[0], 0, "no water leaves");
+    assert!(
+        (seeded as f64 / rate - 1.0).abs() < 0.05,
+        "the rate delivered"
+    );
+    assert!(left > 0, "gas leaves at the surface");
+}

@@ -146,8 +146,12 @@ fn particle_force<M: PairTerms>(
     let (push, wall_pairs) = wall_terms(model, src, a, fp, &si, scratch, &mut fill, &mut acc);
     let mut acc_i = fp.gravity;
     if let Some(push) = push {
+        // The wall stops a gas particle and the liquid it drags together,
+        // as it stops the bare particle: the liquid's load on an immersed
+        // gas particle would otherwise press it through the floor.
+        let with_liquid = 1.0 + me.added_mass[i] / me.inertia[i];
         for k in 0..3 {
-            acc_i[k] += push[k];
+            acc_i[k] += with_liquid * push[k];
         }
     }
     for k in 0..3 {

@@ -112,21 +112,17 @@ pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
 }
 
 /// A warning for each nozzle whose jet misses the bath, and for each
-/// tuyere under it.
+/// tuyere above it (bottom stirring that stirs nothing).
 pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
     let Some(level) = sim.state.bath_level else {
         return Vec::new();
     };
-    // Every point of a bath lies within the DEM reach of some liquid
-    // particle, and a seed point there is skipped (docs/validation.md, "A
-    // tuyere inside a bath").
-    let submerged = (sim.case.tuyeres.iter().enumerate())
-        .filter(|(_, t)| t.position[2] < level)
+    let above = (sim.case.tuyeres.iter().enumerate())
+        .filter(|(_, t)| t.position[2] > level)
         .map(|(k, t)| {
             format!(
-                "tuyere.{k}: its exit at z = {:.4} m lies under the still bath at z = {level:.4} m, \
-                 where every seed point is in the liquid's contact range: it will seed nothing \
-                 (bottom blowing into a bath is not supported yet)",
+                "tuyere.{k}: its exit at z = {:.4} m lies above the still bath at z = {level:.4} m: \
+                 it blows into the head space, not the bath",
                 t.position[2]
             )
         });
@@ -146,7 +142,7 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
                 None
             }
         })
-        .chain(submerged)
+        .chain(above)
         .collect()
 }
 

@@ -258,9 +258,19 @@ impl Emitter {
     }
 
     /// Appends the (position, velocity) of the particles seeded in
-    /// [time, time + dt), positioned at time + dt. Batches due earlier and not
-    /// yet emitted are emitted too, advanced by their age, so none is lost.
-    pub fn emit(&mut self, time: Real, dt: Real, out: &mut Vec<([Real; 3], [Real; 3])>) {
+    /// [time, time + dt), positioned at time + dt, one batch at a time: each
+    /// is offered to `place` (its particles, the last ones of `out`) and
+    /// kept when it returns true. A batch it declines (no room at the exit
+    /// yet, a tuyere under a bath) is taken back and waits, with every batch
+    /// after it, for a later step, when it leaves the exit at that step's
+    /// start: delayed, never lost, so the delivered mass follows the rate.
+    pub fn emit(
+        &mut self,
+        time: Real,
+        dt: Real,
+        out: &mut Vec<([Real; 3], [Real; 3])>,
+        mut place: impl FnMut(&[([Real; 3], [Real; 3])]) -> bool,
+    ) {
         let now = time + dt;
         let n = self.nozzles.len() as u64;
         let points = self.pattern.len() as u64;
@@ -269,7 +279,9 @@ impl Emitter {
             if !(t < now) || self.end_time.is_some_and(|e| t >= e) {
                 return;
             }
-            let age = now - t;
+            // A batch due before this step waited for room: it leaves now.
+            let age = now - t.max(time);
+            let first = out.len();
             let before = cumulative(self.batch, self.per_batch);
             let after = cumulative(self.batch + 1, self.per_batch);
             for (j, nz) in (0u64..).zip(&self.nozzles) {
@@ -291,6 +303,10 @@ impl Emitter {
                     );
                     out.push((x, v));
                 }
+            }
+            if !place(&out[first..]) {
+                out.truncate(first);
+                return;
             }
             self.batch += 1;
         }

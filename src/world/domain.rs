@@ -3,6 +3,7 @@
 //! leaked through a wall (thesis 5.4).
 
 use super::World;
+use super::room::Room;
 use crate::Real;
 use crate::math::dot;
 use crate::physics::entrainment::FreeJet;
@@ -22,51 +23,34 @@ impl World {
         self.delete_outside();
     }
 
-    /// Adds the particles the sources seed during the step just integrated
-    /// (except inside a liquid); they start at the phase's rest density.
+    /// Adds the particles the sources seed during the step just integrated,
+    /// making room for them in a liquid (`room`); they start at the phase's
+    /// rest density.
     fn emit_sources(&mut self, time: f64, dt: Real) {
         let continuity = self.setup.continuity;
         let mut batch = std::mem::take(&mut self.work.emitted);
-        let reach = self.setup.contact.map_or(0.0, |c| c.reach);
-        let h = self.case.kernel.h;
-        let (grid, cells) = (&self.setup.grid, &self.work.cells);
-        let partners = &self.setup.interactions.dem;
+        let leaks = self.setup.vessel.leak_test(self.setup.leak_depth);
         for (a, e) in &mut self.state.emitters {
+            let mut room = Room {
+                grid: &self.setup.grid,
+                cells: &self.work.cells,
+                fluid: &mut self.state.fluid,
+                gas: *a,
+                partners: &self.setup.interactions.dem[*a],
+                reach: self.setup.contact.map_or(0.0, |c| c.reach),
+                search: self.case.kernel.h,
+                clear: 0.5 * self.case.phases[*a].spacing,
+                leaks: &leaks,
+            };
+            let start = room.fluid[*a].len();
             batch.clear();
-            e.emit(time, dt, &mut batch);
-            // A seed point inside a DEM partner's contact (a splash over the
-            // nozzle) is skipped: the Hertz energy of the overlap would fire
-            // the new particle off at hundreds of m/s.
-            let fluid = &self.state.fluid;
-            batch.retain(|&(p, _)| {
-                !partners[*a].iter().any(|&b| {
-                    let mut hit = false;
-                    // Searched over h, not just the reach: the cell list is
-                    // from the start of the step, and particles have moved.
-                    let start = &cells[b].cell_start;
-                    grid.for_each_within(
-                        grid.coords(p),
-                        p,
-                        h,
-                        start,
-                        &fluid[b].pos,
-                        |_, _, r2, _| {
-                            hit |= r2 < reach * reach;
-                        },
-                    );
-                    hit
-                })
-            });
+            e.emit(time, dt, &mut batch, |seeds| room.place(seeds));
             let f = &mut self.state.fluid[*a];
-            let start = f.len();
-            for &(p, v) in &batch {
-                f.push(p, v);
-            }
             f.fit_derived(continuity);
             for rho in &mut f.density[start..] {
                 *rho = self.setup.props[*a].rest_density;
             }
-            self.state.seeded[*a] += batch.len() as u64;
+            self.state.seeded[*a] += (f.len() - start) as u64;
         }
         self.work.emitted = batch;
     }

@@ -8,6 +8,7 @@
 mod domain;
 mod limits;
 mod motion;
+mod room;
 mod setup;
 pub mod size;
 mod stability;
