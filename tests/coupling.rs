@@ -401,53 +401,12 @@ sound_speed = 20.0
 /// moved out of it stays in the vessel, nothing leaks, and every particle
 /// due is seeded or still waiting (the phase's count is the emitter's).
 /// Before, every seed point in a bath was skipped and nothing was seeded.
+/// The gas degasses, but not while under the surface.
 #[test]
 fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
-    let text = r#"
-[simulation]
-end_time = 0.15
-output_interval = 1.0
-artificial_viscosity = 0.01
-[kernel]
-h = 0.025
-[domain]
-min = [0.0, 0.0, 0.0]
-max = [0.12, 0.12, 0.3]
-[[phase]]
-name = "water"
-kind = "liquid"
-rest_density = 998.0
-spacing = 0.01
-sound_speed = 15.0
-viscosity = 1.0e-3
-[[phase]]
-name = "gas"
-kind = "gas"
-rest_density = 12.0
-spacing = 0.01
-eos = "ideal-gas"
-stiffness = 400.0
-viscosity = 1.8e-5
-[dem]
-stiffness = 1.0e5
-friction = 0.0
-[[block]]
-phase = "water"
-min = [0.0, 0.0, 0.0]
-max = [0.12, 0.12, 0.1]
-[boundary]
-shape = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.12, 0.12, 0.3]
-open_top = true
-[[tuyere]]
-phase = "gas"
-position = [0.06, 0.06, 0.025]
-diameter = 0.005
-speed = 1.0
-mass_rate = 3.6e-4
-"#;
-    let case = sphdem::case::parse("tuyere.toml", text, &[]).unwrap();
+    let tuyere = "[[tuyere]]\nphase = \"gas\"\nposition = [0.06, 0.06, 0.025]\ndiameter = 0.005\nspeed = 1.0\nmass_rate = 3.6e-4\n";
+    let text = water_and_gas(0.12, 0.1, true, tuyere);
+    let case = sphdem::case::parse("tuyere.toml", &text, &[]).unwrap();
     let mut sim = Simulation::new(case);
     let reach = sim.setup.contact.expect("water and gas meet by DEM").reach;
     let water = sim.state.fluid[0].len();
@@ -482,7 +441,7 @@ mass_rate = 3.6e-4
 /// delivers its mass rate within 5 % over its first second, and the gas
 /// that reaches the surface leaves the bath.
 #[test]
-#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 22 particles of the 24.7 due in the first second (89 %; 32 of 37, 86 %, after 1.5 s): gas lying on the floor by the exit holds batches back; none of the gas leaves (it gathers under the surface at 0.29-0.31 m); about 2 min"]
+#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 20 particles of the 24.7 due in the first second (81 %), 15 distinct positions among them (clumps); none of the gas has left by 1.5 s (the highest at 0.28 m, under the 0.32 m surface); about 5 min"]
 fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
     let text = sphdem::examples::find("ladle-water").unwrap();
     let case = sphdem::case::parse(
@@ -504,4 +463,70 @@ fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
         "the rate delivered"
     );
     assert!(left > 0, "gas leaves at the surface");
+}
+
+/// A degassing gas (`degas`) leaves once it lies above the still level with
+/// no liquid over it: a layer resting on a bath goes at the first step,
+/// counted as an expected loss; without the key it stays.
+#[test]
+fn a_degassing_gas_leaves_at_the_bath_surface() {
+    for degas in [true, false] {
+        let layer = "[[block]]\nphase = \"gas\"\nmin = [0.0, 0.0, 0.09]\nmax = [0.1, 0.1, 0.11]\n";
+        let text = water_and_gas(0.1, 0.08, degas, layer);
+        let case = sphdem::case::parse("degas.toml", &text, &[]).unwrap();
+        let mut sim = Simulation::new(case);
+        let gas = sim.state.fluid[1].len() as u64;
+        assert_eq!(gas, 200);
+        sim.step().unwrap();
+        let gone = if degas { gas } else { 0 };
+        assert_eq!(sim.state.deleted, [0, gone], "degas = {degas}");
+        assert_eq!(sim.state.unexpected, [0, 0], "an expected loss");
+    }
+}
+
+/// Water (10 mm, c = 15 m/s) up to `water_top` in an open box `side` wide,
+/// and a gas of 12 kg/m^3 (k = 400) meeting it by DEM without friction;
+/// `extra` adds the gas's particles or its source.
+fn water_and_gas(side: f64, water_top: f64, degas: bool, extra: &str) -> String {
+    format!(
+        r#"
+[simulation]
+end_time = 1.0
+output_interval = 1.0
+artificial_viscosity = 0.01
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [{side}, {side}, 0.3]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 998.0
+spacing = 0.01
+sound_speed = 15.0
+viscosity = 1.0e-3
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 12.0
+spacing = 0.01
+eos = "ideal-gas"
+stiffness = 400.0
+viscosity = 1.8e-5
+degas = {degas}
+[dem]
+stiffness = 1.0e5
+friction = 0.0
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [{side}, {side}, {water_top}]
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [{side}, {side}, 0.3]
+open_top = true
+{extra}"#
+    )
 }

@@ -48,6 +48,13 @@ pub struct PhaseCfg {
     /// surface and feels surface tension. Default 0.25 / h (wcsph), 0.5 / h (seed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub surface_threshold: Option<f64>,
+    /// A gas that leaves at the bath's free surface (the degassing outlet of
+    /// bubble-column models): a particle above the still level with no
+    /// liquid over it is deleted, as a bubble bursts into the atmosphere
+    /// the model leaves out. For bottom-stirring gas; a lance's gas would
+    /// be deleted before it reaches the bath.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub degas: bool,
 }
 
 impl PhaseCfg {
@@ -133,6 +140,15 @@ impl PhaseCfg {
             && !(t >= 0.0)
         {
             return Err((k("surface_threshold"), "must be >= 0".into()));
+        }
+        if self.degas && self.kind != PhaseKind::Gas {
+            return Err((
+                k("degas"),
+                format!(
+                    "`{}` is a liquid: only a gas leaves at the bath's surface",
+                    self.name
+                ),
+            ));
         }
         Ok(())
     }

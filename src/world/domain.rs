@@ -149,10 +149,16 @@ impl World {
         let open_top = self.setup.vessel.open_top();
         let s = &mut self.state;
         for (a, f) in s.fluid.iter_mut().enumerate() {
+            // Above the still level, with no liquid over it (no added mass).
+            let degas_level = (self.case.phases[a].degas)
+                .then_some(s.bath_level)
+                .flatten();
+            let degassed =
+                |i: usize| degas_level.is_some_and(|l| f.pos.z[i] > l && f.added_mass[i] == 0.0);
             // NaN positions are kept so that the stability check reports them.
             let inside = |i: usize| {
                 let p = f.pos.get(i);
-                (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k]))
+                (0..3).all(|k| periodic[k] || !(p[k] < d.min[k] || p[k] > d.max[k])) && !degassed(i)
             };
             let leaked = |i: usize| leaks(f.pos.get(i));
             // Most steps delete nothing: look before allocating the mask.
@@ -166,12 +172,15 @@ impl World {
             let keep: Vec<bool> = (0..f.len()).map(|i| inside(i) && !leaked(i)).collect();
             let through_wall = (0..f.len()).filter(|&i| leaked(i)).count();
             let gone = keep.iter().filter(|k| !**k).count();
-            let first = keep
-                .iter()
-                .position(|k| !*k)
+            // A degassing gas may leave by the hundred in one step: not a
+            // sudden loss for the stability check.
+            let flung = |i: usize| !keep[i] && !degassed(i);
+            let first = (0..f.len())
+                .find(|&i| flung(i))
                 .map_or([0.0; 3], |i| f.pos.get(i));
-            self.work.lost[a] = (gone as u64, first);
-            let expected = |i: usize| open_top && f.pos.z[i] > d.max[2] && !leaked(i);
+            self.work.lost[a] = ((0..f.len()).filter(|&i| flung(i)).count() as u64, first);
+            let expected =
+                |i: usize| (open_top && f.pos.z[i] > d.max[2] || degassed(i)) && !leaked(i);
             for i in (0..f.len()).filter(|&i| !keep[i] && !expected(i)) {
                 s.unexpected[a] += 1;
                 self.work.last_unexpected[a] = f.pos.get(i);
