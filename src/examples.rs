@@ -43,7 +43,7 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "ladle-water",
-        "a water model of a gas-stirred ladle: one bottom nozzle blows into a 0.3 m cylinder of water (tuyere seeding, 2 s)",
+        "a gas-stirred ladle water model: one bottom nozzle blows into a 0.3 m cylinder of water, 2 s (it delivers about 80 % of its rate yet)",
         include_str!("../examples/ladle-water.toml"),
     ),
     (
