@@ -82,6 +82,18 @@ pub struct Workspace {
     /// The buoyancy's immersion table of the scheme's density kernel,
     /// built at the first buoyancy pass (the kernel is the scheme's).
     immersion: Option<Immersion>,
+    /// The buoyancy's per-gas-particle scratch: the added mass before the
+    /// pass, the liquid's coverage, the momentum released to the liquid;
+    /// and the liquid's velocity change.
+    buoyancy: BuoyancyScratch,
+}
+
+#[derive(Default)]
+struct BuoyancyScratch {
+    old: Vec<Real>,
+    coverage: Vec<Real>,
+    released: Vec<[Real; 3]>,
+    dv: Vec<[Real; 3]>,
 }
 
 /// Wall-clock time spent per stage, for `bench` and the run summary.

@@ -117,13 +117,16 @@ impl World {
                 added_mass_density: c_a * rho_l,
             };
             let n = self.state.fluid[a].len();
+            let mut scratch = std::mem::take(&mut self.work.buoyancy);
             let f = &mut self.state.fluid[a];
-            let old = f.added_mass.clone();
+            scratch.old.clone_from(&f.added_mass);
             let (mut acc, mut added) = (
                 std::mem::take(&mut f.acc),
                 std::mem::take(&mut f.added_mass),
             );
-            let mut coverage = vec![0.0; n];
+            let coverage = &mut scratch.coverage;
+            coverage.clear();
+            coverage.resize(n, 0.0);
             buoyancy_pass(
                 model,
                 &self.sets(),
@@ -132,13 +135,15 @@ impl World {
                 &lift,
                 &mut acc,
                 &mut added,
-                &mut coverage,
+                coverage,
             );
             let mass = self.setup.props[a].mass;
             let f = &mut self.state.fluid[a];
-            let mut released = vec![[0.0; 3]; n];
+            let released = &mut scratch.released;
+            released.clear();
+            released.resize(n, [0.0; 3]);
             for i in 0..n {
-                let (before, now) = (f.inertia[i] + old[i], f.inertia[i] + added[i]);
+                let (before, now) = (f.inertia[i] + scratch.old[i], f.inertia[i] + added[i]);
                 if before != now {
                     let (v, left) = hand_over(before, now, f.vel.get(i));
                     f.vel.set(i, v);
@@ -146,18 +151,21 @@ impl World {
                 }
             }
             (f.acc, f.added_mass) = (acc, added);
-            if released.iter().all(|p| *p == [0.0; 3]) {
-                continue;
-            }
-            for b in self.setup.interactions.buoyancy[a].clone() {
-                let mut dv = vec![[0.0; 3]; self.state.fluid[b].len()];
-                release_pass(model, &self.sets(), b, a, &coverage, &released, &mut dv);
-                let liquid = &mut self.state.fluid[b];
-                for (j, d) in dv.iter().enumerate() {
-                    let v = liquid.vel.get(j);
-                    liquid.vel.set(j, [0, 1, 2].map(|c| v[c] + d[c]));
+            if scratch.released.iter().any(|p| *p != [0.0; 3]) {
+                for b in self.setup.interactions.buoyancy[a].clone() {
+                    let dv = &mut scratch.dv;
+                    dv.clear();
+                    dv.resize(self.state.fluid[b].len(), [0.0; 3]);
+                    let sets = self.sets();
+                    release_pass(model, &sets, b, a, &scratch.coverage, &scratch.released, dv);
+                    let liquid = &mut self.state.fluid[b];
+                    for (j, d) in dv.iter().enumerate() {
+                        let v = liquid.vel.get(j);
+                        liquid.vel.set(j, [0, 1, 2].map(|c| v[c] + d[c]));
+                    }
                 }
             }
+            self.work.buoyancy = scratch;
         }
         self.work.immersion = Some(immersion);
     }
