@@ -66,6 +66,14 @@ fn missing_cpu_features() -> Option<String> {
 }
 
 fn main() -> ExitCode {
+    // A reader that stops early (`sphdem check case.toml | head`) ends the
+    // process quietly, as it does any Unix tool: Rust ignores SIGPIPE, and
+    // the next print would panic on the broken pipe.
+    // SAFETY: restoring a signal's default disposition at start-up, before
+    // any thread exists, has no memory effects.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     if let Some(missing) = missing_cpu_features() {
         eprintln!(
             "error: this sphdem was built for x86-64-v3 CPUs (.cargo/config.toml) and this CPU lacks {missing}; rebuild with RUSTFLAGS=\"-C target-cpu=x86-64\" cargo build --release"

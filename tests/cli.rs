@@ -1284,3 +1284,22 @@ fn check_warns_of_a_tuyere_above_the_bath() {
         "{out}"
     );
 }
+
+/// A reader that stops early (`sphdem init --list | head -1`) ends sphdem
+/// quietly, by SIGPIPE as any Unix tool, not with a panic on the broken
+/// pipe (exit 101).
+#[test]
+fn a_closed_output_pipe_is_no_panic() {
+    let dir = tempdir("pipe");
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sphdem"))
+        .args(["init", "--list"])
+        .current_dir(&dir)
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(o.status.code(), Some(101), "{err}");
+}
