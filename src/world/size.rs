@@ -3,14 +3,13 @@
 //! nozzle otherwise allocate until the process aborts (issue 17).
 
 use crate::Real;
-use crate::case::{Case, Shape};
+use crate::case::{Case, ConverterCfg, Shape};
 
 /// Bytes a particle costs, fluid and walls with their workspace: 228 at
 /// 1 M particles, 304 at 50 k (docs/performance.md), before a fluid
-/// particle's inertia added 8; the larger, for a bound. A phase that
-/// carries a tracer adds 8 more, inside the margin of the fill estimate
-/// (the vessel's bounding box, about twice the fill of a converter).
-pub const BYTES_PER_PARTICLE: Real = 312.0;
+/// particle's inertia, added mass and tracer added 8 each; the larger, for
+/// a bound.
+pub const BYTES_PER_PARTICLE: Real = 328.0;
 
 /// Bytes per cell of the neighbour grid per phase (a count and a start).
 const BYTES_PER_CELL: Real = 16.0;
@@ -30,8 +29,10 @@ pub struct Size {
 }
 
 /// The particles a case starts with (blocks and `[[initial]]` rows
-/// exactly, fills as the vessel's bounding box up to their height), its
-/// wall particles (the vessel's bounding surface times the layers), its
+/// exactly, fills as a converter's cross-sections or the vessel's bounding
+/// box up to their height), its
+/// wall particles (a converter's inner surface, or the vessel's bounding
+/// surface, times the layers), its
 /// grid cells, and the bytes they take. In floating point: nothing
 /// overflows, whatever the spacing.
 pub fn estimate(case: &Case) -> Size {
@@ -58,11 +59,11 @@ pub fn estimate(case: &Case) -> Size {
         .map(|f| {
             let top = f.height.min(hi[2]);
             let bottom = f.from.unwrap_or(lo[2]).max(lo[2]);
-            count(
-                [lo[0], lo[1], bottom],
-                [hi[0], hi[1], top],
-                spacing(&f.phase),
-            )
+            let dx = spacing(&f.phase);
+            match (&case.boundary.shape, &case.boundary.converter) {
+                (Shape::Converter, Some(c)) => converter_fill(c, bottom, top, dx),
+                _ => count([lo[0], lo[1], bottom], [hi[0], hi[1], top], dx),
+            }
         })
         .sum();
     let rows: usize = case.initial.iter().map(|i| i.rows.len()).sum();
@@ -73,10 +74,11 @@ pub fn estimate(case: &Case) -> Size {
         .map(|p| p.spacing)
         .fold(Real::INFINITY, Real::min);
     let ws = case.boundary.spacing.unwrap_or(min_spacing);
-    let walls = if case.boundary.shape == Shape::None {
-        0.0
-    } else {
-        area * case.boundary.layers as Real / (ws * ws)
+    let layers = case.boundary.layers as Real;
+    let walls = match (&case.boundary.shape, &case.boundary.converter) {
+        (Shape::None, _) => 0.0,
+        (Shape::Converter, Some(c)) => converter_area(c, layers * ws) * layers / (ws * ws),
+        _ => area * layers / (ws * ws),
     };
     let d = &case.domain;
     let cells: Real = (0..3)
@@ -103,6 +105,49 @@ pub fn estimate(case: &Case) -> Size {
         exit_points,
         bytes,
     }
+}
+
+/// At most the lattice points of spacing `dx` inside a converter between
+/// `bottom` and `top`: per layer, pi (r / dx + 1)^2 bounds the points of a
+/// disc of radius r (its cross-section at the layer's top, the widest in
+/// the lower cone). Sampled at no more than 1,000 layers, so a tiny spacing
+/// costs no time (its case is refused by its size anyway).
+fn converter_fill(c: &ConverterCfg, bottom: Real, top: Real, dx: Real) -> Real {
+    let layers = ((top - bottom) / dx).max(0.0).floor();
+    if !layers.is_finite() || layers == 0.0 {
+        return 0.0;
+    }
+    let samples = layers.min(1000.0);
+    let step = (top - bottom) / samples;
+    let per_sample: Real = (0..samples as usize)
+        .map(|k| {
+            let z = (bottom + (k + 1) as Real * step).min(c.top());
+            let r = c.radius_at(z).unwrap_or(0.0);
+            std::f64::consts::PI * (r / dx + 1.0).powi(2)
+        })
+        .sum();
+    per_sample * layers / samples
+}
+
+/// At least the area of a converter's inner surface grown by `grow` (the
+/// wall layers lie outside it): its profile revolved, sampled at 1,000
+/// heights, and the flat floor.
+fn converter_area(c: &ConverterCfg, grow: Real) -> Real {
+    let (z0, z1) = (c.lowest_z(), c.top());
+    let n = 1000;
+    let at = |k: usize| {
+        let z = z0 + (z1 - z0) * k as Real / n as Real;
+        (z, c.radius_at(z.min(z1)).unwrap_or(0.0) + grow)
+    };
+    let floor = std::f64::consts::PI * at(0).1.powi(2);
+    floor
+        + (0..n)
+            .map(|k| {
+                let ((za, ra), (zb, rb)) = (at(k), at(k + 1));
+                // The frustum's lateral area, the larger radius for a bound.
+                2.0 * std::f64::consts::PI * ra.max(rb) * (zb - za).hypot(rb - ra)
+            })
+            .sum::<Real>()
 }
 
 /// The vessel's bounding box (the domain without one) and the area of its
@@ -167,13 +212,14 @@ mod tests {
         let text = crate::examples::find("converter-water").unwrap();
         let case = crate::case::parse("converter-water.toml", text, &[]).unwrap();
         let size = estimate(&case);
-        // 29,164 water and 63,509 wall particles built: the estimate bounds them.
+        // 29,164 water and 63,509 wall particles built: the estimate bounds
+        // them within 30 % (the bounding box gave 2.2x and 2.0x).
         assert!(
-            size.fluid >= 29_164.0 && size.fluid < 3.0 * 29_164.0,
+            size.fluid >= 29_164.0 && size.fluid < 1.3 * 29_164.0,
             "{size:?}"
         );
         assert!(
-            size.walls >= 63_509.0 && size.walls < 3.0 * 63_509.0,
+            size.walls >= 63_509.0 && size.walls < 1.3 * 63_509.0,
             "{size:?}"
         );
         assert!(check_fits(&size, 1e9).is_ok());
