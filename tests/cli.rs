@@ -627,6 +627,7 @@ fn check_reports_the_interface_and_the_jet() {
         "converter-slag",
         "converter-thesis",
         "converter-fill",
+        "ladle-water",
     ] {
         assert!(list.contains(name), "{list}");
     }
