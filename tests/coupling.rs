@@ -441,7 +441,7 @@ fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
 /// delivers its mass rate within 5 % over its first second, and the gas
 /// that reaches the surface leaves the bath.
 #[test]
-#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 20 particles of the 24.7 due in the first second (81 %), 15 distinct positions among them (clumps); none of the gas has left by 1.5 s (the highest at 0.28 m, under the 0.32 m surface); about 5 min"]
+#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 20 particles of the 24.7 due in the first second (81 %; 61 % at 10 mm, where the gas stays on the floor), 15 distinct positions among them (clumps); none of the gas has left by 1.5 s (the highest at 0.28 m, under the 0.32 m surface); about 5 min"]
 fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
     let text = sphdem::examples::find("ladle-water").unwrap();
     let case = sphdem::case::parse(
