@@ -8,7 +8,7 @@
 //! (`crate::sources::Emitter::emit`).
 
 use crate::Real;
-use crate::math::{add, dot, scale};
+use crate::math::{add, dot, norm, scale, sub};
 use crate::neighbors::{CellList, Grid};
 use crate::particles::PhaseParticles;
 
@@ -87,7 +87,7 @@ impl Room<'_> {
                     let out = if r > 0.0 {
                         scale(d, -1.0 / r)
                     } else {
-                        scale(v, 1.0 / dot(v, v).sqrt())
+                        scale(v, 1.0 / norm(v))
                     };
                     let x = self.fluid[b].pos.get(j);
                     let to = add(x, scale(out, reach * (1.0 + MARGIN) - r));
@@ -105,7 +105,7 @@ impl Room<'_> {
     /// Whether moving a liquid particle from `from` to `to` brings it closer
     /// to a gas particle it would then touch.
     fn deepens(&self, from: [Real; 3], to: [Real; 3], seeds: &[([Real; 3], [Real; 3])]) -> bool {
-        let r2 = |a: [Real; 3], b: [Real; 3]| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<Real>();
+        let r2 = |a, b| dot(sub(a, b), sub(a, b));
         self.gas_within(to, self.reach, seeds)
             .any(|g| r2(to, g) < r2(from, g))
     }
@@ -131,13 +131,11 @@ impl Room<'_> {
             &f.pos,
             |_, d, r2, _| {
                 if r2 < radius * radius {
-                    near.push(add(q, scale(d, -1.0)));
+                    near.push(sub(q, d));
                 }
             },
         );
-        let close = move |x: &[Real; 3]| {
-            (0..3).map(|c| (x[c] - q[c]).powi(2)).sum::<Real>() < radius * radius
-        };
+        let close = move |x: &[Real; 3]| dot(sub(*x, q), sub(*x, q)) < radius * radius;
         let recent = (listed..f.len()).map(|j| f.pos.get(j)).filter(close);
         near.into_iter()
             .chain(recent)
