@@ -5,7 +5,6 @@
 //! over `sph`, the contact list over `dem`, the buoyancy fit over
 //! `buoyancy`. Every phase sums the walls.
 
-use crate::Real;
 use crate::case::{Case, Coupling, PairModel, PhaseKind};
 
 #[derive(Debug, Clone)]
@@ -82,17 +81,5 @@ impl Interactions {
     /// Whether any pair meets by DEM contact.
     pub fn any_dem(&self) -> bool {
         self.dem.iter().any(|d| !d.is_empty())
-    }
-
-    /// The smallest reduced mass m_a m_b / (m_a + m_b) of a DEM pair, of
-    /// particle masses `mass`: the shortest contact. Infinite without DEM.
-    pub fn smallest_reduced_mass(&self, mass: &[Real]) -> Real {
-        (0..self.dem.len())
-            .flat_map(|a| self.dem[a].iter().map(move |&b| (a, b)))
-            .map(|(a, b)| {
-                let (ma, mb) = (mass[a], mass[b]);
-                ma * mb / (ma + mb)
-            })
-            .fold(Real::INFINITY, Real::min)
     }
 }

@@ -396,6 +396,69 @@ sound_speed = 20.0
     );
 }
 
+/// Each DEM pair of phases may set its own contact constants
+/// (`[[interaction]]` stiffness, damping, friction over `[dem]`'s). Two
+/// head-on steel-gas pairs in one run, 0.5 m apart: oxygen meets the steel
+/// with `[dem]`'s damping 0, argon (the same particle) with its pair's 5;
+/// each rebounds with the restitution of its own law integrated finely
+/// (1.000 and 0.628), within the 0.03 of the head-on validation case.
+#[test]
+fn each_dem_pair_rebounds_by_its_own_contact_law() {
+    use sphdem::validate::cases::{contact_restitution, pair_case};
+    let pairs = r#"
+[[phase]]
+name = "argon"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0336
+mass = 0.00038
+eos = "ideal-gas"
+stiffness = 12.0
+[[block]]
+phase = "steel"
+min = [-0.00875, -0.00875, -0.00875]
+max = [0.00875, 0.00875, 0.00875]
+[[block]]
+phase = "steel"
+min = [0.49125, -0.00875, -0.00875]
+max = [0.50875, 0.00875, 0.00875]
+[[block]]
+phase = "oxygen"
+min = [-0.0168, -0.0168, 0.0232]
+max = [0.0168, 0.0168, 0.0568]
+velocity = [0.0, 0.0, -7.0]
+[[block]]
+phase = "argon"
+min = [0.4832, -0.0168, 0.0232]
+max = [0.5168, 0.0168, 0.0568]
+velocity = [0.0, 0.0, -7.0]
+[dem]
+damping = 0.0
+[[interaction]]
+phases = ["argon", "steel"]
+model = "dem"
+damping = 5.0
+"#;
+    let case = common::case(&pair_case("wcsph", pairs));
+    let mut sim = Simulation::new(case);
+    assert_eq!(sim.state.fluid[0].len(), 2);
+    for _ in 0..60 {
+        sim.step().unwrap();
+    }
+    let f = &sim.state.fluid;
+    // Steel sorted by cell: the one at x = 0 first.
+    let steel = |x: f64| (0..2).find(|&i| (f[0].pos.x[i] - x).abs() < 0.1).unwrap();
+    for (gas, x, damping) in [(1, 0.0, 0.0), (2, 0.5, 5.0)] {
+        let rebound = f[gas].vel.z[0] - f[0].vel.z[steel(x)];
+        let (e, law) = (rebound / 7.0, contact_restitution(damping, true));
+        println!(
+            "{}: restitution {e:.3}, its law {law:.3}",
+            sim.case.phases[gas].name
+        );
+        assert!((e - law).abs() < 0.03, "{gas}: {e} against {law}");
+    }
+}
+
 /// A tuyere under a bath makes room for its gas (`world::room`): each
 /// particle it seeds starts with no water inside the DEM reach, the water
 /// moved out of it stays in the vessel, nothing leaks, and every particle
@@ -408,7 +471,12 @@ fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
     let text = water_and_gas(0.12, 0.1, true, tuyere);
     let case = sphdem::case::parse("tuyere.toml", &text, &[]).unwrap();
     let mut sim = Simulation::new(case);
-    let reach = sim.setup.contact.expect("water and gas meet by DEM").reach;
+    let reach = sim
+        .setup
+        .contact
+        .as_ref()
+        .expect("water and gas meet by DEM")
+        .reach;
     let water = sim.state.fluid[0].len();
     let mut closest = f64::INFINITY;
     while sim.state.time < 0.15 {

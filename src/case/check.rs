@@ -51,6 +51,7 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
                 "a phase always sums itself by SPH: name two different phases".into(),
             );
         }
+        it.check(i, &c.dem)?;
     }
     check_starts(c)?;
     check_sources(c)?;
@@ -355,6 +356,19 @@ phases = ["water", "boundary"]
             .map(|e| e.key)
     }
 
+    /// A pair's contact constants belong to a DEM pair only.
+    #[test]
+    fn contact_constants_on_a_pair_that_is_not_dem_are_refused() {
+        let text = CASE.replace("model = \"dem\"", "model = \"sph\"\nfriction = 0.0");
+        let e = parse_settings("case.toml", &text, &[]).unwrap_err();
+        assert_eq!(e.key, "interaction.0.friction", "{}", e.message);
+        assert!(
+            e.message.contains("only to model = \"dem\""),
+            "{}",
+            e.message
+        );
+    }
+
     #[test]
     fn a_complete_case_passes() {
         parse_settings("case.toml", CASE, &[]).unwrap();
@@ -423,6 +437,8 @@ phases = ["water", "boundary"]
                 "interaction.0.phases=[\"air\", \"air\"]",
                 "interaction.0.phases",
             ),
+            ("interaction.0.friction=-0.5", "interaction.0.friction"),
+            ("interaction.0.stiffness=0.0", "interaction.0.stiffness"),
             ("fill.0.phase=\"oil\"", "fill.0.phase"),
             ("fill.0.height=inf", "fill.0.height"),
             ("boundary.shape=\"none\"", "fill.0"),

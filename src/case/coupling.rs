@@ -24,11 +24,64 @@ pub enum PairModel {
     None,
 }
 
+/// One `[[interaction]]`: the model of a phase pair and, for a DEM pair,
+/// the `[dem]` contact constants this pair sets for itself (a bubble in
+/// water slides without friction where a jet's gas on the bath does not).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InteractionCfg {
     pub phases: [String; 2],
     pub model: PairModel,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+}
+
+impl InteractionCfg {
+    /// The keys this entry sets of `[dem]`'s contact constants.
+    fn overrides(&self) -> [(&'static str, Option<f64>); 3] {
+        [
+            ("stiffness", self.stiffness),
+            ("damping", self.damping),
+            ("friction", self.friction),
+        ]
+    }
+
+    /// Whether this entry is about phases `a` and `b`, in either order.
+    pub fn pairs(&self, a: &str, b: &str) -> bool {
+        (self.phases[0] == a && self.phases[1] == b) || (self.phases[0] == b && self.phases[1] == a)
+    }
+
+    /// `dem` with this entry's overrides applied.
+    pub fn contact(&self, dem: &DemCfg) -> DemCfg {
+        DemCfg {
+            stiffness: self.stiffness.unwrap_or(dem.stiffness),
+            damping: self.damping.unwrap_or(dem.damping),
+            friction: self.friction.unwrap_or(dem.friction),
+            ..dem.clone()
+        }
+    }
+
+    /// Contact constants only on a DEM pair, each in `[dem]`'s range; `i`
+    /// is the entry's index for the key.
+    pub(super) fn check(&self, i: usize, dem: &DemCfg) -> Result<(), Invalid> {
+        let index = i.to_string();
+        for (field, v) in self.overrides() {
+            if v.is_some() && self.model != PairModel::Dem {
+                return Err((
+                    key(&["interaction", &index, field]),
+                    format!(
+                        "a contact constant applies only to model = \"dem\", not {:?}",
+                        self.model
+                    ),
+                ));
+            }
+        }
+        self.contact(dem).check_at(&["interaction", &index])
+    }
 }
 
 /// The interface contact of thesis section 3.1 in its physically consistent
@@ -59,6 +112,11 @@ pub struct DemCfg {
 
 impl DemCfg {
     pub(super) fn check(&self) -> Result<(), Invalid> {
+        self.check_at(&["dem"])
+    }
+
+    /// Each constant in its range, an error naming the key under `table`.
+    fn check_at(&self, table: &[&str]) -> Result<(), Invalid> {
         for (field, v, ok, range) in [
             (
                 "radius_factor",
@@ -92,7 +150,8 @@ impl DemCfg {
             ),
         ] {
             if !ok {
-                return Err((key(&["dem", field]), format!("must be {range}, got {v}")));
+                let path: Vec<&str> = table.iter().copied().chain([field]).collect();
+                return Err((key(&path), format!("must be {range}, got {v}")));
             }
         }
         Ok(())

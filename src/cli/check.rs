@@ -173,13 +173,23 @@ fn print_limits(sim: &Simulation, fixed: Option<f64>) -> f64 {
         let step = fixed.unwrap_or(stable);
         let sub = l.dem_contact / sim.case.dem.steps_per_contact;
         println!(
-            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, K = {:.3e}, contact distance {:.4} m; sub-stepped, it does not limit dt): {} sub-steps of {:.3e} s per step",
+            "    DEM contact {:.3e}  (Hertz duration at twice the top speed, contact distance {:.4} m; sub-stepped, it does not limit dt): {} sub-steps of {:.3e} s per step",
             l.dem_contact,
-            c.stiffness,
             c.reach,
             (step / sub).ceil().max(1.0),
             sub
         );
+        for p in c.pairs() {
+            let name = |k: usize| &sim.case.phases[p.phases[k]].name;
+            println!(
+                "      {}-{}: K = {:.3e} N/m^1.5, damping {:.3e} N s/m^1.25, friction {}",
+                name(0),
+                name(1),
+                p.law.stiffness,
+                p.law.damping,
+                p.law.friction
+            );
+        }
     }
     println!("    binding: {binding}, {stable:.3e}");
     stable

@@ -9,7 +9,7 @@
 use super::ParticleSets;
 use crate::Real;
 use crate::particles::PhaseParticles;
-use crate::physics::contact::Contact;
+use crate::physics::contact::ContactLaws;
 use rayon::prelude::*;
 
 /// A partner as found: phase, index, periodic shift.
@@ -76,7 +76,7 @@ impl Contacts {
     /// next `dt`: closer than 2 r plus the distance two particles at the top
     /// speed close in `dt` (at most h, which the `DEM reach` limit keeps
     /// above that), from the current (sorted) arrays and cell lists.
-    pub fn build(&mut self, src: &ParticleSets, contact: &Contact, dt: Real) {
+    pub fn build(&mut self, src: &ParticleSets, contact: &ContactLaws, dt: Real) {
         let n_phases = src.fluid.len();
         self.members.clear();
         // Before the lance starts, no pair exists: nothing to look for.
@@ -145,7 +145,7 @@ impl Contacts {
     fn gather_partners(
         &mut self,
         src: &ParticleSets,
-        contact: &Contact,
+        contact: &ContactLaws,
         lists: &[Vec<(u32, Found)>],
         runs_of: &[std::ops::Range<usize>],
     ) {
@@ -190,15 +190,16 @@ impl Contacts {
 
     /// The contact step: a fraction `1 / steps_per_contact` of the shortest of
     /// the Hertz impact duration and the period of the deepest held contact.
-    pub fn sub_dt(&self, contact: &Contact, m_eff: Real, steps_per_contact: Real) -> Real {
+    pub fn sub_dt(&self, contact: &ContactLaws, steps_per_contact: Real) -> Real {
         let t = contact
-            .duration(m_eff, self.max_rel_speed)
-            .min(contact.period(m_eff, self.max_overlap));
+            .shortest_duration(self.max_rel_speed)
+            .min(contact.shortest_period(self.max_overlap));
         t / steps_per_contact
     }
 
-    fn compute_forces(&mut self, contact: &Contact, dt: Real) {
-        let (pos, vel, mass, start, partners) = (
+    fn compute_forces(&mut self, contact: &ContactLaws, dt: Real) {
+        let (members, pos, vel, mass, start, partners) = (
+            &self.members,
             &self.pos,
             &self.vel,
             &self.mass,
@@ -211,6 +212,7 @@ impl Contacts {
             .with_min_len(256)
             .for_each(|(k, out)| {
                 let (p, v, m) = (pos[k], vel[k], mass[k]);
+                let a = members[k].0 as usize;
                 let mut f = [0.0; 3];
                 for pt in &partners[start[k] as usize..start[k + 1] as usize] {
                     let l = pt.local as usize;
@@ -222,7 +224,8 @@ impl Contacts {
                     ];
                     let u = [v[0] - w[0], v[1] - w[1], v[2] - w[2]];
                     let m_eff = m * mass[l] / (m + mass[l]);
-                    let c = contact.force(d, u, m_eff, dt);
+                    let law = contact.between(a, members[l].0 as usize);
+                    let c = law.force(d, u, m_eff, dt);
                     f = [f[0] + c[0], f[1] + c[1], f[2] + c[2]];
                 }
                 *out = f;
@@ -235,7 +238,7 @@ impl Contacts {
     /// sub-steps. Returns nothing: write back with `store`.
     pub fn integrate(
         &mut self,
-        contact: &Contact,
+        contact: &ContactLaws,
         dt: Real,
         n: usize,
         slow: impl Fn(usize, usize) -> [Real; 3] + Sync,

@@ -79,6 +79,81 @@ impl Contact {
     }
 }
 
+/// One phase pair that meets by DEM.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactPair {
+    pub phases: [usize; 2],
+    pub law: Contact,
+    pub reduced_mass: Real,
+}
+
+/// The contact law of every phase pair that meets by DEM: `[dem]` with a
+/// pair's own `[[interaction]]` constants, and the pair's reduced mass for
+/// the contact's time scales. One contact distance for all (the list's
+/// reach).
+#[derive(Debug, Clone)]
+pub struct ContactLaws {
+    pub reach: Real,
+    /// law[a][b]: the law between phases a and b (symmetric); None where
+    /// they do not meet by DEM.
+    law: Vec<Vec<Option<Contact>>>,
+    /// Per DEM pair: its phases, its law and the reduced mass of its
+    /// particles.
+    pairs: Vec<ContactPair>,
+}
+
+impl ContactLaws {
+    /// `laws` gives (a, b, law, reduced mass) for every DEM pair a < b of
+    /// `n` phases; all laws share `reach`.
+    pub fn new(
+        n: usize,
+        reach: Real,
+        laws: impl IntoIterator<Item = (usize, usize, Contact, Real)>,
+    ) -> Self {
+        let mut law = vec![vec![None; n]; n];
+        let mut pairs = Vec::new();
+        for (a, b, c, m_eff) in laws {
+            law[a][b] = Some(c);
+            law[b][a] = Some(c);
+            pairs.push(ContactPair {
+                phases: [a, b],
+                law: c,
+                reduced_mass: m_eff,
+            });
+        }
+        Self { reach, law, pairs }
+    }
+
+    /// The law between phases `a` and `b`, which meet by DEM.
+    #[inline]
+    pub fn between(&self, a: usize, b: usize) -> &Contact {
+        self.law[a][b]
+            .as_ref()
+            .expect("a DEM pair of the interaction table")
+    }
+
+    /// Every DEM pair.
+    pub fn pairs(&self) -> &[ContactPair] {
+        &self.pairs
+    }
+
+    /// The shortest Hertz impact duration over the pairs at relative speed `v`.
+    pub fn shortest_duration(&self, v: Real) -> Real {
+        self.pairs
+            .iter()
+            .map(|p| p.law.duration(p.reduced_mass, v))
+            .fold(Real::INFINITY, Real::min)
+    }
+
+    /// The shortest period of a contact held at overlap `delta` over the pairs.
+    pub fn shortest_period(&self, delta: Real) -> Real {
+        self.pairs
+            .iter()
+            .map(|p| p.law.period(p.reduced_mass, delta))
+            .fold(Real::INFINITY, Real::min)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,6 +198,24 @@ mod tests {
         // A light pair cannot be reversed within one step.
         let f = c.force(d, [2.0, 0.0, 0.0], 1e-6, 1e-3);
         assert!((f[0] + 1e-6 * 2.0 / 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn each_pair_keeps_its_own_law_and_the_stiffest_sets_the_time_scale() {
+        let slippery = Contact {
+            friction: 0.0,
+            ..contact()
+        };
+        let stiff = Contact {
+            stiffness: 8e6,
+            ..contact()
+        };
+        let laws = ContactLaws::new(3, 0.025, [(0, 1, slippery, 1e-3), (0, 2, stiff, 1e-3)]);
+        assert_eq!(laws.between(1, 0).friction, 0.0);
+        assert_eq!(laws.between(2, 0).stiffness, 8e6);
+        assert_eq!(laws.shortest_duration(1.0), stiff.duration(1e-3, 1.0));
+        assert!(laws.shortest_duration(1.0) < slippery.duration(1e-3, 1.0));
+        assert_eq!(laws.shortest_period(1e-3), stiff.period(1e-3, 1e-3));
     }
 
     #[test]

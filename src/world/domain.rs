@@ -37,7 +37,7 @@ impl World {
                 fluid: &mut self.state.fluid,
                 gas: *a,
                 partners: &self.setup.interactions.dem[*a],
-                reach: self.setup.contact.map_or(0.0, |c| c.reach),
+                reach: self.setup.contact.as_ref().map_or(0.0, |c| c.reach),
                 search: self.case.kernel.h,
                 clear: 0.5 * self.case.phases[*a].spacing,
                 leaks: &leaks,

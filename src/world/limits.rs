@@ -111,7 +111,7 @@ impl World {
         let (dem_reach, dem_contact) = match &self.setup.contact {
             Some(c) if vmax > 0.0 => (
                 (self.case.kernel.h - c.reach) / (2.0 * vmax),
-                c.duration(self.setup.m_eff, 2.0 * vmax),
+                c.shortest_duration(2.0 * vmax),
             ),
             _ => (Real::INFINITY, Real::INFINITY),
         };

@@ -26,7 +26,7 @@ use crate::neighbors::{CellList, Grid, HitStore};
 use crate::passes::ParticleSets;
 use crate::passes::contacts::Contacts;
 use crate::physics::buoyancy::Immersion;
-use crate::physics::contact::Contact;
+use crate::physics::contact::ContactLaws;
 use crate::physics::numerics::Numerics;
 use crate::physics::phase::PhaseProps;
 use crate::vessel::Vessel;
@@ -37,10 +37,8 @@ pub struct Setup {
     pub props: Vec<PhaseProps>,
     pub interactions: Interactions,
     pub grid: Grid,
-    /// The DEM contact law, when a pair of phases meets by DEM.
-    pub contact: Option<Contact>,
-    /// Smallest reduced mass of a DEM phase pair: the shortest contact.
-    pub m_eff: Real,
+    /// The DEM contact law of each pair of phases that meets by DEM.
+    pub contact: Option<ContactLaws>,
     pub numerics: Numerics,
     /// h_s = h / 2, the smoothing length of the time-step limits.
     pub hs: Real,

@@ -36,11 +36,11 @@ impl World {
     /// Lists the particles with a DEM partner in reach this step, from the
     /// arrays and cell lists the last evaluation sorted.
     pub fn list_contacts(&mut self, dt: Real) {
-        let Some(contact) = self.setup.contact else {
+        let Some(contact) = &self.setup.contact else {
             return;
         };
         let mut contacts = std::mem::take(&mut self.work.contacts);
-        contacts.build(&self.sets(), &contact, dt);
+        contacts.build(&self.sets(), contact, dt);
         self.work.contacts = contacts;
     }
 
@@ -55,17 +55,17 @@ impl World {
         advance: impl Fn(&mut [Real; 3], &mut [Real; 3], [Real; 3], Real) + Sync,
     ) {
         self.state.dem_substeps = 0;
-        let Some(contact) = self.setup.contact else {
+        let Some(contact) = &self.setup.contact else {
             return;
         };
         let contacts = &mut self.work.contacts;
         if contacts.is_empty() {
             return;
         }
-        let sub = contacts.sub_dt(&contact, self.setup.m_eff, self.case.dem.steps_per_contact);
+        let sub = contacts.sub_dt(contact, self.case.dem.steps_per_contact);
         let n = ((dt / sub).ceil() as usize).max(1);
         let fluid = &self.state.fluid;
-        contacts.integrate(&contact, dt, n, |a, i| slow(fluid, a, i), advance);
+        contacts.integrate(contact, dt, n, |a, i| slow(fluid, a, i), advance);
         contacts.store(&mut self.state.fluid);
         self.state.dem_substeps = n;
     }

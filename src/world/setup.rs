@@ -4,14 +4,14 @@
 
 use super::{Setup, State, Workspace, World};
 use crate::Real;
-use crate::case::{Case, PhaseCfg, PhaseKind};
+use crate::case::{Case, PairModel, PhaseCfg, PhaseKind};
 use crate::geometry;
 use crate::interaction::Interactions;
 use crate::measures;
 use crate::mixing;
 use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
-use crate::physics::contact::Contact;
+use crate::physics::contact::{Contact, ContactLaws};
 use crate::physics::eos::Eos;
 use crate::physics::numerics::Numerics;
 use crate::physics::pair::PairTerms;
@@ -59,9 +59,9 @@ impl World {
             walls(&case, &vessel, &grid, wall_spacing, periodic);
         let n = case.phases.len();
         let interactions = Interactions::of(&case);
-        let contact = interactions.any_dem().then(|| Contact::new(&case.dem, h));
-        let masses: Vec<Real> = props.iter().map(|p| p.mass).collect();
-        let m_eff = interactions.smallest_reduced_mass(&masses);
+        let contact = interactions
+            .any_dem()
+            .then(|| contact_laws(&case, &interactions, &props, h));
         let c_max = props
             .iter()
             .map(|p| p.eos.sound_speed())
@@ -103,7 +103,6 @@ impl World {
             interactions,
             grid,
             contact,
-            m_eff,
             numerics,
             hs: 0.5 * h,
             max_speed,
@@ -464,4 +463,31 @@ fn emitters(
         out.push((a, e));
     }
     Ok(out)
+}
+
+/// Each DEM pair's contact law (`[dem]` with the pair's `[[interaction]]`
+/// constants, the last entry naming it) and the reduced mass of its
+/// particles.
+fn contact_laws(
+    case: &Case,
+    interactions: &Interactions,
+    props: &[PhaseProps],
+    h: Real,
+) -> ContactLaws {
+    let n = props.len();
+    let laws = (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+        .filter(|&(a, b)| interactions.table[a][b] == PairModel::Dem)
+        .map(|(a, b)| {
+            let (na, nb) = (&case.phases[a].name, &case.phases[b].name);
+            let cfg = case
+                .interactions
+                .iter()
+                .rev()
+                .find(|it| it.pairs(na, nb))
+                .map_or_else(|| case.dem.clone(), |it| it.contact(&case.dem));
+            let (ma, mb) = (props[a].mass, props[b].mass);
+            (a, b, Contact::new(&cfg, h), ma * mb / (ma + mb))
+        });
+    ContactLaws::new(n, 2.0 * case.dem.radius_factor * h, laws)
 }
