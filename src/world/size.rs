@@ -3,7 +3,7 @@
 //! nozzle otherwise allocate until the process aborts (issue 17).
 
 use crate::Real;
-use crate::case::{Case, ConverterCfg, Shape};
+use crate::case::{Case, ConverterCfg, DrumCfg, Shape};
 
 /// Bytes a particle costs, fluid and walls with their workspace: 228 at
 /// 1 M particles, 304 at 50 k (docs/performance.md), before a fluid
@@ -29,10 +29,9 @@ pub struct Size {
 }
 
 /// The particles a case starts with (blocks and `[[initial]]` rows
-/// exactly, fills as a converter's cross-sections or the vessel's bounding
-/// box up to their height), its
-/// wall particles (a converter's inner surface, or the vessel's bounding
-/// surface, times the layers), its
+/// exactly, fills as the converter's or drum's cross-sections, or a box,
+/// up to their height), its wall particles (the vessel's inner surface
+/// grown by the layers, times the layers), its
 /// grid cells, and the bytes they take. In floating point: nothing
 /// overflows, whatever the spacing.
 pub fn estimate(case: &Case) -> Size {
@@ -47,7 +46,7 @@ pub fn estimate(case: &Case) -> Size {
             .map(|a| ((max[a] - min[a]) / dx).max(0.0).floor())
             .product()
     };
-    let (lo, hi, area) = vessel_box(case);
+    let (lo, hi) = vessel_box(case);
     let blocks: Real = case
         .blocks
         .iter()
@@ -60,8 +59,10 @@ pub fn estimate(case: &Case) -> Size {
             let top = f.height.min(hi[2]);
             let bottom = f.from.unwrap_or(lo[2]).max(lo[2]);
             let dx = spacing(&f.phase);
-            match (&case.boundary.shape, &case.boundary.converter) {
-                (Shape::Converter, Some(c)) => converter_fill(c, bottom, top, dx),
+            let b = &case.boundary;
+            match (&b.shape, &b.converter, &b.drum) {
+                (Shape::Converter, Some(c), _) => converter_fill(c, bottom, top, dx),
+                (Shape::Drum, _, Some(d)) => drum_fill(d, bottom, top, dx),
                 _ => count([lo[0], lo[1], bottom], [hi[0], hi[1], top], dx),
             }
         })
@@ -75,10 +76,26 @@ pub fn estimate(case: &Case) -> Size {
         .fold(Real::INFINITY, Real::min);
     let ws = case.boundary.spacing.unwrap_or(min_spacing);
     let layers = case.boundary.layers as Real;
-    let walls = match (&case.boundary.shape, &case.boundary.converter) {
-        (Shape::None, _) => 0.0,
-        (Shape::Converter, Some(c)) => converter_area(c, layers * ws) * layers / (ws * ws),
-        _ => area * layers / (ws * ws),
+    let b = &case.boundary;
+    let walls = match (&b.shape, &b.converter, &b.drum) {
+        (Shape::None, ..) => 0.0,
+        (Shape::Converter, Some(c), _) => converter_area(c, layers * ws) * layers / (ws * ws),
+        (Shape::Drum, _, Some(d)) => drum_area(d, layers * ws) * layers / (ws * ws),
+        // A box: its wall lattice counted as `geometry::box_walls` lays it,
+        // interior points per axis and the layers beyond each walled face.
+        _ => {
+            let points = |a: usize, walled: bool| {
+                let n = ((hi[a] - lo[a]) / ws).round().max(1.0);
+                let faces = match a {
+                    _ if case.domain.is_periodic(a) => 0.0,
+                    2 if b.open_top => 1.0,
+                    _ => 2.0,
+                };
+                if walled { n + faces * layers } else { n }
+            };
+            let all: Real = (0..3).map(|a| points(a, true)).product();
+            all - (0..3).map(|a| points(a, false)).product::<Real>()
+        }
     };
     let d = &case.domain;
     let cells: Real = (0..3)
@@ -94,7 +111,8 @@ pub fn estimate(case: &Case) -> Size {
                 .iter()
                 .map(|t| disc(t.diameter, spacing(&t.phase))),
         )
-        .sum();
+        // A fold from +0: an empty sum of floats is -0, printed "-0".
+        .fold(0.0, |a, b| a + b);
     let bytes = (fluid + walls) * BYTES_PER_PARTICLE
         + cells * BYTES_PER_CELL * case.phases.len().max(1) as Real
         + exit_points * BYTES_PER_EXIT_POINT;
@@ -150,31 +168,60 @@ fn converter_area(c: &ConverterCfg, grow: Real) -> Real {
             .sum::<Real>()
 }
 
-/// The vessel's bounding box (the domain without one) and the area of its
-/// bounding surface.
-fn vessel_box(case: &Case) -> ([Real; 3], [Real; 3], Real) {
+/// At most the lattice points of spacing `dx` inside a drum between
+/// `bottom` and `top`: per layer, the widest chord of the drum's circle
+/// over the layer's height, plus one, times the points along its length.
+/// Sampled at no more than 1,000 layers, as `converter_fill`.
+fn drum_fill(d: &DrumCfg, bottom: Real, top: Real, dx: Real) -> Real {
+    let (lo, hi) = (d.centre[2] - d.radius, d.centre[2] + d.radius);
+    let (bottom, top) = (bottom.max(lo), top.min(hi));
+    let layers = ((top - bottom) / dx).max(0.0).floor();
+    if !layers.is_finite() || layers == 0.0 {
+        return 0.0;
+    }
+    let samples = layers.min(1000.0);
+    let step = (top - bottom) / samples;
+    let along = (d.length / dx).floor();
+    let per_sample: Real = (0..samples as usize)
+        .map(|k| {
+            let (za, zb) = (bottom + k as Real * step, bottom + (k + 1) as Real * step);
+            // The chord is widest at the level nearest the centre.
+            let z = d.centre[2].clamp(za, zb) - d.centre[2];
+            let chord = 2.0 * (d.radius * d.radius - z * z).max(0.0).sqrt();
+            (chord / dx + 1.0) * along
+        })
+        .sum();
+    per_sample * layers / samples
+}
+
+/// The area of a drum's inner surface grown by `grow` (the wall layers lie
+/// outside it): the mantle, and both end caps where it has them.
+fn drum_area(d: &DrumCfg, grow: Real) -> Real {
+    let r = d.radius + grow;
+    let caps = if d.end_caps { 2.0 } else { 0.0 };
+    2.0 * std::f64::consts::PI * r * (d.length + caps * grow) + caps * std::f64::consts::PI * r * r
+}
+
+/// The vessel's bounding box (the domain without one).
+fn vessel_box(case: &Case) -> ([Real; 3], [Real; 3]) {
     let b = &case.boundary;
-    let box_area = |lo: [Real; 3], hi: [Real; 3]| {
-        let e = [0, 1, 2].map(|a| (hi[a] - lo[a]).max(0.0));
-        2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0])
-    };
     match (&b.shape, &b.converter, &b.drum) {
         (Shape::Converter, Some(c), _) => {
             let r = c.barrel_radius.max(c.bottom_radius);
             let top = c.top_z.unwrap_or(c.barrel_top_z).max(c.barrel_top_z);
             let lo = [c.axis[0] - r, c.axis[1] - r, c.floor_z - c.dish_depth];
             let hi = [c.axis[0] + r, c.axis[1] + r, top];
-            (lo, hi, box_area(lo, hi))
+            (lo, hi)
         }
         (Shape::Drum, _, Some(dr)) => {
             let r = dr.radius;
             let l = 0.5 * dr.length;
             let lo = [0, 1, 2].map(|a| dr.centre[a] - r.max(l));
             let hi = [0, 1, 2].map(|a| dr.centre[a] + r.max(l));
-            (lo, hi, box_area(lo, hi))
+            (lo, hi)
         }
-        (Shape::Box, _, _) => (b.min, b.max, box_area(b.min, b.max)),
-        _ => (case.domain.min, case.domain.max, 0.0),
+        (Shape::Box, _, _) => (b.min, b.max),
+        _ => (case.domain.min, case.domain.max),
     }
 }
 
@@ -207,6 +254,33 @@ pub fn check_fits(size: &Size, available: Real) -> Result<(), String> {
 mod tests {
     use super::*;
 
+    const DRUM: &str = r#"
+[simulation]
+end_time = 1.0
+output_interval = 0.1
+[kernel]
+h = 0.01
+[domain]
+min = [-0.07, -0.03, -0.07]
+max = [0.07, 0.03, 0.07]
+[[phase]]
+name = "glycerol"
+rest_density = 1260.0
+spacing = 0.004
+sound_speed = 5.0
+[[fill]]
+phase = "glycerol"
+height = 0.01
+[boundary]
+shape = "drum"
+layers = 2
+spacing = 0.002
+[boundary.drum]
+centre = [0.0, 0.0, 0.0]
+radius = 0.05
+length = 0.04
+"#;
+
     #[test]
     fn a_case_that_cannot_fit_is_refused_and_an_example_fits() {
         let text = crate::examples::find("converter-water").unwrap();
@@ -223,6 +297,26 @@ mod tests {
             "{size:?}"
         );
         assert!(check_fits(&size, 1e9).is_ok());
+        // A drum (the drum test's, with end caps and 5 mm walls) and a box
+        // (the dam break): each bounds what is built within 30 %.
+        let drum = crate::case::parse("drum.toml", DRUM, &[]).unwrap();
+        let dam = crate::examples::find("dam-break").unwrap();
+        let dam = crate::case::parse("dam-break.toml", dam, &[]).unwrap();
+        for case in [drum, dam] {
+            let size = estimate(&case);
+            let sim = crate::simulation::Simulation::new(case);
+            let fluid = sim.state.fluid.iter().map(|f| f.len()).sum::<usize>() as Real;
+            let walls = sim.state.boundary.len() as Real;
+            println!("{size:?}: built {fluid} fluid, {walls} walls");
+            assert!(
+                size.fluid >= fluid && size.fluid < 1.3 * fluid,
+                "{size:?} {fluid}"
+            );
+            assert!(
+                size.walls >= walls && size.walls < 1.3 * walls,
+                "{size:?} {walls}"
+            );
+        }
         let sets = [crate::case::Override::parse("phase.0.spacing=1e-5").unwrap()];
         let tiny = crate::case::parse("converter-water.toml", text, &sets).unwrap();
         let e = check_fits(&estimate(&tiny), 24e9).unwrap_err();
