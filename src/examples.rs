@@ -42,6 +42,11 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
         include_str!("../examples/converter-fill.toml"),
     ),
     (
+        "converter-water-combined",
+        "combined blowing: the converter-water lance and four bottom tuyeres (the bubbles do not rise yet), 1 s",
+        include_str!("../examples/converter-water-combined.toml"),
+    ),
+    (
         "ladle-water",
         "a gas-stirred ladle water model: one bottom nozzle blows into a 0.3 m cylinder of water, 2 s (it delivers about 80 % of its rate yet)",
         include_str!("../examples/ladle-water.toml"),

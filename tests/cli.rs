@@ -628,6 +628,7 @@ fn check_reports_the_interface_and_the_jet() {
         "converter-thesis",
         "converter-fill",
         "ladle-water",
+        "converter-water-combined",
     ] {
         assert!(list.contains(name), "{list}");
     }
