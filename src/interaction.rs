@@ -17,13 +17,17 @@ pub struct Interactions {
     pub dem: Vec<Vec<usize>>,
     /// buoyancy[a]: the liquid phases whose pressure lifts gas phase a.
     pub buoyancy: Vec<Vec<usize>>,
+    /// drag[a]: the liquid phases gas phase a is dispersed in as bubbles
+    /// (their drag; the liquids' drag[b] lists those gases back).
+    pub drag: Vec<Vec<usize>>,
 }
 
 impl Interactions {
     /// Pure SPH puts every pair in the SPH sums; SPH-DEM keeps SPH between
     /// phases of one kind (steel and slag) and puts DEM between a liquid and
     /// a gas; `[[interaction]]` entries override single pairs. Buoyancy
-    /// (`dem.buoyancy`) lifts a gas by the liquids it meets by DEM.
+    /// (`dem.buoyancy`) lifts a gas by the liquids it meets by DEM or is
+    /// dispersed in; a dispersed gas is also dragged by its liquid.
     pub fn of(case: &Case) -> Self {
         let kinds: Vec<PhaseKind> = case.phases.iter().map(|p| p.kind).collect();
         let n = kinds.len();
@@ -63,10 +67,16 @@ impl Interactions {
                 if !case.dem.buoyancy || kinds[a] != PhaseKind::Gas {
                     return Vec::new();
                 }
-                dem[a]
-                    .iter()
-                    .copied()
+                (0..n)
                     .filter(|&b| kinds[b] == PhaseKind::Liquid)
+                    .filter(|&b| matches!(table[a][b], PairModel::Dem | PairModel::Dispersed))
+                    .collect()
+            })
+            .collect();
+        let drag = (0..n)
+            .map(|a| {
+                (0..n)
+                    .filter(|&b| table[a][b] == PairModel::Dispersed)
                     .collect()
             })
             .collect();
@@ -75,6 +85,7 @@ impl Interactions {
             sph,
             dem,
             buoyancy,
+            drag,
         }
     }
 

@@ -1253,9 +1253,11 @@ fn a_read_only_output_folder_is_refused_and_left_intact() {
 }
 
 /// A tuyere blows into the bath from below; one above the still bath blows
-/// into the head space, and `check` says so by name.
+/// into the head space, and one whose gas meets the bath by the DEM
+/// contact stalls by its exit: `check` says so by name, and is quiet for a
+/// tuyere under the bath whose gas is dispersed in it.
 #[test]
-fn check_warns_of_a_tuyere_above_the_bath() {
+fn check_warns_of_a_tuyere_above_the_bath_or_caged_by_the_contact() {
     let dir = tempdir("tuyerecheck");
     assert!(
         sphdem(&["init", "converter-water", "."], &dir)
@@ -1267,6 +1269,17 @@ fn check_warns_of_a_tuyere_above_the_bath() {
         + "\n[[tuyere]]\nphase = \"gas\"\nposition = [0.0, 0.0, 0.08]\ndiameter = 0.01\nspeed = 5.0\nmass_rate = 1.0e-4\n";
     std::fs::write(&path, text).unwrap();
     let o = sphdem(&["check", "converter-water.toml"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        out.contains("warning: tuyere.0: its gas meets `water` by the DEM contact"),
+        "{out}"
+    );
+    let dispersed = dir.join("dispersed.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "\n[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n";
+    std::fs::write(&dispersed, text).unwrap();
+    let o = sphdem(&["check", "dispersed.toml"], &dir);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!out.contains("warning: tuyere"), "{out}");

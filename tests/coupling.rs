@@ -459,6 +459,102 @@ damping = 5.0
     }
 }
 
+/// A gas dispersed in water (`"dispersed"`): one bubble of a particle's
+/// volume (10 mm cube, d = 12.4 mm) released 30 mm above the floor of a
+/// 0.2 m column rises at its terminal speed, Davies & Taylor's (1950)
+/// 0.71 sqrt(g d) = 0.247 m/s, within 15 % (mean over 0.06-0.16 m), and
+/// leaves at the surface. Met by the DEM contact instead, the same bubble
+/// must push the water's particles aside one by one and stalls (0.04 ->
+/// 0.064 m in 0.5 s, rising at 0.01-0.02 m/s by then).
+#[test]
+fn a_dispersed_bubble_rises_at_its_terminal_speed() {
+    let extra = "[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n[[tuyere]]\nphase = \"gas\"\nposition = [0.05, 0.05, 0.03]\ndiameter = 0.005\nspeed = 0.1\nrate = 9.0\nend_time = 0.15\n";
+    let case = common::case(&water_and_gas(0.1, 0.2, true, extra));
+    let mut sim = Simulation::new(case);
+    let (mut low, mut high) = (None, None);
+    while sim.state.time < 1.2 && high.is_none() {
+        sim.step().unwrap();
+        let g = &sim.state.fluid[1];
+        if g.len() == 1 {
+            let (z, t) = (g.pos.z[0], sim.state.time);
+            if low.is_none() && z > 0.06 {
+                low = Some((z, t));
+            }
+            if z > 0.16 {
+                high = Some((z, t));
+            }
+        }
+    }
+    assert_eq!(sim.state.seeded[1], 1, "one bubble: {:?}", sim.state.seeded);
+    let ((z0, t0), (z1, t1)) = (
+        low.expect("rises past 0.06 m"),
+        high.expect("rises past 0.16 m"),
+    );
+    let speed = (z1 - z0) / (t1 - t0);
+    let d = (6.0e-6 / std::f64::consts::PI).cbrt();
+    let davies_taylor = 0.71 * (9.81 * d).sqrt();
+    println!("rise {speed:.3} m/s against {davies_taylor:.3} (Davies & Taylor)");
+    assert!((speed / davies_taylor - 1.0).abs() < 0.15, "{speed}");
+    assert_eq!(sim.state.leaked, [0, 0]);
+}
+
+/// The drag between a dispersed gas and its liquid is an exchange: in a
+/// periodic box of water at zero gravity, buoyancy (and so the added mass)
+/// off, a bubble fired at 10 m/s slows to the water's speed within 0.2 s,
+/// and the momentum of the water and the bubble stays what the tuyere
+/// gave it, to round-off.
+#[test]
+fn a_dispersed_bubbles_drag_hands_its_momentum_to_the_liquid() {
+    let extra = "[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n[[tuyere]]\nphase = \"gas\"\nposition = [0.05, 0.05, 0.03]\ndiameter = 0.005\nspeed = 10.0\nrate = 900.0\nend_time = 0.0015\n";
+    // Periodic on every axis, no walls: nothing outside exchanges
+    // momentum with the water, and its pressure is uniform.
+    let text = water_and_gas(0.1, 0.1, false, extra)
+        .replace(
+            "[simulation]\n",
+            "[simulation]\ngravity = [0.0, 0.0, 0.0]\n",
+        )
+        .replace("friction = 0.0\n", "friction = 0.0\nbuoyancy = false\n")
+        .replace(
+            "max = [0.1, 0.1, 0.3]\n[[phase]]",
+            "max = [0.1, 0.1, 0.1]\nperiodic = [\"x\", \"y\", \"z\"]\n[[phase]]",
+        );
+    let text = text[..text.find("[boundary]").unwrap()].to_string()
+        + &text[text.find("[[interaction]]").unwrap()..];
+    let case = common::case(&text);
+    let mut sim = Simulation::new(case);
+    let momentum = |sim: &Simulation| {
+        let mut p = [0.0; 3];
+        for (a, f) in sim.state.fluid.iter().enumerate() {
+            let m = sim.setup.props[a].mass;
+            for i in 0..f.len() {
+                let v = f.vel.get(i);
+                let k = m * (f.inertia[i] + f.added_mass[i]);
+                for c in 0..3 {
+                    p[c] += k * v[c];
+                }
+            }
+        }
+        p
+    };
+    while sim.state.fluid[1].is_empty() {
+        sim.step().unwrap();
+    }
+    sim.step().unwrap();
+    let (p0, v0) = (momentum(&sim), sim.state.fluid[1].vel.z[0]);
+    let m_gas = sim.setup.props[1].mass * (1.0 + sim.state.fluid[1].added_mass[0]);
+    while sim.state.time < 0.2 {
+        sim.step().unwrap();
+    }
+    let (p1, v1) = (momentum(&sim), sim.state.fluid[1].vel.z[0]);
+    let drift = (0..3).map(|c| (p1[c] - p0[c]).abs()).fold(0.0, f64::max) / (m_gas * v0);
+    println!("bubble {v0:.3} -> {v1:.4} m/s; momentum drift {drift:.2e} of its own");
+    assert!(
+        v0 > 0.01 && v1.abs() < 0.1 * v0,
+        "the drag slows the bubble"
+    );
+    assert!(drift < 1e-9, "{drift}");
+}
+
 /// A tuyere under a bath makes room for its gas (`world::room`): each
 /// particle it seeds starts with no water inside the DEM reach, the water
 /// moved out of it stays in the vessel, nothing leaks, and every particle
@@ -505,11 +601,15 @@ fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
     assert_eq!(sim.state.fluid[0].len(), water);
 }
 
-/// Bottom stirring (issue 15 item 3): the `ladle-water` example's tuyere
-/// delivers its mass rate within 5 % over its first second, and the gas
-/// that reaches the surface leaves the bath.
+/// Bottom stirring (issue 15 item 3): the `ladle-water` example's tuyere,
+/// its air dispersed in the water, delivers its mass rate within 5 % over
+/// its first second (24 of 24.7), the bubbles rise (0.32 m/s on average at
+/// the end, over half a lone bubble's terminal speed) and the gas that
+/// reaches the surface leaves the bath (8 by then). Met by the DEM contact
+/// instead, the gas pushed the water aside particle by particle, clumped
+/// and stalled by the exit: 81 % delivered, none at the surface (61 % at
+/// 10 mm, the gas on the floor). About 2.5 min.
 #[test]
-#[ignore = "measured (docs/validation.md, \"A tuyere inside a bath\"): 20 particles of the 24.7 due in the first second (81 %; 61 % at 10 mm, where the gas stays on the floor), 15 distinct positions among them (clumps); none of the gas has left by 1.5 s (the highest at 0.28 m, under the 0.32 m surface); about 5 min"]
 fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
     let text = sphdem::examples::find("ladle-water").unwrap();
     let case = sphdem::case::parse(
@@ -524,13 +624,23 @@ fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
     }
     let rate = sim.state.emitters[0].1.particle_rate();
     let (seeded, left) = (sim.state.seeded[1], sim.state.deleted[1]);
-    println!("seeded {seeded} of {:.1} due; gas left {left}", rate * 1.0);
+    let g = &sim.state.fluid[1];
+    let rise = (0..g.len()).map(|i| g.vel.z[i]).sum::<f64>() / g.len() as f64;
+    // A bubble of the gas particle's volume (d = 18.6 mm) rises at
+    // 0.71 sqrt(g d) = 0.30 m/s (Davies & Taylor 1950), faster in the plume.
+    let d = (6.0 * 0.015_f64.powi(3) / std::f64::consts::PI).cbrt();
+    let terminal = 0.71 * (9.81 * d).sqrt();
+    println!(
+        "seeded {seeded} of {:.1} due; gas left {left}; the gas present rises at {rise:.3} m/s ({terminal:.3} terminal)",
+        rate * 1.0
+    );
     assert_eq!(sim.state.deleted[0], 0, "no water leaves");
     assert!(
         (seeded as f64 / rate - 1.0).abs() < 0.05,
         "the rate delivered"
     );
     assert!(left > 0, "gas leaves at the surface");
+    assert!(rise > 0.5 * terminal, "the gas rises: {rise} m/s");
 }
 
 /// A degassing gas (`degas`) leaves once it lies above the still level with

@@ -3,7 +3,7 @@
 //! the checks across tables: phase names that must exist, a fill that needs
 //! a vessel, a lance height that needs a bath.
 
-use super::{Case, PhaseKind, Shape};
+use super::{Case, PairModel, PhaseKind, Shape};
 
 /// The key path (e.g. ["phase", "0", "viscosity"]) and message of a problem.
 pub type Invalid = (Vec<String>, String);
@@ -52,6 +52,17 @@ pub fn check(c: &Case) -> Result<(), Invalid> {
             );
         }
         it.check(i, &c.dem)?;
+        if it.model == PairModel::Dispersed {
+            let kinds: Vec<PhaseKind> = (it.phases.iter())
+                .filter_map(|n| c.phases.iter().find(|p| &p.name == n).map(|p| p.kind))
+                .collect();
+            if !(kinds.contains(&PhaseKind::Gas) && kinds.contains(&PhaseKind::Liquid)) {
+                return bad(
+                    &["interaction", &i.to_string(), "model"],
+                    "\"dispersed\" puts a gas as bubbles into a liquid: name one gas and one liquid".into(),
+                );
+            }
+        }
     }
     check_starts(c)?;
     check_sources(c)?;

@@ -22,6 +22,12 @@ pub enum PairModel {
     Sph,
     Dem,
     None,
+    /// A gas dispersed in a liquid as bubbles smaller than the liquid's
+    /// resolution (a tuyere's plume): no contact, the gas moves through the
+    /// liquid under its buoyancy and added mass and the drag of a bubble of
+    /// its particle's volume, whose reaction the liquid feels
+    /// (`physics::drag`).
+    Dispersed,
 }
 
 /// One `[[interaction]]`: the model of a phase pair and, for a DEM pair,

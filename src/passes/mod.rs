@@ -7,6 +7,7 @@
 pub mod buoyancy;
 pub mod contacts;
 pub mod density;
+pub mod drag;
 pub mod forces;
 pub mod rates;
 

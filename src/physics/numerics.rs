@@ -18,6 +18,12 @@ pub struct Numerics {
     /// liquid its cell displaces (`physics::buoyancy`): 1/2, a sphere's
     /// (Lamb 1932, Hydrodynamics, art. 92). Default 0.5.
     pub added_mass_coefficient: Real,
+    /// The drag coefficient of a dispersed bubble (`physics::drag`): 8/3,
+    /// the spherical-cap bubble's, with which its terminal speed is Davies
+    /// & Taylor's (1950) 0.71 sqrt(g d) (Clift, Grace & Weber 1978, Bubbles,
+    /// Drops and Particles, ch. 8: bubbles of d above about 5 mm in water,
+    /// Eotvos number above 40, tend to it). Default 8/3.
+    pub bubble_drag_coefficient: Real,
     /// The last stretch of a lance jet before the still bath, in kernel
     /// radii h, over which its particles take the free jet's entrained
     /// inertia (`physics::entrainment`): one h, the reach of the bath's
@@ -78,6 +84,7 @@ impl Default for Numerics {
         Self {
             density_floor: 0.5,
             added_mass_coefficient: 0.5,
+            bubble_drag_coefficient: 8.0 / 3.0,
             entrainment_stretch: 1.0,
             no_slip_ratio_cap: 1.0,
             wall_normal_slack_gas: 0.25,

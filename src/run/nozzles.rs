@@ -4,6 +4,7 @@
 //! a run writes them to `nozzles.csv` (which `sphdem plot` reads for the
 //! bands), and diagnostics.csv has a cavity depth column per landing.
 
+use crate::case::PhaseKind;
 use crate::measures;
 use crate::simulation::Simulation;
 use crate::sources::{JetBand, Landing};
@@ -111,8 +112,10 @@ pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
     rows
 }
 
-/// A warning for each nozzle whose jet misses the bath, and for each
-/// tuyere above it (bottom stirring that stirs nothing).
+/// A warning for each nozzle whose jet misses the bath, for each tuyere
+/// above it (bottom stirring that stirs nothing), and for each tuyere
+/// under it whose gas meets a liquid by the DEM contact (its bubbles of one
+/// particle stall by the exit).
 pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
     let Some(level) = sim.state.bath_level else {
         return Vec::new();
@@ -125,6 +128,19 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
                  it blows into the head space, not the bath",
                 t.position[2]
             )
+        });
+    let interactions = &sim.setup.interactions;
+    let phase = |name: &str| sim.case.phase_index(name).expect("checked phase name");
+    let caged = (sim.case.tuyeres.iter().enumerate())
+        .filter(|(_, t)| t.position[2] <= level)
+        .filter_map(move |(k, t)| {
+            let a = phase(&t.phase);
+            let liquid = (interactions.dem[a].iter())
+                .find(|&&b| sim.case.phases[b].kind == PhaseKind::Liquid)?;
+            Some(format!(
+                "tuyere.{k}: its gas meets `{}` by the DEM contact: a bubble one particle wide must push the liquid aside particle by particle and stalls by the exit; [[interaction]] model = \"dispersed\" for `{}` and `{}` makes it a dispersed phase that rises (README, `[[tuyere]]`)",
+                sim.case.phases[*liquid].name, t.phase, sim.case.phases[*liquid].name
+            ))
         });
     jets.iter()
         .filter_map(|j| {
@@ -143,6 +159,7 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
             }
         })
         .chain(above)
+        .chain(caged)
         .collect()
 }
 

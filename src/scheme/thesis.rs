@@ -88,7 +88,7 @@ impl TimeScheme for Thesis {
     /// s - 1's forces, whose neighbours lie in layers s - 2 to s, all summed
     /// by then. The force pass searches nothing, and only two layers' lists
     /// are held. Then buoyancy.
-    fn evaluate(&self, w: &mut World, _dt: Real) {
+    fn evaluate(&self, w: &mut World, dt: Real) {
         let t0 = Instant::now();
         w.sort_by_cells();
         w.timers.neighbours += t0.elapsed();
@@ -172,6 +172,7 @@ impl TimeScheme for Thesis {
         w.work.kept = kept;
         let t = Instant::now();
         w.buoyancy(&self.pairs);
+        w.drag(&self.pairs, dt);
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.density += density_time;

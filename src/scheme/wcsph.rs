@@ -163,6 +163,7 @@ impl TimeScheme for Wcsph {
             w.state.fluid[a].surface = surface;
         }
         w.buoyancy(&self.pairs);
+        w.drag(&self.pairs, dt);
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.neighbours += t1 - t0;

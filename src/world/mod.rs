@@ -84,6 +84,14 @@ pub struct Workspace {
     /// pass, the liquid's coverage, the momentum released to the liquid;
     /// and the liquid's velocity change.
     buoyancy: BuoyancyScratch,
+    /// The drag's per-bubble force and liquid coverage.
+    drag: DragScratch,
+}
+
+#[derive(Default)]
+struct DragScratch {
+    force: Vec<[Real; 3]>,
+    coverage: Vec<Real>,
 }
 
 #[derive(Default)]

@@ -6,7 +6,9 @@ use super::World;
 use crate::Real;
 use crate::particles::{self, PhaseParticles};
 use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
+use crate::passes::drag::{drag_pass, reaction_pass};
 use crate::physics::buoyancy::{Immersion, hand_over};
+use crate::physics::drag::BubbleDrag;
 use crate::physics::pair::PairTerms;
 
 impl World {
@@ -166,6 +168,68 @@ impl World {
                 }
             }
             self.work.buoyancy = scratch;
+        }
+        self.work.immersion = Some(immersion);
+    }
+
+    /// The drag between each gas dispersed in liquids and those liquids
+    /// (the interaction table's `drag`), with the scheme's density kernel:
+    /// on the bubbles, then the reaction on the liquids; `dt` the step just
+    /// taken (0 at the start). After `buoyancy`, whose immersion table and
+    /// added mass it reads.
+    pub fn drag(&mut self, model: &impl PairTerms, dt: Real) {
+        let h = self.case.kernel.h;
+        let immersion = self
+            .work
+            .immersion
+            .take()
+            .unwrap_or_else(|| Immersion::new(h, |r2| model.density_w(r2)));
+        let cd = self.setup.numerics.bubble_drag_coefficient;
+        for a in 0..self.state.fluid.len() {
+            let liquids = self.setup.interactions.drag[a].clone();
+            if liquids.is_empty() || self.state.fluid[a].is_empty() {
+                continue;
+            }
+            let rho_l = liquids
+                .iter()
+                .map(|&b| self.setup.props[b].rest_density)
+                .fold(0.0, Real::max);
+            let props = &self.setup.props[a];
+            let law = BubbleDrag::new(props.mass / props.rest_density, rho_l, cd);
+            let n = self.state.fluid[a].len();
+            let mut scratch = std::mem::take(&mut self.work.drag);
+            scratch.force.clear();
+            scratch.force.resize(n, [0.0; 3]);
+            scratch.coverage.clear();
+            scratch.coverage.resize(n, 0.0);
+            let mut acc = std::mem::take(&mut self.state.fluid[a].acc);
+            let spacing = self.case.phases[a].spacing;
+            drag_pass(
+                model,
+                &self.sets(),
+                a,
+                &liquids,
+                (&law, &immersion, spacing),
+                dt,
+                &mut acc,
+                &mut scratch.force,
+                &mut scratch.coverage,
+            );
+            self.state.fluid[a].acc = acc;
+            for b in liquids {
+                let mut acc = std::mem::take(&mut self.state.fluid[b].acc);
+                reaction_pass(
+                    model,
+                    &self.sets(),
+                    b,
+                    a,
+                    &scratch.force,
+                    &scratch.coverage,
+                    &mut acc,
+                );
+                self.state.fluid[b].acc = acc;
+            }
+            self.work.drag = scratch;
         }
         self.work.immersion = Some(immersion);
     }
