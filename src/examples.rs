@@ -48,7 +48,7 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "ladle-water",
-        "a gas-stirred ladle water model: one bottom nozzle blows into a 0.3 m cylinder of water, 2 s (it delivers about 80 % of its rate yet)",
+        "a gas-stirred ladle water model: one bottom nozzle blows air, dispersed as bubbles, into a 0.3 m cylinder of water, 2 s",
         include_str!("../examples/ladle-water.toml"),
     ),
     (

@@ -74,3 +74,74 @@ fn sph_dem_results_do_not_depend_on_the_thread_count() {
         }
     }
 }
+
+/// Bubbles dispersed in water (their drag on the water and its reaction,
+/// gathered in two passes): the same state with 1 and 2 threads.
+#[test]
+fn dispersed_bubbles_do_not_depend_on_the_thread_count() {
+    let text = r#"
+[simulation]
+end_time = 1.0
+output_interval = 1.0
+dt = 2.0e-4
+[kernel]
+h = 0.025
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.2]
+[[phase]]
+name = "water"
+rest_density = 998.0
+spacing = 0.01
+sound_speed = 15.0
+[[phase]]
+name = "air"
+kind = "gas"
+rest_density = 1.2
+spacing = 0.01
+eos = "ideal-gas"
+stiffness = 400.0
+[[interaction]]
+phases = ["water", "air"]
+model = "dispersed"
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.1]
+[[tuyere]]
+phase = "air"
+position = [0.05, 0.05, 0.02]
+diameter = 0.035
+speed = 1.0
+rate = 700.0
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.1, 0.2]
+open_top = true
+"#;
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut sim = Simulation::new(common::case(text));
+            for _ in 0..100 {
+                sim.step().unwrap();
+            }
+            sim
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(
+        a.state.fluid[1].len() >= 7,
+        "{} bubbles",
+        a.state.fluid[1].len()
+    );
+    for (fa, fb) in a.state.fluid.iter().zip(&b.state.fluid) {
+        assert_eq!(fa.pos, fb.pos, "positions");
+        assert_eq!(fa.vel, fb.vel, "velocities");
+        assert_eq!(fa.acc, fb.acc, "accelerations");
+    }
+}

@@ -122,6 +122,12 @@ fn a_resumed_run_writes_what_an_uninterrupted_one_writes() {
             jet_case("wcsph")
                 + "[[tracer]]\nphase = \"water\"\nmin = [-0.09, -0.09, 0.0]\nmax = [0.0, 0.09, 0.06]\n[mixing]\nphase = \"water\"\nprobes = [[-0.03, 0.0, 0.03], [0.03, 0.0, 0.03]]\n",
         ),
+        // The jet's gas dispersed in the water: the drag and its reaction.
+        (
+            "jet-dispersed",
+            jet_case("wcsph")
+                + "[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n",
+        ),
     ];
     for (name, text) in cases {
         let case = dir.join(format!("{name}.toml"));
