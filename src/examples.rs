@@ -43,7 +43,7 @@ pub const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "converter-water-combined",
-        "combined blowing: the converter-water lance and four bottom tuyeres (the bubbles do not rise yet), 1 s",
+        "combined blowing: the converter-water lance and four bottom tuyeres whose air rises through the bath as bubbles, 1 s",
         include_str!("../examples/converter-water-combined.toml"),
     ),
     (
