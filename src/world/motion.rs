@@ -93,16 +93,21 @@ impl World {
         }
     }
 
+    /// The immersion table of the scheme's density kernel, built the first
+    /// time; put back in `work.immersion` after use.
+    fn take_immersion(&mut self, model: &impl PairTerms) -> Immersion {
+        let h = self.case.kernel.h;
+        self.work
+            .immersion
+            .take()
+            .unwrap_or_else(|| Immersion::new(h, |r2| model.density_w(r2)))
+    }
+
     /// Adds the buoyancy of every gas phase among the liquids the
     /// interaction table lifts it by, with the scheme's density kernel, and
     /// sets each gas particle's added mass.
     pub fn buoyancy(&mut self, model: &impl PairTerms) {
-        let h = self.case.kernel.h;
-        let immersion = self
-            .work
-            .immersion
-            .take()
-            .unwrap_or_else(|| Immersion::new(h, |r2| model.density_w(r2)));
+        let immersion = self.take_immersion(model);
         let c_a = self.setup.numerics.added_mass_coefficient;
         for a in 0..self.state.fluid.len() {
             let liquids = &self.setup.interactions.buoyancy[a];
@@ -178,12 +183,7 @@ impl World {
     /// taken (0 at the start). After `buoyancy`, whose immersion table and
     /// added mass it reads.
     pub fn drag(&mut self, model: &impl PairTerms, dt: Real) {
-        let h = self.case.kernel.h;
-        let immersion = self
-            .work
-            .immersion
-            .take()
-            .unwrap_or_else(|| Immersion::new(h, |r2| model.density_w(r2)));
+        let immersion = self.take_immersion(model);
         let cd = self.setup.numerics.bubble_drag_coefficient;
         for a in 0..self.state.fluid.len() {
             let liquids = self.setup.interactions.drag[a].clone();
