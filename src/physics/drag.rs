@@ -20,6 +20,16 @@
 
 use crate::Real;
 
+/// The diameter of the bubbles a nozzle blowing `q` (m^3/s) forms under
+/// gravity `g` in the bubbling regime: V_b = 1.378 q^1.2 g^-0.6 (Davidson &
+/// Schuler 1960, an inviscid liquid; Kumar & Kuloor 1970 review it), and
+/// d = (6 V_b / pi)^(1/3). A tuyere's dispersed gas is seeded over a disc
+/// this wide: the gas of one forming bubble, spread over its particles.
+pub fn detached_bubble_diameter(q: Real, g: Real) -> Real {
+    let volume = 1.378 * q.powf(1.2) * g.powf(-0.6);
+    (6.0 * volume / std::f64::consts::PI).cbrt()
+}
+
 /// The drag law of one gas phase in a liquid.
 #[derive(Clone, Copy, Debug)]
 pub struct BubbleDrag {
@@ -57,6 +67,13 @@ mod tests {
 
     /// Where the drag balances the buoyancy rho_l V g, the bubble rises at
     /// Davies & Taylor's 0.71 sqrt(g d) with C_d = 8/3.
+    /// 5 l/min from one nozzle in water forms bubbles of about 20 mm.
+    #[test]
+    fn a_nozzle_forms_bubbles_of_davidson_and_schulers_size() {
+        let d = detached_bubble_diameter(8.3e-5, 9.81);
+        assert!((d - 0.0203).abs() < 2e-4, "{d}");
+    }
+
     #[test]
     fn the_terminal_speed_is_davies_and_taylors() {
         let (v, rho, g): (Real, Real, Real) = (1e-6, 998.0, 9.81);

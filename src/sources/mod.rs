@@ -175,9 +175,12 @@ impl Emitter {
         )
     }
 
-    /// A tuyere; see [`Emitter::lance`] for the other arguments.
+    /// A tuyere; `exit_diameter` the disc it seeds over (its diameter, or
+    /// wider: the bubbles a dispersed gas forms there); see
+    /// [`Emitter::lance`] for the other arguments.
     pub fn tuyere(
         cfg: &TuyereCfg,
+        exit_diameter: Real,
         gas_particle_mass: Real,
         gas_spacing: Real,
         seed: u64,
@@ -199,7 +202,7 @@ impl Emitter {
             Jet {
                 phase: &cfg.phase,
                 nozzles: vec![Nozzle::new(cfg.position, axis, e1)],
-                diameter: cfg.diameter,
+                diameter: exit_diameter,
                 speed: cfg.speed,
                 spread: Spread::Uniform(cfg.speed_spread),
                 rate: cfg.rate.or(cfg.mass_rate.map(|mr| mr / gas_particle_mass)),

@@ -351,7 +351,7 @@ fn tuyere_blows_along_its_direction_from_a_perpendicular_disc() {
          diameter = 0.01\nspeed = 2.0\nrate = 5000.0",
     )
     .unwrap();
-    let mut e = Emitter::tuyere(&cfg, mass(), S, 1, 0).unwrap();
+    let mut e = Emitter::tuyere(&cfg, cfg.diameter, mass(), S, 1, 0).unwrap();
     assert!((e.particle_rate() - 5000.0).abs() < 1e-9);
     let axis = [0.5_f64.sqrt(), 0.0, 0.5_f64.sqrt()];
     assert!(norm(sub(e.nozzles()[0].axis, axis)) < 1e-12);

@@ -12,6 +12,7 @@ use crate::mixing;
 use crate::neighbors::{CellList, Grid};
 use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::physics::contact::{Contact, ContactLaws};
+use crate::physics::drag::detached_bubble_diameter;
 use crate::physics::eos::Eos;
 use crate::physics::numerics::Numerics;
 use crate::physics::pair::PairTerms;
@@ -203,7 +204,12 @@ impl World {
         s.bath_level = s
             .bath_phase
             .and_then(|a| measures::still_level(&s.fluid[a], phases[a].spacing));
-        s.emitters = emitters(&self.case, &self.setup.props, s.bath_level.unwrap_or(0.0))?;
+        s.emitters = emitters(
+            &self.case,
+            &self.setup.props,
+            &self.setup.interactions,
+            s.bath_level.unwrap_or(0.0),
+        )?;
         // A nozzle outside the domain or the vessel seeds particles that
         // are deleted the step they appear (issue 17: a lance at x, y = 5, 5
         // was called valid).
@@ -440,10 +446,15 @@ fn walls(
 }
 
 /// The lances, then the tuyeres, each with the phase it seeds; a lance
-/// given a height above the bath is placed over `bath_level`.
+/// given a height above the bath is placed over `bath_level`. A tuyere
+/// whose gas is dispersed in a liquid seeds over the bubble it forms
+/// (`physics::drag::detached_bubble_diameter`) where that is wider than
+/// its exit: its particles are the parts of that bubble, not a chain of
+/// them leaving one point faster than they can clear it.
 fn emitters(
     case: &Case,
     props: &[PhaseProps],
+    interactions: &Interactions,
     bath_level: Real,
 ) -> Result<Vec<(usize, Emitter)>, String> {
     let seed = case.simulation.seed;
@@ -458,7 +469,15 @@ fn emitters(
     for (k, t) in case.tuyeres.iter().enumerate() {
         let a = case.phase_index(&t.phase).expect("checked phase name");
         let (m, dx) = (props[a].mass, case.phases[a].spacing);
-        let e = Emitter::tuyere(t, m, dx, seed, out.len() as u64)
+        let g = crate::math::norm(case.simulation.gravity);
+        let rate = t.rate.or(t.mass_rate.map(|mr| mr / m));
+        let forms = match rate {
+            Some(r) if !interactions.drag[a].is_empty() && g > 0.0 => {
+                detached_bubble_diameter(r * m / props[a].rest_density, g)
+            }
+            _ => 0.0,
+        };
+        let e = Emitter::tuyere(t, t.diameter.max(forms), m, dx, seed, out.len() as u64)
             .map_err(|e| format!("tuyere.{k}: {e}"))?;
         out.push((a, e));
     }
