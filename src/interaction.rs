@@ -18,7 +18,7 @@ pub struct Interactions {
     /// buoyancy[a]: the liquid phases whose pressure lifts gas phase a.
     pub buoyancy: Vec<Vec<usize>>,
     /// drag[a]: the liquid phases gas phase a is dispersed in as bubbles
-    /// (their drag; the liquids' drag[b] lists those gases back).
+    /// (empty for a liquid: the drag pass runs from the gas's side).
     pub drag: Vec<Vec<usize>>,
 }
 
@@ -76,7 +76,7 @@ impl Interactions {
         let drag = (0..n)
             .map(|a| {
                 (0..n)
-                    .filter(|&b| table[a][b] == PairModel::Dispersed)
+                    .filter(|&b| kinds[a] == PhaseKind::Gas && table[a][b] == PairModel::Dispersed)
                     .collect()
             })
             .collect();

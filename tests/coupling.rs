@@ -386,6 +386,15 @@ sound_speed = 20.0
     assert_eq!(t[1], vec![Sph, Sph, Dem]);
     assert_eq!(t[2], vec![Dem, Dem, Sph]);
     assert!(table("pure-sph", "").iter().flatten().all(|m| *m == Sph));
+    // A dispersed gas is dragged by its liquid, from the gas's side only.
+    let case = common::case(&format!(
+        "{}[[interaction]]\nphases = [\"steel\", \"oxygen\"]\nmodel = \"dispersed\"\n",
+        phases.replace("COUPLING", "sph-dem")
+    ));
+    let i = sphdem::interaction::Interactions::of(&case);
+    assert_eq!(i.drag, vec![vec![], vec![], vec![0]]);
+    assert_eq!(i.buoyancy[2], vec![0, 1]);
+    assert!(i.dem[2] == vec![1]);
     let t = table(
         "sph-dem",
         "[[interaction]]\nphases = [\"oxygen\", \"slag\"]\nmodel = \"none\"\n",
