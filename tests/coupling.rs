@@ -612,7 +612,7 @@ fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
 
 /// Bottom stirring (issue 15 item 3): the `ladle-water` example's tuyere,
 /// its air dispersed in the water, delivers its mass rate within 5 % over
-/// its first second (24 of 24.7), the bubbles rise (0.32 m/s on average at
+/// its first second (24 of 24.7), the bubbles rise (0.33 m/s on average at
 /// the end, over half a lone bubble's terminal speed) and the gas that
 /// reaches the surface leaves the bath (8 by then). Met by the DEM contact
 /// instead, the gas pushed the water aside particle by particle, clumped
