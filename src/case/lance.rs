@@ -286,6 +286,12 @@ impl LanceCfg {
 }
 
 impl TuyereCfg {
+    /// Particles per second for gas particles of `particle_mass`: `rate`,
+    /// or `mass_rate` in particles; None for one batch of the disc per step.
+    pub fn particle_rate(&self, particle_mass: Real) -> Option<Real> {
+        self.rate.or(self.mass_rate.map(|mr| mr / particle_mass))
+    }
+
     /// The key path (relative to the tuyere table) and message of the first problem.
     pub fn check(&self) -> Result<(), Invalid> {
         if self.phase.trim().is_empty() {

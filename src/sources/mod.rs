@@ -205,7 +205,7 @@ impl Emitter {
                 diameter: exit_diameter,
                 speed: cfg.speed,
                 spread: Spread::Uniform(cfg.speed_spread),
-                rate: cfg.rate.or(cfg.mass_rate.map(|mr| mr / gas_particle_mass)),
+                rate: cfg.particle_rate(gas_particle_mass),
                 start_time: cfg.start_time,
                 end_time: cfg.end_time,
             },

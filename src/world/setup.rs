@@ -470,8 +470,7 @@ fn emitters(
         let a = case.phase_index(&t.phase).expect("checked phase name");
         let (m, dx) = (props[a].mass, case.phases[a].spacing);
         let g = crate::math::norm(case.simulation.gravity);
-        let rate = t.rate.or(t.mass_rate.map(|mr| mr / m));
-        let forms = match rate {
+        let forms = match t.particle_rate(m) {
             Some(r) if !interactions.drag[a].is_empty() && g > 0.0 => {
                 detached_bubble_diameter(r * m / props[a].rest_density, g)
             }
@@ -508,5 +507,5 @@ fn contact_laws(
             let (ma, mb) = (props[a].mass, props[b].mass);
             (a, b, Contact::new(&cfg, h), ma * mb / (ma + mb))
         });
-    ContactLaws::new(n, 2.0 * case.dem.radius_factor * h, laws)
+    ContactLaws::new(n, Contact::new(&case.dem, h).reach, laws)
 }
