@@ -100,6 +100,85 @@ fn a_tracer_rides_with_the_liquid_that_carries_it() {
     assert!((spread - 3f64.sqrt()).abs() < 1e-12, "{spread}");
 }
 
+/// A periodic box of liquid in the shear wave u_x = U sin(k z), its tracer
+/// varying across the shear as 1 + A sin(k y): the tracer's eddy
+/// diffusivity is (C_s dx)^2 |du/dz| / Sc_t = (C_s dx)^2 U k |cos(k z)| /
+/// Sc_t, and in the first step each particle's tracer changes at
+/// d c / dt = -D(z) k^2 A sin(k y) (DualSPHysics' C_s = 0.12, Sc_t = 0.7;
+/// `physics::tracer`), the sum of the tracer kept.
+#[test]
+fn a_shear_mixes_the_tracer_at_its_eddy_diffusivity() {
+    const SIDE: f64 = 0.16;
+    const DX: f64 = 0.004;
+    const U: f64 = 1.0;
+    const A: f64 = 0.5;
+    let case = format!(
+        r#"
+[simulation]
+scheme = "wcsph"
+end_time = 0.01
+output_interval = 0.01
+dt = 1.0e-4
+gravity = [0.0, 0.0, 0.0]
+artificial_viscosity = 0.0
+[kernel]
+h = {h}
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.04, {SIDE}, {SIDE}]
+periodic = ["x", "y", "z"]
+[[phase]]
+name = "water"
+rest_density = 1000.0
+spacing = {DX}
+sound_speed = 20.0
+viscosity = 1.0e-3
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.04, {SIDE}, {SIDE}]
+[boundary]
+shape = "none"
+[[tracer]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.04, {SIDE}, {SIDE}]
+"#,
+        h = 2.5 * DX
+    );
+    let mut sim = Simulation::try_new(common::case(&case)).unwrap();
+    let k = TAU / SIDE;
+    let profile = |y: f64| 1.0 + A * (k * y).sin();
+    {
+        let f = &mut sim.state.fluid[0];
+        for i in 0..f.len() {
+            let p = f.pos.get(i);
+            f.vel.set(i, [U * (k * p[2]).sin(), 0.0, 0.0]);
+        }
+        let values = (0..f.len()).map(|i| profile(f.pos.y[i])).collect();
+        f.tracer = Some(values);
+    }
+    let sum0: f64 = sim.state.fluid[0].tracer.as_ref().unwrap().iter().sum();
+    sim.step().unwrap();
+    let dt = sim.state.time;
+    let f = &sim.state.fluid[0];
+    let t = f.tracer.as_ref().unwrap();
+    let scale = (0.12 * DX).powi(2) / 0.7;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (i, &c) in t.iter().enumerate() {
+        let (y, z) = (f.pos.y[i], f.pos.z[i]);
+        let measured = (c - profile(y)) / dt;
+        let expected = -scale * U * k * (k * z).cos().abs() * k * k * A * (k * y).sin();
+        num += measured * expected;
+        den += expected * expected;
+    }
+    let ratio = num / den;
+    println!("eddy diffusion rate / (C_s dx)^2 |S| k^2 A / Sc_t: {ratio:.4}");
+    assert!((ratio - 1.0).abs() < 0.05, "{ratio}");
+    let sum: f64 = t.iter().sum();
+    assert!(((sum - sum0) / sum0).abs() < 1e-13, "{sum} against {sum0}");
+}
+
 /// The dam break with a tracer in its column's top half and two probes:
 /// the snapshots carry the tracer, `diagnostics.csv` its mean, spread and
 /// probe readings, the probes read the tracer where they stand, the mean

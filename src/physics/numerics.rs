@@ -24,6 +24,16 @@ pub struct Numerics {
     /// Drops and Particles, ch. 8: bubbles of d above about 5 mm in water,
     /// Eotvos number above 40, tend to it). Default 8/3.
     pub bubble_drag_coefficient: Real,
+    /// The Smagorinsky constant C_s of the tracer's eddy diffusivity
+    /// (`physics::tracer`), the filter width being the phase's spacing:
+    /// 0.12, DualSPHysics' sub-particle-scale turbulence model's (Dalrymple
+    /// & Rogers 2006, Coastal Engineering 53: 141). Default 0.12.
+    pub smagorinsky_constant: Real,
+    /// The turbulent Schmidt number Sc_t = nu_t / D_t of the tracer: 0.7,
+    /// the value commonly taken for jets and plumes (Tominaga & Stathopoulos
+    /// 2007, Atmospheric Environment 41: 8091, a review: 0.2-1.3, 0.7 most
+    /// often). Default 0.7.
+    pub turbulent_schmidt: Real,
     /// The last stretch of a lance jet before the still bath, in kernel
     /// radii h, over which its particles take the free jet's entrained
     /// inertia (`physics::entrainment`): one h, the reach of the bath's
@@ -85,6 +95,8 @@ impl Default for Numerics {
             density_floor: 0.5,
             added_mass_coefficient: 0.5,
             bubble_drag_coefficient: 8.0 / 3.0,
+            smagorinsky_constant: 0.12,
+            turbulent_schmidt: 0.7,
             entrainment_stretch: 1.0,
             no_slip_ratio_cap: 1.0,
             wall_normal_slack_gas: 0.25,

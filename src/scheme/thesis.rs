@@ -173,6 +173,7 @@ impl TimeScheme for Thesis {
         let t = Instant::now();
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);
+        w.mix_tracers(&self.pairs, dt);
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.density += density_time;

@@ -164,6 +164,7 @@ impl TimeScheme for Wcsph {
         }
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);
+        w.mix_tracers(&self.pairs, dt);
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.neighbours += t1 - t0;

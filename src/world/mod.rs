@@ -86,6 +86,14 @@ pub struct Workspace {
     buoyancy: BuoyancyScratch,
     /// The drag's per-bubble force and liquid coverage.
     drag: DragScratch,
+    /// The tracer's eddy diffusivity and rate, per particle of one phase.
+    tracer: TracerScratch,
+}
+
+#[derive(Default)]
+struct TracerScratch {
+    diffusivity: Vec<Real>,
+    rate: Vec<Real>,
 }
 
 #[derive(Default)]

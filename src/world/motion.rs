@@ -1,15 +1,18 @@
 //! Moving particles: the integrator's loops over every particle, the DEM
 //! contact list and its sub-steps, the neighbour search that sorts the
-//! particles into their cells, and the buoyancy pass.
+//! particles into their cells, the buoyancy and drag passes, and the
+//! tracer's mixing.
 
 use super::World;
 use crate::Real;
 use crate::particles::{self, PhaseParticles};
 use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
 use crate::passes::drag::{drag_pass, reaction_pass};
+use crate::passes::tracer::{diffusion_pass, diffusivity_pass};
 use crate::physics::buoyancy::{Immersion, hand_over};
 use crate::physics::drag::BubbleDrag;
 use crate::physics::pair::PairTerms;
+use crate::physics::tracer::EddyDiffusion;
 
 impl World {
     /// v += h a, every fluid particle (a leapfrog kick).
@@ -232,6 +235,42 @@ impl World {
             self.work.drag = scratch;
         }
         self.work.immersion = Some(immersion);
+    }
+
+    /// Mixes each phase's tracer over the step `dt` by its eddy diffusion
+    /// (`crate::physics::tracer`), from the velocities of this evaluation.
+    pub fn mix_tracers(&mut self, model: &impl PairTerms, dt: Real) {
+        if dt <= 0.0 {
+            return;
+        }
+        for a in 0..self.state.fluid.len() {
+            let Some(mut tracer) = self.state.fluid[a].tracer.take() else {
+                continue;
+            };
+            let law = EddyDiffusion::new(
+                self.setup.numerics.smagorinsky_constant,
+                self.case.phases[a].spacing,
+                self.setup.numerics.turbulent_schmidt,
+            );
+            let mut scratch = std::mem::take(&mut self.work.tracer);
+            scratch.diffusivity.clear();
+            scratch.diffusivity.resize(tracer.len(), 0.0);
+            scratch.rate.clear();
+            scratch.rate.resize(tracer.len(), 0.0);
+            diffusivity_pass(model, &self.sets(), a, &law, &mut scratch.diffusivity);
+            diffusion_pass(
+                model,
+                &self.sets(),
+                a,
+                (&tracer, &scratch.diffusivity),
+                &mut scratch.rate,
+            );
+            for (c, r) in tracer.iter_mut().zip(&scratch.rate) {
+                *c += dt * r;
+            }
+            self.state.fluid[a].tracer = Some(tracer);
+            self.work.tracer = scratch;
+        }
     }
 
     /// Turns every force per unit own mass into the acceleration of the
