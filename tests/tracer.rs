@@ -100,6 +100,34 @@ fn a_tracer_rides_with_the_liquid_that_carries_it() {
     assert!((spread - 3f64.sqrt()).abs() < 1e-12, "{spread}");
 }
 
+/// A pulse that enters at `time`: until then the phase carries none; in
+/// the step that reaches it the particles then inside the box take the
+/// value, and the mixing time counts from it.
+#[test]
+fn a_later_pulse_enters_when_the_clock_reaches_it() {
+    let case = moving_box().replace("value = 2.5\n", "value = 2.5\ntime = 0.02\n");
+    assert!(case.contains("time = 0.02"));
+    let mut sim = Simulation::try_new(common::case(&case)).unwrap();
+    let total = |sim: &Simulation| {
+        sim.state.fluid[0]
+            .tracer
+            .as_ref()
+            .unwrap()
+            .iter()
+            .sum::<f64>()
+    };
+    while total(&sim) == 0.0 {
+        assert!(sim.state.time < 0.02, "nothing before the pulse");
+        sim.step().unwrap();
+    }
+    assert!(sim.state.time >= 0.02 && sim.state.time - sim.state.dt < 0.02);
+    let f = &sim.state.fluid[0];
+    let t = f.tracer.as_ref().unwrap();
+    let inside = |i: usize| f.pos.x[i] <= 0.02;
+    assert!((0..f.len()).all(|i| t[i] == if inside(i) { 2.5 } else { 0.0 }));
+    assert_eq!(t.iter().filter(|&&c| c == 2.5).count() * 4, f.len());
+}
+
 /// A periodic box of liquid in the shear wave u_x = U sin(k z), its tracer
 /// varying across the shear as 1 + A sin(k y): the tracer's eddy
 /// diffusivity is (C_s dx)^2 |du/dz| / Sc_t = (C_s dx)^2 U k |cos(k z)| /
@@ -262,6 +290,10 @@ fn bad_tracer_input_is_refused_with_its_key() {
         (
             "[[tracer]]\nphase = \"steel\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.05, 0.02, 0.05]\n",
             "tracer.0.phase",
+        ),
+        (
+            "[[tracer]]\nphase = \"water\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.05, 0.02, 0.05]\ntime = 5.0\n",
+            "key `tracer.0.time`: the pulse must enter between 0 and simulation.end_time",
         ),
     ];
     for (k, (extra, expected)) in cases.iter().enumerate() {

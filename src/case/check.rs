@@ -261,13 +261,12 @@ fn check_settling(c: &Case) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// The phase `name`, at key `path`, is one of the case's.
-/// Each tracer box names a phase and lies in the domain; the probes read a
-/// phase that carries a tracer.
+/// Each tracer box names a phase, lies in the domain and enters within the
+/// run; the probes read a phase that carries a tracer.
 fn check_tracers(c: &Case) -> Result<(), Invalid> {
     for (i, t) in c.tracers.iter().enumerate() {
         known(c, &["tracer", &i.to_string(), "phase"], &t.phase)?;
-        t.check(i, &c.domain)?;
+        t.check(i, &c.domain, c.simulation.end_time)?;
     }
     if let Some(m) = &c.mixing {
         known(c, &["mixing", "phase"], &m.phase)?;
@@ -285,6 +284,7 @@ fn check_tracers(c: &Case) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// The phase `name`, at key `path`, is one of the case's.
 fn known(c: &Case, path: &[&str], name: &str) -> Result<(), Invalid> {
     if c.phase_index(name).is_none() {
         return bad(

@@ -14,9 +14,11 @@ use super::DomainCfg;
 use super::check::{Invalid, bad};
 use serde::{Deserialize, Serialize};
 
-/// The particles of `phase` inside the box `min`..`max` at the start carry
-/// `value`; every other particle of the phase, and every particle seeded
-/// later, carries 0. Later tables overwrite earlier ones where they overlap.
+/// The particles of `phase` inside the box `min`..`max` when the clock
+/// reaches `time` (default 0, the start) take `value`, as a water model's
+/// tracer pulse is added once its flow is steady; every other particle of
+/// the phase, and every particle seeded later, carries 0 until then. Later
+/// tables overwrite earlier ones where they overlap.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TracerCfg {
@@ -25,6 +27,13 @@ pub struct TracerCfg {
     pub max: [f64; 3],
     #[serde(default = "default_value")]
     pub value: f64,
+    /// When the pulse enters (s).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub time: f64,
+}
+
+fn is_zero(t: &f64) -> bool {
+    *t == 0.0
 }
 
 fn default_value() -> f64 {
@@ -34,8 +43,9 @@ fn default_value() -> f64 {
 /// Probes of the tracer of `phase`: at each snapshot `diagnostics.csv`
 /// gets each probe's reading (the kernel average of the tracer over the
 /// phase's particles within h of the point), and the run reports the
-/// mixing time: the time from which every probe stays within `band` of
-/// the phase's mean tracer (the value a fully mixed bath reads).
+/// mixing time: the time after the last pulse (`TracerCfg::time`) from
+/// which every probe stays within `band` of the phase's mean tracer (the
+/// value a fully mixed bath reads).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MixingCfg {
@@ -52,8 +62,14 @@ fn default_band() -> f64 {
 }
 
 impl TracerCfg {
-    /// The box lies inside the domain, is not empty, and the value is finite.
-    pub(super) fn check(&self, index: usize, domain: &DomainCfg) -> Result<(), Invalid> {
+    /// The box lies inside the domain, is not empty, the value is finite,
+    /// and the pulse enters within the run.
+    pub(super) fn check(
+        &self,
+        index: usize,
+        domain: &DomainCfg,
+        end_time: f64,
+    ) -> Result<(), Invalid> {
         let idx = index.to_string();
         let path = |f: &'static str| ["tracer", idx.as_str(), f];
         for a in 0..3 {
@@ -66,6 +82,15 @@ impl TracerCfg {
         }
         if !(0..3).all(|a| self.max[a] > domain.min[a] && self.min[a] < domain.max[a]) {
             return bad(&path("min"), "the box lies outside the domain".into());
+        }
+        if !(self.time >= 0.0 && self.time < end_time) {
+            return bad(
+                &path("time"),
+                format!(
+                    "the pulse must enter between 0 and simulation.end_time ({end_time} s), got {}",
+                    self.time
+                ),
+            );
         }
         if !self.value.is_finite() {
             return bad(

@@ -142,7 +142,8 @@ impl DiagnosticsCsv {
     }
 
     /// The mixing time of the probes recorded so far (`case::MixingCfg`),
-    /// against the probed phase's mean tracer at each snapshot.
+    /// against the probed phase's mean tracer at each snapshot from its
+    /// last tracer pulse on.
     pub fn mixing(&self, case: &Case) -> Option<MixingReport> {
         let m = case.mixing.as_ref()?;
         let mut lines = self.text.lines();
@@ -163,8 +164,15 @@ impl DiagnosticsCsv {
                     .collect()
             })
             .collect();
+        let pulse = case
+            .tracers
+            .iter()
+            .filter(|t| t.phase == m.phase)
+            .map(|t| t.time)
+            .fold(0.0, f64::max);
         let samples: Vec<(f64, f64, Vec<Option<f64>>)> = rows
             .iter()
+            .filter(|r| r[time] >= pulse)
             .map(|r| {
                 let readings = probes.iter().map(|&c| Some(r[c]).filter(|v| v.is_finite()));
                 (r[time], r[mean], readings.collect())
@@ -174,7 +182,8 @@ impl DiagnosticsCsv {
         Some(MixingReport {
             phase: m.phase.clone(),
             band: m.band,
-            time: mixing::mixing_time(&samples, m.band),
+            pulse,
+            time: mixing::mixing_time(&samples, m.band).map(|t| t - pulse),
             end: last[time],
             spread: last[spread],
             readings: probes.iter().map(|&c| last[c] / last[mean]).collect(),
@@ -187,7 +196,9 @@ impl DiagnosticsCsv {
 pub struct MixingReport {
     pub phase: String,
     pub band: f64,
-    /// The mixing time (s from the start); None: not mixed by `end`.
+    /// When the last pulse entered (s).
+    pub pulse: f64,
+    /// The mixing time (s from the pulse); None: not mixed by `end`.
     pub time: Option<f64>,
     pub end: f64,
     /// The bath-wide spread (coefficient of variation) at the end.
@@ -202,9 +213,10 @@ impl std::fmt::Display for MixingReport {
         match self.time {
             Some(t) => write!(
                 f,
-                "mixing time of `{}` ({:.0} %): {t:.3} s, every probe within +-{pct} % of the mean from then on",
+                "mixing time of `{}` ({:.0} %): {t:.3} s after the pulse at t = {:.3} s, every probe within +-{pct} % of the mean from then on",
                 self.phase,
-                100.0 - pct
+                100.0 - pct,
+                self.pulse
             )?,
             None => write!(
                 f,

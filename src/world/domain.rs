@@ -13,7 +13,8 @@ use rayon::prelude::*;
 impl World {
     /// Everything between moving the particles and the next evaluation: the
     /// sources' particles of the step just integrated, the walls at the end
-    /// of the step, periodic wrapping and deletion.
+    /// of the step, periodic wrapping, deletion and the tracer pulses that
+    /// enter in the step.
     pub fn after_move(&mut self, dt: Real) {
         self.emit_sources(self.state.time, dt);
         self.entrain();
@@ -21,6 +22,7 @@ impl World {
         self.wrap_periodic();
         self.work.lost.fill((0, [0.0; 3]));
         self.delete_outside();
+        self.add_tracer_pulses(self.state.time, self.state.time + dt);
     }
 
     /// Adds the particles the sources seed during the step just integrated,

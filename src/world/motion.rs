@@ -237,6 +237,29 @@ impl World {
         self.work.immersion = Some(immersion);
     }
 
+    /// Sets the tracer of the particles inside each `[[tracer]]` box whose
+    /// pulse enters after `from` and by `to` (s) to its value.
+    pub fn add_tracer_pulses(&mut self, from: f64, to: f64) {
+        for t in self
+            .case
+            .tracers
+            .iter()
+            .filter(|t| t.time > from && t.time <= to)
+        {
+            let a = self.case.phase_index(&t.phase).expect("checked phase name");
+            let f = &mut self.state.fluid[a];
+            let tracer = f
+                .tracer
+                .as_mut()
+                .expect("a phase with a [[tracer]] carries one");
+            for (i, c) in tracer.iter_mut().enumerate() {
+                if t.contains(f.pos.get(i)) {
+                    *c = t.value;
+                }
+            }
+        }
+    }
+
     /// Mixes each phase's tracer over the step `dt` by its eddy diffusion
     /// (`crate::physics::tracer`), from the velocities of this evaluation.
     pub fn mix_tracers(&mut self, model: &impl PairTerms, dt: Real) {

@@ -147,9 +147,10 @@ impl World {
         Ok(())
     }
 
-    /// The tracer values of the `[[tracer]]` boxes; an error for a box that
-    /// holds no particle of its phase, or a probe with no particle of the
-    /// probed phase within h (it would read nothing).
+    /// The tracer values of the `[[tracer]]` boxes that enter at the start;
+    /// an error for a box that holds no particle of its phase, or a probe
+    /// with no particle of the probed phase within h (it would read
+    /// nothing).
     fn start_tracers(&mut self) -> Result<(), String> {
         for (a, phase) in self.case.phases.iter().enumerate() {
             if self.case.carries_tracer(&phase.name) {
@@ -158,22 +159,15 @@ impl World {
         }
         for (k, t) in self.case.tracers.iter().enumerate() {
             let a = self.case.phase_index(&t.phase).expect("checked phase name");
-            let f = &mut self.state.fluid[a];
-            let tracer = f.tracer.as_mut().expect("allocated above");
-            let mut marked = 0;
-            for (i, c) in tracer.iter_mut().enumerate() {
-                if t.contains(f.pos.get(i)) {
-                    *c = t.value;
-                    marked += 1;
-                }
-            }
-            if marked == 0 {
+            let f = &self.state.fluid[a];
+            if !(0..f.len()).any(|i| t.contains(f.pos.get(i))) {
                 return Err(format!(
                     "tracer.{k}: the box ({}, {}, {}) .. ({}, {}, {}) holds no particle of `{}` at the start: move it into the bath",
                     t.min[0], t.min[1], t.min[2], t.max[0], t.max[1], t.max[2], t.phase
                 ));
             }
         }
+        self.add_tracer_pulses(f64::NEG_INFINITY, 0.0);
         if let Some(m) = &self.case.mixing {
             let a = self.case.phase_index(&m.phase).expect("checked phase name");
             for (k, &p) in m.probes.iter().enumerate() {
