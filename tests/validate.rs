@@ -204,6 +204,22 @@ fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
     assert_checks(&r, |_| true);
 }
 
+/// Case 10: the mixing time of a bottom-stirred water model against Mandal
+/// et al. (2005), and its fall with the gas flow.
+#[test]
+#[ignore = "known miss, full set only (up to 2.5 hours): the plumes barely stir the bath. Dual plugs at 6e-5 m^3/s: the water in the plumes rises at 0.007 m/s (Sahai & Guthrie 1982, as cited: about 0.19 m/s), RMS 0.015 m/s, and 10 s after the pulse no probe reads any tracer (Mandal et al.: mixed in 26.6 s)"]
+fn a_stirred_bath_mixes_as_the_water_models_do() {
+    let mut reports = validate::run_cases(Set::Full, &["mixing".to_string()], |_| {});
+    let r = reports.remove(0);
+    for c in &r.checks {
+        println!(
+            "{}: {} (reference {}): {:?}",
+            c.metric, c.result, c.reference, c.status
+        );
+    }
+    assert_checks(&r, |_| true);
+}
+
 /// The report writer: the table, a row per check, the PNGs, and rows for
 /// information only counted apart.
 #[test]

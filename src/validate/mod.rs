@@ -10,6 +10,7 @@ mod export;
 pub mod free_jet;
 pub mod ladder;
 pub mod lance;
+pub mod mixing;
 mod report;
 mod suite;
 /// Tolerances, shared with the tests.
@@ -97,6 +98,12 @@ pub const CASES: &[CaseDef] = &[
         about: "four inclined nozzles against Banks-Chandrasekhara per jet (full set only)",
         run: lance::report,
         cases: lance::cases,
+    },
+    CaseDef {
+        name: "mixing",
+        about: "95 % mixing time of a bottom-stirred water model against Mandal et al. (full set only)",
+        run: mixing::report,
+        cases: mixing::cases,
     },
 ];
 

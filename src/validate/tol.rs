@@ -27,3 +27,9 @@ pub const FREE_JET_PROFILE: f64 = 0.15;
 /// Real lance: each jet's depth may lie this fraction outside its own
 /// Banks-Chandrasekhara band (issue 14: jets of a lance scatter more).
 pub const LANCE_BAND: f64 = 0.35;
+/// Mixing time: the band of the 95 % mixing time, the factor a mixing
+/// time may lie off the water-model correlation (issue 15), and the range
+/// of its exponent of the gas flow.
+pub const MIXING_BAND: f64 = 0.05;
+pub const MIXING_FACTOR: f64 = 2.0;
+pub const MIXING_EXPONENT: (f64, f64) = (-0.6, -0.25);
