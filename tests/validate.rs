@@ -193,15 +193,7 @@ fn jet_cavity_depth_lies_in_the_banks_chandrasekhara_band_and_every_particle_is_
 #[test]
 #[ignore = "known miss, full set only (12 min): two of eight time-averaged cavities' deepest points just beyond a spacing of r + h tan(theta) (67.3 mm against 51.9 mm at 12 degrees, 82.6 mm against 67.3 mm at 17.5 degrees; 15.4 and 15.3 mm out)"]
 fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
-    let mut reports = validate::run_cases(Set::Full, &["lance-cavities".to_string()], |_| {});
-    let r = reports.remove(0);
-    for c in &r.checks {
-        println!(
-            "{}: {} (reference {}): {:?}",
-            c.metric, c.result, c.reference, c.status
-        );
-    }
-    assert_checks(&r, |_| true);
+    full_case_meets_every_check("lance-cavities");
 }
 
 /// Case 10: the mixing time of a bottom-stirred water model against Mandal
@@ -209,7 +201,12 @@ fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
 #[test]
 #[ignore = "known miss, full set only (up to 2.5 hours): the plumes barely stir the bath. Dual plugs at 6e-5 m^3/s: the water in the plumes rises at 0.007 m/s (Sahai & Guthrie 1982, as cited: about 0.19 m/s), RMS 0.015 m/s, and 10 s after the pulse no probe reads any tracer (Mandal et al.: mixed in 26.6 s)"]
 fn a_stirred_bath_mixes_as_the_water_models_do() {
-    let mut reports = validate::run_cases(Set::Full, &["mixing".to_string()], |_| {});
+    full_case_meets_every_check("mixing");
+}
+
+/// Runs the full set's case `name`, prints every check and asserts them all.
+fn full_case_meets_every_check(name: &str) {
+    let mut reports = validate::run_cases(Set::Full, &[name.to_string()], |_| {});
     let r = reports.remove(0);
     for c in &r.checks {
         println!(
