@@ -1,0 +1,93 @@
+//! A liquid has no yield stress: a weak force sets it flowing under gravity
+//! as it does without, however small the force (issue 15, item 4: the
+//! bottom-stirred bath whose plumes barely stir it).
+
+mod common;
+use sphdem::simulation::Simulation;
+use std::f64::consts::TAU;
+
+const SIDE: f64 = 0.16;
+
+/// A water column 0.3 m deep over a floor, periodic in x and y (20 mm
+/// particles, c = 10 m/s, alpha = 0.01, as the `mixing` case), settled for
+/// 0.5 s, then driven for 3.5 s by the body force f0 sin(k y) along x (a
+/// Kolmogorov flow). Returns the amplitude of u_x's sin(k y) mode over the
+/// bulk (0.08-0.22 m above the floor) in the last second, per unit f0 (s).
+fn response(f0: f64, gravity: f64) -> f64 {
+    let text = format!(
+        r#"
+[simulation]
+scheme = "wcsph"
+end_time = 4.0
+output_interval = 4.0
+gravity = [0.0, 0.0, {gravity}]
+artificial_viscosity = 0.01
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [{SIDE}, {SIDE}, 0.4]
+periodic = ["x", "y"]
+[[phase]]
+name = "water"
+rest_density = 998.0
+spacing = 0.02
+sound_speed = 10.0
+viscosity = 1.0e-3
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [{SIDE}, {SIDE}, 0.3]
+[settling]
+until = 0.5
+damping_time = 0.05
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [{SIDE}, {SIDE}, 0.4]
+open_top = true
+"#
+    );
+    let mut sim = Simulation::try_new(common::case(&text)).unwrap();
+    let k = TAU / SIDE;
+    let (mut sum, mut samples) = (0.0, 0);
+    while sim.state.time < 4.0 - 1e-9 {
+        let t0 = sim.state.time;
+        sim.step().unwrap();
+        let t = sim.state.time;
+        if t <= 0.5 {
+            continue;
+        }
+        let f = &mut sim.state.fluid[0];
+        for i in 0..f.len() {
+            let mut v = f.vel.get(i);
+            v[0] += (t - t0) * f0 * (k * f.pos.y[i]).sin();
+            f.vel.set(i, v);
+        }
+        if t > 3.0 {
+            let bulk: Vec<usize> = (0..f.len())
+                .filter(|&i| f.pos.z[i] > 0.08 && f.pos.z[i] < 0.22)
+                .collect();
+            let mode: f64 = bulk
+                .iter()
+                .map(|&i| 2.0 * f.vel.x[i] * (k * f.pos.y[i]).sin())
+                .sum();
+            sum += mode / bulk.len() as f64;
+            samples += 1;
+        }
+    }
+    sum / samples as f64 / f0
+}
+
+/// Under a force of 0.01 m/s^2 (a shear stress of rho f0 / k = 0.25 Pa)
+/// the column under gravity flows as the same column without gravity,
+/// within 25 %.
+#[test]
+#[ignore = "known miss: the settled column under gravity responds to f0 = 0.01 m/s^2 at 0.041 s (m/s per m/s^2), the same column without gravity at 2.49 s: 61 times weaker; at f0 = 0.1, 0.265 s against 2.69 s; at f0 = 1, 0.50 s. The hydrostatic pressure stiffens the particles' arrangement (docs/validation.md, Mixing time)"]
+fn a_weak_force_sets_a_resting_column_flowing_as_without_gravity() {
+    let f0 = 0.01;
+    let free = response(f0, 0.0);
+    let under = response(f0, -9.81);
+    println!("response to f0 = {f0} m/s^2: {under:.4} s under gravity, {free:.4} s without");
+    assert!((under / free - 1.0).abs() < 0.25, "{under} against {free}");
+}
