@@ -83,7 +83,7 @@ open_top = true
 /// the column under gravity flows as the same column without gravity,
 /// within 25 %.
 #[test]
-#[ignore = "known miss: the settled column under gravity responds to f0 = 0.01 m/s^2 at 0.041 s (m/s per m/s^2), the same column without gravity at 2.49 s: 61 times weaker; at f0 = 0.1, 0.265 s against 2.69 s; at f0 = 1, 0.50 s. The hydrostatic pressure stiffens the particles' arrangement (docs/validation.md, Mixing time)"]
+#[ignore = "known miss: the settled column under gravity responds to f0 = 0.01 m/s^2 at -0.114 s (m/s per m/s^2: noise about nothing; 0.041 s in a first harness), the same column without gravity at 2.49 s; at f0 = 0.1, 0.265 s against 2.69 s; at f0 = 1, 0.50 s. The hydrostatic pressure stiffens the particles' arrangement; a kernel of 3.5-4 spacings recovers 0.64-0.73 of the free response (docs/validation.md, Mixing time)"]
 fn a_weak_force_sets_a_resting_column_flowing_as_without_gravity() {
     let f0 = 0.01;
     let free = response(f0, 0.0);
