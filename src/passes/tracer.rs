@@ -32,10 +32,10 @@ pub fn diffusivity_pass<M: PairTerms>(
                 if r2 > 0.0 {
                     let k = mass / f.density[j] * model.density_grad_factor(r2);
                     let vj = f.vel.get(j);
-                    for a in 0..3 {
-                        for b in 0..3 {
-                            raw[a][b] += k * (vj[a] - v[a]) * d[b];
-                            moment[a][b] -= k * d[a] * d[b];
+                    for r in 0..3 {
+                        for c in 0..3 {
+                            raw[r][c] += k * (vj[r] - v[r]) * d[c];
+                            moment[r][c] -= k * d[r] * d[c];
                         }
                     }
                 }
