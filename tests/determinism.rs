@@ -1,6 +1,7 @@
 //! Same case, same seed: bit-identical state with 1 and 2 threads.
 
 mod common;
+use sphdem::case::TracerCfg;
 use sphdem::simulation::Simulation;
 
 fn run(threads: usize, scheme: &str) -> Simulation {
@@ -9,13 +10,21 @@ fn run(threads: usize, scheme: &str) -> Simulation {
         .build()
         .unwrap();
     pool.install(|| {
-        let case = common::example(
+        let mut case = common::example(
             "dam-break",
             &[
                 &format!("simulation.scheme=\"{scheme}\""),
                 "simulation.dt=2e-5",
             ],
         );
+        // A tracer in the column's top half: its eddy diffusion gathers too.
+        case.tracers.push(TracerCfg {
+            phase: "water".into(),
+            min: [0.0, 0.0, 0.06],
+            max: [0.06, 0.03, 0.12],
+            value: 1.0,
+            time: 0.0,
+        });
         let mut sim = Simulation::new(case);
         for _ in 0..60 {
             sim.step().unwrap();
@@ -33,6 +42,14 @@ fn results_do_not_depend_on_the_thread_count() {
         assert_eq!(fa.vel, fb.vel, "{scheme}: velocities");
         assert_eq!(fa.density, fb.density, "{scheme}: densities");
         assert_eq!(fa.acc, fb.acc, "{scheme}: accelerations");
+        assert_eq!(fa.tracer, fb.tracer, "{scheme}: tracer");
+        let mixed = fa
+            .tracer
+            .as_ref()
+            .unwrap()
+            .iter()
+            .any(|&c| c > 0.0 && c < 1.0);
+        assert!(mixed, "{scheme}: the tracer has begun to mix");
         assert_eq!(a.kinetic_energy(), b.kinetic_energy());
         // The run really moved: the test would pass vacuously on a frozen state.
         assert!(
