@@ -245,8 +245,8 @@ pub fn run(plugs: Plugs, q: f64) -> Result<MixingRun, RunFailure> {
     let level = sim.state.bath_level.ok_or("no still bath level")?;
     let g = sim.case.phase_index("gas");
     let seeded = g.map_or(0, |g| sim.state.seeded[g]);
-    let particle = AIR_DENSITY * SPACING.powi(3);
-    let due = AIR_DENSITY * q * (sim.state.time - BLOW_START) / particle;
+    // Each gas particle is one spacing cube of air.
+    let due = q * (sim.state.time - BLOW_START) / SPACING.powi(3);
     Ok(MixingRun {
         plugs,
         flow: q,
@@ -318,20 +318,17 @@ pub fn report(set: Set) -> CaseReport {
         }
     }
     for m in &runs {
-        let reference = mandal(m.flow, m.depth, RADIUS);
+        let tau = mandal(m.flow, m.depth, RADIUS);
+        let ratio = m.time.map(|t| t / tau);
         let what = format!("{}, Q = {:.1e} m^3/s", m.plugs.name(), m.flow);
-        let result = match m.time {
-            Some(t) => format!("{t:.1} s ({:.2} of it)", t / reference),
-            None => format!("not mixed in {:.1} s", m.watched),
+        let result = match (m.time, ratio) {
+            (Some(t), Some(x)) => format!("{t:.1} s ({x:.2} of it)"),
+            _ => format!("not mixed in {:.1} s", m.watched),
         };
-        let reference = format!("{reference:.1} s (Mandal et al., L = {:.3} m)", m.depth);
+        let reference = format!("{tau:.1} s (Mandal et al., L = {:.3} m)", m.depth);
         if m.plugs == Plugs::Dual {
-            let inside = m
-                .time
-                .is_some_and(|t| t / mandal(m.flow, m.depth, RADIUS) <= tol::MIXING_FACTOR)
-                && m.time.is_some_and(|t| {
-                    t / mandal(m.flow, m.depth, RADIUS) >= 1.0 / tol::MIXING_FACTOR
-                });
+            let f = tol::MIXING_FACTOR;
+            let inside = ratio.is_some_and(|x| x >= 1.0 / f && x <= f);
             r.checks.push(check(
                 &format!("95 % mixing time, {what}"),
                 &reference,
