@@ -1318,3 +1318,39 @@ fn a_closed_output_pipe_is_no_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_ne!(o.status.code(), Some(101), "{err}");
 }
+
+/// `check` advises on `simulation.hydrostatic_split`: off in a bath
+/// stirred from below alone, on under a lance, on where it does nothing;
+/// and is quiet for the `ladle-water` example as it stands.
+#[test]
+fn check_advises_on_the_hydrostatic_split() {
+    let dir = tempdir("splitcheck");
+    let example = |name: &str| format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let ladle = example("ladle-water");
+    let warns = |args: &[&str]| {
+        let o = sphdem(args, &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        out.lines()
+            .filter(|l| l.contains("warning:") && l.contains("hydrostatic_split"))
+            .count()
+    };
+    assert_eq!(warns(&["check", &ladle]), 0);
+    let off = [
+        "check",
+        &ladle,
+        "--set",
+        "simulation.hydrostatic_split=false",
+    ];
+    assert_eq!(warns(&off), 1);
+    let combined = example("converter-water-combined");
+    let lance = [
+        "check",
+        &combined,
+        "--set",
+        "simulation.hydrostatic_split=true",
+    ];
+    assert_eq!(warns(&lance), 1);
+    let thesis = ["check", &ladle, "--set", "simulation.scheme=\"thesis\""];
+    assert_eq!(warns(&thesis), 1);
+}

@@ -1,6 +1,9 @@
 //! A liquid has no yield stress: a weak force sets it flowing under gravity
 //! as it does without, however small the force (issue 15, item 4: the
-//! bottom-stirred bath whose plumes barely stir it).
+//! bottom-stirred bath whose plumes barely stir it). With the hydrostatic
+//! pressure in the pair terms a settled column is a jammed packing whose
+//! yield stress scales with the pressure (docs/validation.md, "Mixing
+//! time"); `simulation.hydrostatic_split` takes it out of them.
 
 mod common;
 use sphdem::simulation::Simulation;
@@ -11,9 +14,11 @@ const SIDE: f64 = 0.16;
 /// A water column 0.3 m deep over a floor, periodic in x and y (20 mm
 /// particles, c = 10 m/s, alpha = 0.01, as the `mixing` case), settled for
 /// 0.5 s, then driven for 3.5 s by the body force f0 sin(k y) along x (a
-/// Kolmogorov flow). Returns the amplitude of u_x's sin(k y) mode over the
-/// bulk (0.08-0.22 m above the floor) in the last second, per unit f0 (s).
-fn response(f0: f64, gravity: f64) -> f64 {
+/// Kolmogorov flow), the hydrostatic pressure split off. Returns the
+/// amplitude of u_x's sin(k y) mode over the bulk (0.08-0.22 m above the
+/// floor) in the last second, per unit f0 (s), and the largest particle
+/// speed after the settling.
+fn response(f0: f64, gravity: f64) -> (f64, f64) {
     let text = format!(
         r#"
 [simulation]
@@ -22,6 +27,7 @@ end_time = 4.0
 output_interval = 4.0
 gravity = [0.0, 0.0, {gravity}]
 artificial_viscosity = 0.01
+hydrostatic_split = true
 [kernel]
 h = 0.05
 [domain]
@@ -50,7 +56,7 @@ open_top = true
     );
     let mut sim = Simulation::try_new(common::case(&text)).unwrap();
     let k = TAU / SIDE;
-    let (mut sum, mut samples) = (0.0, 0);
+    let (mut sum, mut samples, mut fastest) = (0.0, 0, 0.0_f64);
     while sim.state.time < 4.0 - 1e-9 {
         let t0 = sim.state.time;
         sim.step().unwrap();
@@ -61,6 +67,7 @@ open_top = true
         let f = &mut sim.state.fluid[0];
         for i in 0..f.len() {
             let mut v = f.vel.get(i);
+            fastest = fastest.max((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
             v[0] += (t - t0) * f0 * (k * f.pos.y[i]).sin();
             f.vel.set(i, v);
         }
@@ -76,18 +83,22 @@ open_top = true
             samples += 1;
         }
     }
-    sum / samples as f64 / f0
+    (sum / samples as f64 / f0, fastest)
 }
 
 /// Under a force of 0.01 m/s^2 (a shear stress of rho f0 / k = 0.25 Pa)
 /// the column under gravity flows as the same column without gravity,
-/// within 25 %.
+/// within 25 %; unforced, it stays at rest (largest speed below sqrt(2 g
+/// dx), as the quiet boxes of `tests/corners.rs`).
 #[test]
-#[ignore = "known miss: the settled column under gravity responds to f0 = 0.01 m/s^2 at -0.114 s (m/s per m/s^2: noise about nothing; 0.041 s in a first harness), the same column without gravity at 2.49 s; at f0 = 0.1, 0.265 s against 2.69 s; at f0 = 1, 0.50 s. The hydrostatic pressure stiffens the particles' arrangement; a kernel of 3.5-4 spacings recovers 0.64-0.73 of the free response (docs/validation.md, Mixing time)"]
 fn a_weak_force_sets_a_resting_column_flowing_as_without_gravity() {
     let f0 = 0.01;
-    let free = response(f0, 0.0);
-    let under = response(f0, -9.81);
+    let (free, _) = response(f0, 0.0);
+    let (under, _) = response(f0, -9.81);
     println!("response to f0 = {f0} m/s^2: {under:.4} s under gravity, {free:.4} s without");
     assert!((under / free - 1.0).abs() < 0.25, "{under} against {free}");
+    let (_, fastest) = response(0.0, -9.81);
+    let bound = (2.0 * 9.81 * 0.02_f64).sqrt();
+    println!("unforced under gravity: largest speed {fastest:.4} m/s (bound {bound:.3})");
+    assert!(fastest < bound, "{fastest} m/s");
 }

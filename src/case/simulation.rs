@@ -62,6 +62,13 @@ pub struct SimulationCfg {
     /// Negative pressures are set to zero (free-surface flows with density summation).
     #[serde(default = "default_true")]
     pub clamp_negative_pressure: bool,
+    /// Each liquid's hydrostatic pressure under its local surface is
+    /// applied exactly, not through the SPH pressure gradient (wcsph, with
+    /// gravity along -z; `physics::hydrostatic`). Off by default: right for
+    /// a bath whose surface stays near its map (bottom stirring, slow
+    /// flows), wrong under a jet cavity or a collapsing column.
+    #[serde(default)]
+    pub hydrostatic_split: bool,
     /// A particle faster than this (m/s) stops the run as unstable. Default:
     /// 10 x the largest of the sound speeds and sqrt(2 |g| domain height).
     #[serde(default, skip_serializing_if = "Option::is_none")]

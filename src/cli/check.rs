@@ -3,7 +3,8 @@
 
 use super::{Failure, check_size, load};
 use clap::Args;
-use sphdem::case::TimeStep;
+use sphdem::case::{Case, Scheme, TimeStep};
+use sphdem::physics::phase::PhaseProps;
 use sphdem::run;
 use sphdem::simulation::Simulation;
 use std::path::{Path, PathBuf};
@@ -224,6 +225,9 @@ fn print_warnings(
     for w in run::nozzle_warnings(sim, jets) {
         println!("  warning: {w}");
     }
+    for w in hydrostatic_warnings(&sim.case, &sim.setup.props) {
+        println!("  warning: {w}");
+    }
     let warnings = run::dt_warnings(sim);
     for w in &warnings {
         println!("  warning: {w}");
@@ -238,4 +242,33 @@ fn print_warnings(
         Some(_) => {}
         None => println!("  dt = \"auto\": each step takes the binding limit"),
     }
+}
+
+/// `simulation.hydrostatic_split` where it does nothing, where its surface
+/// map cannot follow the bath (a jet cavity), and its absence where a bath
+/// is stirred from below alone (docs/validation.md, "Mixing time").
+fn hydrostatic_warnings(case: &Case, props: &[PhaseProps]) -> Vec<String> {
+    let s = &case.simulation;
+    let split = props.iter().any(|p| p.hydrostatic.is_some());
+    let mut out = Vec::new();
+    if s.hydrostatic_split && !split {
+        out.push(
+            "simulation.hydrostatic_split does nothing here: it acts in wcsph, on liquids, with gravity along -z"
+                .into(),
+        );
+    }
+    if split && !case.lances.is_empty() {
+        out.push(
+            "simulation.hydrostatic_split with a lance: the surface map does not follow a jet cavity, which comes out about twice as deep as without it"
+                .into(),
+        );
+    }
+    let stirred = !case.tuyeres.is_empty() && case.lances.is_empty();
+    if stirred && s.scheme == Scheme::Wcsph && s.gravity[2] < 0.0 && !s.hydrostatic_split {
+        out.push(
+            "a bath stirred from below without simulation.hydrostatic_split: settled under its own weight, it barely yields to the plumes (their water rose at a seventh of the speed with it)"
+                .into(),
+        );
+    }
+    out
 }

@@ -316,9 +316,15 @@ fn wall_terms<M: PairTerms>(
         _ => ([0.0; 3], Real::INFINITY),
     };
     let cap = splat(fp.no_slip_cap);
+    // A split liquid's walls mirror p' alone: its background carries the head.
+    let head = if props.hydrostatic.is_some() {
+        [0.0; 3]
+    } else {
+        g
+    };
     for lanes in wall_hits.chunks() {
         let d = lanes.d;
-        let wall_pressure = mirrored_pressure(p_own, rho_i, g, d);
+        let wall_pressure = mirrored_pressure(p_own, rho_i, head, d);
         let vel = if fp.free_slip {
             si.vel.map(splat)
         } else {

@@ -18,4 +18,7 @@ pub struct PhaseProps {
     /// Factor making the density sum of a perfect lattice equal mass/spacing^3.
     pub density_norm: Real,
     pub wall: WallProps,
+    /// rho0 |g| where the liquid's hydrostatic pressure is split off
+    /// (`super::hydrostatic`); None where the pair terms carry all of it.
+    pub hydrostatic: Option<Real>,
 }

@@ -58,6 +58,7 @@ impl TimeScheme for Thesis {
             normalise_density: false,
             surface_threshold: self.surface_threshold,
             continuity: false,
+            hydrostatic_split: false,
         }
     }
 

@@ -24,6 +24,7 @@ pub struct Wcsph {
     surface_threshold: Real,
     density_floor: Real,
     clamp: bool,
+    hydrostatic_split: bool,
 }
 
 /// The leapfrog's kick: v += h a.
@@ -71,6 +72,7 @@ impl Wcsph {
             surface_threshold: numerics.surface_threshold_wcsph,
             density_floor: numerics.density_floor,
             clamp: s.clamp_negative_pressure,
+            hydrostatic_split: s.hydrostatic_split,
         }
     }
 }
@@ -89,6 +91,7 @@ impl TimeScheme for Wcsph {
             normalise_density: true,
             surface_threshold: self.surface_threshold,
             continuity: true,
+            hydrostatic_split: self.hydrostatic_split,
         }
     }
 
@@ -150,6 +153,7 @@ impl TimeScheme for Wcsph {
             }
             update_pressure(f, &props.eos, self.clamp);
         }
+        w.split_hydrostatic();
         let t2 = Instant::now();
         let fp = ForceParams {
             need_colour: w.work.need_colour,
@@ -162,6 +166,7 @@ impl TimeScheme for Wcsph {
             w.state.fluid[a].acc = acc;
             w.state.fluid[a].surface = surface;
         }
+        w.restore_hydrostatic();
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);
         w.mix_tracers(&self.pairs, dt);

@@ -122,6 +122,9 @@ cfl = 0.25
 output_interval = {SAMPLE}
 gravity = [0.0, 0.0, -9.81]
 artificial_viscosity = 0.01
+# The pair terms see the dynamic pressure only: a bath under its own weight
+# otherwise barely yields to a plume's stresses (physics::hydrostatic).
+hydrostatic_split = true
 seed = 1
 [kernel]
 h = {h}

@@ -6,6 +6,7 @@
 //! step is the scheme's (`crate::scheme`).
 
 mod domain;
+mod hydrostatic;
 mod limits;
 mod motion;
 mod room;
@@ -88,6 +89,8 @@ pub struct Workspace {
     drag: DragScratch,
     /// The tracer's eddy diffusivity and rate, per particle of one phase.
     tracer: TracerScratch,
+    /// Per phase, the hydrostatic split's map and what it took out.
+    hydrostatic: Vec<hydrostatic::HydrostaticScratch>,
 }
 
 #[derive(Default)]

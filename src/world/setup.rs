@@ -33,6 +33,9 @@ pub struct Discretisation<'a> {
     pub surface_threshold: Real,
     /// Particles carry the continuity arrays (drho and the colour normal).
     pub continuity: bool,
+    /// The liquids' hydrostatic pressure is applied exactly
+    /// (`physics::hydrostatic`), where gravity points along -z.
+    pub hydrostatic_split: bool,
 }
 
 impl World {
@@ -342,7 +345,16 @@ fn phase_props(
             1.0
         },
         wall,
+        hydrostatic: (disc.hydrostatic_split && p.kind == PhaseKind::Liquid)
+            .then(|| hydrostatic_weight(p.rest_density, case.simulation.gravity))
+            .flatten(),
     }
+}
+
+/// rho0 |g|, the hydrostatic background's gradient, where gravity points
+/// along -z (the surface map's columns are vertical); None otherwise.
+fn hydrostatic_weight(rest_density: Real, g: [Real; 3]) -> Option<Real> {
+    (g[0] == 0.0 && g[1] == 0.0 && g[2] < 0.0).then(|| rest_density * -g[2])
 }
 
 /// The particles of the blocks, fills and CSV rows, at rest in hydrostatic

@@ -1,0 +1,64 @@
+//! The liquids' hydrostatic pressure, taken out of their pressure before
+//! the force pass and applied as its exact gradient after it
+//! (`physics::hydrostatic`).
+
+use super::World;
+use crate::Real;
+use crate::physics::hydrostatic::SurfaceMap;
+
+/// Per phase: its surface map, the pressure the split took the background
+/// out of, and the background's gradient at each particle.
+#[derive(Default)]
+pub(super) struct HydrostaticScratch {
+    map: SurfaceMap,
+    pressure: Vec<Real>,
+    pressure_term: Vec<Real>,
+    gradient: Vec<[Real; 3]>,
+}
+
+impl World {
+    /// Each split liquid's pressure less its background b, so that the
+    /// pair terms see the dynamic pressure p' = p - b alone.
+    pub fn split_hydrostatic(&mut self) {
+        let d = &self.case.domain;
+        let (lo, hi, h) = (d.min, d.max, self.case.kernel.h);
+        let periodic = [d.is_periodic(0), d.is_periodic(1)];
+        let scratch = &mut self.work.hydrostatic;
+        scratch.resize_with(self.state.fluid.len(), Default::default);
+        let phases = self.state.fluid.iter_mut().zip(&self.setup.props);
+        for (((f, props), s), cfg) in phases.zip(scratch.iter_mut()).zip(&self.case.phases) {
+            let Some(rho_g) = props.hydrostatic else {
+                continue;
+            };
+            let spacing = cfg.spacing;
+            s.map.build(&f.pos, spacing, [lo, hi], h, periodic);
+            s.pressure.clone_from(&f.pressure);
+            s.pressure_term.clone_from(&f.pressure_term);
+            s.gradient.clear();
+            for i in 0..f.len() {
+                let (b, gradient) = s.map.background(f.pos.get(i), rho_g);
+                f.pressure[i] -= b;
+                f.pressure_term[i] = f.pressure[i] * f.inv_density[i] * f.inv_density[i];
+                s.gradient.push(gradient);
+            }
+        }
+    }
+
+    /// Adds -grad b / rho to each split liquid's acceleration and gives it
+    /// back its whole pressure. After the force pass.
+    pub fn restore_hydrostatic(&mut self) {
+        let phases = self.state.fluid.iter_mut().zip(&self.setup.props);
+        for ((f, props), s) in phases.zip(self.work.hydrostatic.iter_mut()) {
+            if props.hydrostatic.is_none() {
+                continue;
+            }
+            for ((a, g), inv) in f.acc.iter_mut().zip(&s.gradient).zip(&f.inv_density) {
+                for (a, g) in a.iter_mut().zip(g) {
+                    *a -= g * inv;
+                }
+            }
+            std::mem::swap(&mut f.pressure, &mut s.pressure);
+            std::mem::swap(&mut f.pressure_term, &mut s.pressure_term);
+        }
+    }
+}
