@@ -154,6 +154,7 @@ impl DiagnosticsCsv {
             column(&format!("tracer_mean_{}", m.phase))?,
         );
         let spread = column(&format!("tracer_spread_{}", m.phase))?;
+        let deleted = column(&format!("n_deleted_{}", m.phase));
         let probes: Vec<usize> = (0..m.probes.len())
             .map(|k| column(&format!("probe_{k}")))
             .collect::<Option<_>>()?;
@@ -179,7 +180,10 @@ impl DiagnosticsCsv {
             })
             .collect();
         let last = rows.last()?;
+        let deleted_by = |r: &Vec<f64>| deleted.map_or(0.0, |c| r[c]);
+        let at_pulse = rows.iter().find(|r| r[time] >= pulse).unwrap_or(last);
         Some(MixingReport {
+            lost: (deleted_by(last) - deleted_by(at_pulse)).max(0.0) as u64,
             phase: m.phase.clone(),
             band: m.band,
             pulse,
@@ -205,6 +209,9 @@ pub struct MixingReport {
     pub spread: f64,
     /// Each probe's last reading over the mean.
     pub readings: Vec<f64>,
+    /// The phase's particles that left the domain after the pulse: the
+    /// probes then measure a bath that was not closed.
+    pub lost: u64,
 }
 
 impl std::fmt::Display for MixingReport {
@@ -234,7 +241,15 @@ impl std::fmt::Display for MixingReport {
             f,
             "; at the end the probes read {lo:.3}-{hi:.3} of the mean, the bath-wide spread (standard deviation over mean) is {:.3}",
             self.spread
-        )
+        )?;
+        if self.lost > 0 {
+            write!(
+                f,
+                "; but {} `{}` particles left the domain after the pulse: not the mixing of a closed bath",
+                self.lost, self.phase
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -262,4 +277,68 @@ pub struct RunProgress {
     pub next_checkpoint: Option<f64>,
     pub last_written: Option<u64>,
     pub snapshots: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Particles of the probed phase lost after the pulse are counted and
+    /// said: the mixing time of a bath that erupted is not a measurement.
+    #[test]
+    fn the_mixing_report_says_when_the_bath_lost_liquid_after_the_pulse() {
+        let case = crate::case::parse(
+            "mixing.toml",
+            r#"
+[simulation]
+end_time = 2.0
+output_interval = 0.5
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.3]
+[[phase]]
+name = "water"
+rest_density = 1000.0
+spacing = 0.02
+sound_speed = 10.0
+viscosity = 1.0e-3
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.2, 0.1]
+[[tracer]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.2, 0.1]
+value = 1.0
+time = 0.5
+[mixing]
+phase = "water"
+probes = [[0.05, 0.1, 0.05]]
+band = 0.05
+"#,
+            &[],
+        )
+        .unwrap();
+        let text = |deleted: [u32; 3]| DiagnosticsCsv {
+            text: format!(
+                "time,tracer_mean_water,tracer_spread_water,probe_0,n_deleted_water\n0.0,0,0,0,0\n0.5,1,0.5,0.5,{}\n1.0,1,0.1,1.0,{}\n1.5,1,0.01,1.0,{}\n",
+                deleted[0], deleted[1], deleted[2]
+            ),
+            cavity: None,
+        };
+        let closed = text([2, 2, 2]).mixing(&case).unwrap();
+        assert_eq!((closed.time, closed.lost), (Some(0.5), 0));
+        assert!(!closed.to_string().contains("left the domain"), "{closed}");
+        let erupted = text([2, 5, 9]).mixing(&case).unwrap();
+        assert_eq!(erupted.lost, 7);
+        assert!(
+            erupted
+                .to_string()
+                .contains("but 7 `water` particles left the domain after the pulse"),
+            "{erupted}"
+        );
+    }
 }

@@ -221,6 +221,7 @@ pub fn run(plugs: Plugs, q: f64) -> Result<MixingRun, RunFailure> {
     let mut samples: Vec<(f64, f64, Vec<Option<f64>>)> = Vec::new();
     let (mut next, mut report) = (PULSE, 0.0);
     let mut time = None;
+    let mut at_pulse = None;
     while sim.state.time < end - 1e-9 {
         sim.step().map_err(|e| e.to_string())?;
         let t = sim.state.time;
@@ -236,6 +237,13 @@ pub fn run(plugs: Plugs, q: f64) -> Result<MixingRun, RunFailure> {
         }
         next += SAMPLE;
         let f = &sim.state.fluid[a];
+        let at_pulse = *at_pulse.get_or_insert(f.len());
+        if f.len() < at_pulse {
+            return Err(format!(
+                "{} water particles left the vessel after the pulse (by t = {t:.2} s): the bath erupted",
+                at_pulse - f.len()
+            ));
+        }
         let (mean, _) = mixing::spread(f).ok_or("the water carries no tracer")?;
         let readings = points.iter().map(|&p| mixing::probe(f, p, h)).collect();
         samples.push((t, mean, readings));
