@@ -4,7 +4,7 @@ mod common;
 use sphdem::case::TracerCfg;
 use sphdem::simulation::Simulation;
 
-fn run(threads: usize, scheme: &str) -> Simulation {
+fn run(threads: usize, scheme: &str, split: bool) -> Simulation {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -15,6 +15,7 @@ fn run(threads: usize, scheme: &str) -> Simulation {
             &[
                 &format!("simulation.scheme=\"{scheme}\""),
                 "simulation.dt=2e-5",
+                &format!("simulation.hydrostatic_split={split}"),
             ],
         );
         // A tracer in the column's top half: its eddy diffusion gathers too.
@@ -35,8 +36,9 @@ fn run(threads: usize, scheme: &str) -> Simulation {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    for scheme in ["wcsph", "thesis"] {
-        let (a, b) = (run(1, scheme), run(2, scheme));
+    // The hydrostatic split's surface map and background too (wcsph).
+    for (scheme, split) in [("wcsph", false), ("thesis", false), ("wcsph", true)] {
+        let (a, b) = (run(1, scheme, split), run(2, scheme, split));
         let (fa, fb) = (&a.state.fluid[0], &b.state.fluid[0]);
         assert_eq!(fa.pos, fb.pos, "{scheme}: positions");
         assert_eq!(fa.vel, fb.vel, "{scheme}: velocities");

@@ -5,6 +5,7 @@
 use super::World;
 use crate::Real;
 use crate::physics::hydrostatic::SurfaceMap;
+use rayon::prelude::*;
 
 /// Per phase: its surface map, the pressure the split took the background
 /// out of, and the background's gradient at each particle.
@@ -34,13 +35,19 @@ impl World {
             s.map.build(&f.pos, spacing, [lo, hi], h, periodic);
             s.pressure.clone_from(&f.pressure);
             s.pressure_term.clone_from(&f.pressure_term);
-            s.gradient.clear();
-            for i in 0..f.len() {
-                let (b, gradient) = s.map.background(f.pos.get(i), rho_g);
-                f.pressure[i] -= b;
-                f.pressure_term[i] = f.pressure[i] * f.inv_density[i] * f.inv_density[i];
-                s.gradient.push(gradient);
-            }
+            s.gradient.resize(f.len(), [0.0; 3]);
+            let (map, pos, inv) = (&s.map, &f.pos, &f.inv_density);
+            (f.pressure.par_iter_mut())
+                .zip(f.pressure_term.par_iter_mut())
+                .zip(s.gradient.par_iter_mut())
+                .enumerate()
+                .with_min_len(1024)
+                .for_each(|(i, ((p, term), gradient))| {
+                    let b;
+                    (b, *gradient) = map.background(pos.get(i), rho_g);
+                    *p -= b;
+                    *term = *p * inv[i] * inv[i];
+                });
         }
     }
 
