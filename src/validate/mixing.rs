@@ -221,7 +221,7 @@ pub fn run(plugs: Plugs, q: f64) -> Result<MixingRun, RunFailure> {
     let mut samples: Vec<(f64, f64, Vec<Option<f64>>)> = Vec::new();
     let (mut next, mut report) = (PULSE, 0.0);
     let mut time = None;
-    let mut at_pulse = None;
+    let mut water_at_pulse = None;
     while sim.state.time < end - 1e-9 {
         sim.step().map_err(|e| e.to_string())?;
         let t = sim.state.time;
@@ -237,7 +237,7 @@ pub fn run(plugs: Plugs, q: f64) -> Result<MixingRun, RunFailure> {
         }
         next += SAMPLE;
         let f = &sim.state.fluid[a];
-        let at_pulse = *at_pulse.get_or_insert(f.len());
+        let at_pulse = *water_at_pulse.get_or_insert(f.len());
         if f.len() < at_pulse {
             return Err(format!(
                 "{} water particles left the vessel after the pulse (by t = {t:.2} s): the bath erupted",

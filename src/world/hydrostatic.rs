@@ -31,8 +31,7 @@ impl World {
             let Some(rho_g) = props.hydrostatic else {
                 continue;
             };
-            let spacing = cfg.spacing;
-            s.map.build(&f.pos, spacing, [lo, hi], h, periodic);
+            s.map.build(&f.pos, cfg.spacing, [lo, hi], h, periodic);
             s.pressure.clone_from(&f.pressure);
             s.pressure_term.clone_from(&f.pressure_term);
             s.gradient.resize(f.len(), [0.0; 3]);
