@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod case;
+pub mod decomposition;
 pub mod examples;
 pub mod geometry;
 pub mod interaction;

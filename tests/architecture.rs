@@ -17,6 +17,7 @@ const LAYERS: &[&str] = &[
     "case",
     "geometry",
     "neighbors",
+    "decomposition",
     "physics",
     "interaction",
     "vessel",

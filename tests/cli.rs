@@ -1354,3 +1354,26 @@ fn check_advises_on_the_hydrostatic_split() {
     let thesis = ["check", &ladle, "--set", "simulation.scheme=\"thesis\""];
     assert_eq!(warns(&thesis), 1);
 }
+
+/// `check --ranks` plans the slabs over each axis: one rank holds every
+/// particle and needs no halo; a count of 0 is refused, naming the flag.
+#[test]
+fn check_plans_the_decomposition_over_ranks() {
+    let dir = tempdir("ranks");
+    let dam = format!("{}/examples/dam-break.toml", env!("CARGO_MANIFEST_DIR"));
+    let o = sphdem(&["check", &dam, "--ranks", "1,3"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let total: u64 = out
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("phase "))
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap())
+        .sum();
+    let one =
+        format!("1 ranks: {total}-{total} particles a rank (imbalance 1.000), halo 0-0 a rank");
+    assert_eq!(out.matches(&one).count(), 3, "{out}");
+    assert_eq!(out.matches("     3 ranks: ").count(), 3, "{out}");
+    let o = sphdem(&["check", &dam, "--ranks", "2,0"], &dir);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--ranks"), "{}", stderr(&o));
+}

@@ -4,6 +4,7 @@
 use super::{Failure, check_size, load};
 use clap::Args;
 use sphdem::case::{Case, Scheme, TimeStep};
+use sphdem::decomposition::{Slabs, halo_layers, layer_counts};
 use sphdem::physics::phase::PhaseProps;
 use sphdem::run;
 use sphdem::simulation::Simulation;
@@ -19,13 +20,23 @@ pub struct CheckArgs {
     /// Set the case up even if its estimated memory exceeds what is free.
     #[arg(long)]
     no_memory_check: bool,
+    /// Also plan the case's domain decomposition over these rank counts
+    /// (slabs of z-layers balanced by particle count): each rank's load
+    /// and halo, for the cost model of a run over several processes.
+    #[arg(long, value_delimiter = ',', value_name = "N,...")]
+    ranks: Vec<usize>,
 }
 
 pub fn check(a: CheckArgs) -> Result<(), Failure> {
-    report(&a.case, &a.set, a.no_memory_check)
+    if let Some(&bad) = a.ranks.iter().find(|&&r| r == 0) {
+        return Err(Failure::BadInput(format!(
+            "--ranks: {bad} ranks: each count must be at least 1"
+        )));
+    }
+    report(&a.case, &a.set, a.no_memory_check, &a.ranks)
 }
 
-fn report(path: &Path, set: &[String], unchecked: bool) -> Result<(), Failure> {
+fn report(path: &Path, set: &[String], unchecked: bool, ranks: &[usize]) -> Result<(), Failure> {
     let c = load(path, set)?;
     check_size(path, &c, unchecked)?;
     let fixed = match c.simulation.dt {
@@ -121,7 +132,45 @@ fn report(path: &Path, set: &[String], unchecked: bool) -> Result<(), Failure> {
             duration(length.wall_seconds)
         );
     }
+    print_decompositions(&sim, ranks);
     Ok(())
+}
+
+/// The slabs across each axis over each rank count: loads, balance and
+/// halo (the layers within h of a slab's faces).
+fn print_decompositions(sim: &Simulation, ranks: &[usize]) {
+    if ranks.is_empty() {
+        return;
+    }
+    let grid = &sim.setup.grid;
+    let h = sim.case.kernel.h;
+    println!(
+        "  decomposition (slabs of whole layers of cells across an axis, balanced by particle count):"
+    );
+    for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+        let counts = layer_counts(grid, &sim.state.fluid, axis);
+        let total: u64 = counts.iter().sum();
+        let halo = halo_layers(grid, h, axis);
+        println!(
+            "    across {name}: {} layers of {:.4} m, {halo} of halo each side",
+            grid.cells_along(axis),
+            grid.cell_size(axis)
+        );
+        for &n in ranks {
+            let slabs = Slabs::balance(&counts, n, halo, grid.periodic(axis));
+            let loads = slabs.loads(&counts);
+            let received = slabs.halo_particles(&counts);
+            println!(
+                "    {n:>6} ranks: {}-{} particles a rank (imbalance {:.3}), halo {}-{} a rank, {:.1} % of all",
+                loads.iter().min().expect("a rank"),
+                loads.iter().max().expect("a rank"),
+                slabs.imbalance(&counts),
+                received.iter().min().expect("a rank"),
+                received.iter().max().expect("a rank"),
+                100.0 * received.iter().sum::<u64>() as f64 / total.max(1) as f64
+            );
+        }
+    }
 }
 
 const DAY: f64 = 86_400.0;

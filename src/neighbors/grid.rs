@@ -255,6 +255,16 @@ impl Grid {
         self.dims[2]
     }
 
+    /// Cells along `axis`.
+    pub fn cells_along(&self, axis: usize) -> usize {
+        self.dims[axis]
+    }
+
+    /// A cell's edge along `axis`.
+    pub fn cell_size(&self, axis: usize) -> Real {
+        self.cell_size[axis]
+    }
+
     pub fn periodic(&self, axis: usize) -> bool {
         self.periodic[axis]
     }
