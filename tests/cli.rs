@@ -1320,8 +1320,9 @@ fn a_closed_output_pipe_is_no_panic() {
 }
 
 /// `check` advises on `simulation.hydrostatic_split`: off in a bath
-/// stirred from below alone, on under a lance, on where it does nothing;
-/// and is quiet for the `ladle-water` example as it stands.
+/// stirred from below alone, on under a lance, on where it does nothing,
+/// on between side walls (where sloshing gains energy under it: the one
+/// warning the `ladle-water` example gets as it stands).
 #[test]
 fn check_advises_on_the_hydrostatic_split() {
     let dir = tempdir("splitcheck");
@@ -1335,7 +1336,8 @@ fn check_advises_on_the_hydrostatic_split() {
             .filter(|l| l.contains("warning:") && l.contains("hydrostatic_split"))
             .count()
     };
-    assert_eq!(warns(&["check", &ladle]), 0);
+    // The one warning every walled split bath gets: sloshing gains energy.
+    assert_eq!(warns(&["check", &ladle]), 1);
     let off = [
         "check",
         &ladle,
@@ -1350,7 +1352,7 @@ fn check_advises_on_the_hydrostatic_split() {
         "--set",
         "simulation.hydrostatic_split=true",
     ];
-    assert_eq!(warns(&lance), 1);
+    assert_eq!(warns(&lance), 2);
     let thesis = ["check", &ladle, "--set", "simulation.scheme=\"thesis\""];
     assert_eq!(warns(&thesis), 1);
 }

@@ -102,3 +102,81 @@ fn a_weak_force_sets_a_resting_column_flowing_as_without_gravity() {
     println!("unforced under gravity: largest speed {fastest:.4} m/s (bound {bound:.3})");
     assert!(fastest < bound, "{fastest} m/s");
 }
+
+/// The largest kinetic energy from 1 to 4 s of a tank 0.4 m long
+/// (periodic across, walls at both ends) whose water, 0.3 m deep, starts
+/// hydrostatic and moving at 0.3 m/s along it, over its energy at the
+/// start: the walls stop it and it sloshes; with no forcing its energy can
+/// only fall.
+fn sloshing_energy_ratio(split: bool) -> f64 {
+    let text = format!(
+        r#"
+[simulation]
+scheme = "wcsph"
+end_time = 4.0
+output_interval = 4.0
+gravity = [0.0, 0.0, -9.81]
+artificial_viscosity = 0.01
+hydrostatic_split = {split}
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.4, {SIDE}, 0.5]
+periodic = ["y"]
+[[phase]]
+name = "water"
+rest_density = 998.0
+spacing = 0.02
+sound_speed = 10.0
+viscosity = 1.0e-3
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.4, {SIDE}, 0.3]
+velocity = [0.3, 0.0, 0.0]
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.4, {SIDE}, 0.5]
+open_top = true
+"#
+    );
+    let mut sim = Simulation::try_new(common::case(&text)).unwrap();
+    let energy = |sim: &Simulation| {
+        let f = &sim.state.fluid[0];
+        let m = sim.setup.props[0].mass;
+        (0..f.len())
+            .map(|i| {
+                let v = f.vel.get(i);
+                0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            })
+            .sum::<f64>()
+    };
+    let start = energy(&sim);
+    let mut largest = 0.0_f64;
+    while sim.state.time < 4.0 - 1e-9 {
+        sim.step().unwrap();
+        if sim.state.time > 1.0 {
+            largest = largest.max(energy(&sim));
+        }
+    }
+    largest / start
+}
+
+/// Without the split the sloshing tank's energy falls (control).
+#[test]
+fn a_sloshing_tank_loses_energy() {
+    let ratio = sloshing_energy_ratio(false);
+    println!("largest kinetic energy over 1-4 s / at the start: {ratio:.3}");
+    assert!(ratio < 1.0, "{ratio}");
+}
+
+/// The same tank under the hydrostatic split.
+#[test]
+#[ignore = "known miss: under the hydrostatic split the sloshing tank gains energy, 13.2 times its start by 4 s (0.26 without the split; docs/validation.md, mixing time: the split and side walls)"]
+fn a_sloshing_tank_under_the_split_loses_energy() {
+    let ratio = sloshing_energy_ratio(true);
+    println!("largest kinetic energy over 1-4 s / at the start, split: {ratio:.3}");
+    assert!(ratio < 1.0, "{ratio}");
+}
