@@ -11,6 +11,14 @@ use std::f64::consts::TAU;
 
 const SIDE: f64 = 0.16;
 
+/// Water at a 20 mm spacing, as both tanks hold it.
+const WATER: &str = r#"[[phase]]
+name = "water"
+rest_density = 998.0
+spacing = 0.02
+sound_speed = 10.0
+viscosity = 1.0e-3"#;
+
 /// A water column 0.3 m deep over a floor, periodic in x and y (20 mm
 /// particles, c = 10 m/s, alpha = 0.01, as the `mixing` case), settled for
 /// 0.5 s, then driven for 3.5 s by the body force f0 sin(k y) along x (a
@@ -34,12 +42,7 @@ h = 0.05
 min = [0.0, 0.0, 0.0]
 max = [{SIDE}, {SIDE}, 0.4]
 periodic = ["x", "y"]
-[[phase]]
-name = "water"
-rest_density = 998.0
-spacing = 0.02
-sound_speed = 10.0
-viscosity = 1.0e-3
+{WATER}
 [[block]]
 phase = "water"
 min = [0.0, 0.0, 0.0]
@@ -124,12 +127,7 @@ h = 0.05
 min = [0.0, 0.0, 0.0]
 max = [0.4, {SIDE}, 0.5]
 periodic = ["y"]
-[[phase]]
-name = "water"
-rest_density = 998.0
-spacing = 0.02
-sound_speed = 10.0
-viscosity = 1.0e-3
+{WATER}
 [[block]]
 phase = "water"
 min = [0.0, 0.0, 0.0]
