@@ -6,7 +6,7 @@
 //! Why slabs of whole layers: the thesis scheme sweeps the z-layers in
 //! order (a layer's density, then the forces of the layer below), and
 //! every pass reaches h at most (the DEM contact list too), so the layers
-//! within h each side are a whole halo for one pass ([`halo_layers`]).
+//! within h each side are a whole halo for one pass ([`halo_depth`]).
 //! Slabs across z keep the sweep in one rank; across x (cells h / 4 wide)
 //! they balance a shallow bath far better (`sphdem check --ranks` on the
 //! converter examples). Recursive bisection would shrink the halo at high
@@ -34,19 +34,20 @@ pub fn layer_counts(grid: &Grid, phases: &[PhaseParticles], axis: usize) -> Vec<
 
 /// The layers across `axis` within the support h of a slab's face: the
 /// halo each side.
-pub fn halo_layers(grid: &Grid, h: Real, axis: usize) -> usize {
+pub fn halo_depth(grid: &Grid, h: Real, axis: usize) -> usize {
     // A hair under h / size so a cell of exactly h needs one layer.
     ((h / grid.cell_size(axis)) * (1.0 - 1e-12)).ceil().max(1.0) as usize
 }
 
-/// Contiguous ranges of z-layers, one per rank, in rank order.
+/// Contiguous ranges of layers across one axis, one per rank, in rank
+/// order.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Slabs {
     /// Rank r owns layers bounds[r] .. bounds[r + 1].
     bounds: Vec<usize>,
     /// Layers of halo each side.
     halo: usize,
-    /// The z axis wraps: the first and last slabs are neighbours.
+    /// The axis wraps: the first and last slabs are neighbours.
     periodic: bool,
 }
 

@@ -4,7 +4,7 @@
 use super::{Failure, check_size, load};
 use clap::Args;
 use sphdem::case::{Case, Scheme, TimeStep};
-use sphdem::decomposition::{Slabs, halo_layers, layer_counts};
+use sphdem::decomposition::{Slabs, halo_depth, layer_counts};
 use sphdem::physics::phase::PhaseProps;
 use sphdem::run;
 use sphdem::simulation::Simulation;
@@ -21,8 +21,9 @@ pub struct CheckArgs {
     #[arg(long)]
     no_memory_check: bool,
     /// Also plan the case's domain decomposition over these rank counts
-    /// (slabs of z-layers balanced by particle count): each rank's load
-    /// and halo, for the cost model of a run over several processes.
+    /// (slabs of whole layers of cells across x, y and z, balanced by
+    /// particle count): each rank's load and halo, for the cost model of a
+    /// run over several processes.
     #[arg(long, value_delimiter = ',', value_name = "N,...")]
     ranks: Vec<usize>,
 }
@@ -150,7 +151,7 @@ fn print_decompositions(sim: &Simulation, ranks: &[usize]) {
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         let counts = layer_counts(grid, &sim.state.fluid, axis);
         let total: u64 = counts.iter().sum();
-        let halo = halo_layers(grid, h, axis);
+        let halo = halo_depth(grid, h, axis);
         println!(
             "    across {name}: {} layers of {:.4} m, {halo} of halo each side",
             grid.cells_along(axis),
