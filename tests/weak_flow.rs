@@ -141,22 +141,12 @@ open_top = true
 "#
     );
     let mut sim = Simulation::try_new(common::case(&text)).unwrap();
-    let energy = |sim: &Simulation| {
-        let f = &sim.state.fluid[0];
-        let m = sim.setup.props[0].mass;
-        (0..f.len())
-            .map(|i| {
-                let v = f.vel.get(i);
-                0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-            })
-            .sum::<f64>()
-    };
-    let start = energy(&sim);
+    let start = sim.kinetic_energy()[0];
     let mut largest = 0.0_f64;
     while sim.state.time < 4.0 - 1e-9 {
         sim.step().unwrap();
         if sim.state.time > 1.0 {
-            largest = largest.max(energy(&sim));
+            largest = largest.max(sim.kinetic_energy()[0]);
         }
     }
     largest / start
