@@ -18,6 +18,7 @@ pub mod particles;
 pub mod passes;
 pub mod physics;
 pub mod plot;
+pub mod ranks;
 pub mod render;
 pub mod run;
 pub mod scheme;

@@ -182,6 +182,110 @@ impl PhaseParticles {
     }
 }
 
+/// The elements `idx` of `v` (an array sized to `n` particles; an empty
+/// one, the arrays a scheme leaves out, stays empty).
+fn pick<T: Copy>(v: &[T], idx: &[u32], n: usize) -> Vec<T> {
+    if v.len() == n {
+        idx.iter().map(|&i| v[i as usize]).collect()
+    } else {
+        Vec::new()
+    }
+}
+
+/// Writes `from`'s elements into `v` at `idx` (where `v` is not left out).
+fn put<T: Copy>(v: &mut [T], idx: &[u32], from: &[T]) {
+    if !from.is_empty() {
+        for (&i, &x) in idx.iter().zip(from) {
+            v[i as usize] = x;
+        }
+    }
+}
+
+impl Vec3s {
+    fn pick(&self, idx: &[u32]) -> Self {
+        let n = self.len();
+        Self {
+            x: pick(&self.x, idx, n),
+            y: pick(&self.y, idx, n),
+            z: pick(&self.z, idx, n),
+        }
+    }
+    fn put(&mut self, idx: &[u32], from: &Self) {
+        put(&mut self.x, idx, &from.x);
+        put(&mut self.y, idx, &from.y);
+        put(&mut self.z, idx, &from.z);
+    }
+    fn append(&mut self, other: &Self) {
+        self.x.extend_from_slice(&other.x);
+        self.y.extend_from_slice(&other.y);
+        self.z.extend_from_slice(&other.z);
+    }
+}
+
+/// Whole particles moved between the ranks of a run (`crate::world`'s
+/// partition): every array, derived ones too, so a copy is the particle.
+impl PhaseParticles {
+    /// The particles `idx`, in that order.
+    pub fn select(&self, idx: &[u32]) -> Self {
+        let n = self.len();
+        Self {
+            pos: self.pos.pick(idx),
+            vel: self.vel.pick(idx),
+            acc: pick(&self.acc, idx, n),
+            density: pick(&self.density, idx, n),
+            drho: pick(&self.drho, idx, n),
+            pressure: pick(&self.pressure, idx, n),
+            inv_density: pick(&self.inv_density, idx, n),
+            pressure_term: pick(&self.pressure_term, idx, n),
+            normal: pick(&self.normal, idx, n),
+            surface: pick(&self.surface, idx, n),
+            inertia: pick(&self.inertia, idx, n),
+            added_mass: pick(&self.added_mass, idx, n),
+            tracer: self.tracer.as_ref().map(|t| pick(t, idx, n)),
+        }
+    }
+
+    /// Overwrites the particles `idx` with `from`'s (as many, in order).
+    pub fn overwrite(&mut self, idx: &[u32], from: &Self) {
+        assert_eq!(idx.len(), from.len(), "one particle per slot");
+        self.pos.put(idx, &from.pos);
+        self.vel.put(idx, &from.vel);
+        put(&mut self.acc, idx, &from.acc);
+        put(&mut self.density, idx, &from.density);
+        put(&mut self.drho, idx, &from.drho);
+        put(&mut self.pressure, idx, &from.pressure);
+        put(&mut self.inv_density, idx, &from.inv_density);
+        put(&mut self.pressure_term, idx, &from.pressure_term);
+        put(&mut self.normal, idx, &from.normal);
+        put(&mut self.surface, idx, &from.surface);
+        put(&mut self.inertia, idx, &from.inertia);
+        put(&mut self.added_mass, idx, &from.added_mass);
+        if let (Some(t), Some(from)) = (&mut self.tracer, &from.tracer) {
+            put(t, idx, from);
+        }
+    }
+
+    /// Appends `other`'s particles (every array the same length as the
+    /// particle count in both, or left out in both).
+    pub fn append(&mut self, other: &Self) {
+        self.pos.append(&other.pos);
+        self.vel.append(&other.vel);
+        self.acc.extend_from_slice(&other.acc);
+        self.density.extend_from_slice(&other.density);
+        self.drho.extend_from_slice(&other.drho);
+        self.pressure.extend_from_slice(&other.pressure);
+        self.inv_density.extend_from_slice(&other.inv_density);
+        self.pressure_term.extend_from_slice(&other.pressure_term);
+        self.normal.extend_from_slice(&other.normal);
+        self.surface.extend_from_slice(&other.surface);
+        self.inertia.extend_from_slice(&other.inertia);
+        self.added_mass.extend_from_slice(&other.added_mass);
+        if let (Some(t), Some(other)) = (&mut self.tracer, &other.tracer) {
+            t.extend_from_slice(other);
+        }
+    }
+}
+
 /// Wall particles: fixed unless moved, they enter density sums and pressure.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BoundaryParticles {
@@ -192,6 +296,10 @@ pub struct BoundaryParticles {
 impl BoundaryParticles {
     pub fn len(&self) -> usize {
         self.pos.len()
+    }
+    pub fn retain(&mut self, keep: &[bool]) {
+        self.pos.retain(keep);
+        self.vel.retain(keep);
     }
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()

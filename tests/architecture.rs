@@ -10,6 +10,7 @@ use std::path::Path;
 const LAYERS: &[&str] = &[
     "math",
     "signal",
+    "ranks",
     "particles",
     "plot",
     "examples",

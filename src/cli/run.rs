@@ -2,6 +2,7 @@
 
 use super::{Failure, check_size, load, overrides, set_threads};
 use clap::Args;
+use sphdem::ranks::{self, Ranks, Solo};
 use sphdem::render;
 use sphdem::run::{self, Progress, RunError, RunOptions};
 use std::io::IsTerminal;
@@ -59,7 +60,20 @@ pub struct ResumeArgs {
 }
 
 pub fn run(a: RunArgs) -> Result<(), Failure> {
+    let ranks = launched()?;
     set_threads(a.threads)?;
+    let root = ranks.rank() == 0;
+    if ranks.size() > 1 {
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let threads = rayon::current_num_threads();
+        if threads * ranks.size() > cores && root {
+            eprintln!(
+                "warning: {} ranks x {threads} threads exceed this machine's {cores} cores: give --threads {} (or fewer ranks)",
+                ranks.size(),
+                (cores / ranks.size()).max(1)
+            );
+        }
+    }
     let c = load(&a.case, &a.set)?;
     check_size(&a.case, &c, a.no_memory_check)?;
     let stem = a
@@ -68,7 +82,7 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "case".into());
     let out = a.out.unwrap_or_else(|| PathBuf::from("runs").join(stem));
-    let progress = progress(a.quiet);
+    let progress = progress(a.quiet || !root);
     catch_signals()?;
     let options = RunOptions {
         out: out.clone(),
@@ -76,17 +90,39 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         progress,
         max_steps: a.max_steps,
     };
-    let summary = run::run(c, &options).map_err(|e| match e {
+    let summary = run::run_over(c, &options, ranks).map_err(|e| match e {
         RunError::Case(m) => Failure::BadInput(format!("{}: {m}", a.case.display())),
         e => run_failure(e, &out),
     })?;
-    if !a.quiet {
+    if !a.quiet && root {
         print_summary(&summary, &out);
     }
-    if !a.no_preview {
+    if !a.no_preview && root {
         draw_preview(&out);
     }
     Ok(())
+}
+
+/// The ranks this process is one of: MPI's under an MPI launcher (with the
+/// `mpi` feature), else one process. A build without the feature refuses
+/// to run the case once per rank.
+fn launched() -> Result<Box<dyn Ranks>, Failure> {
+    let Some(n) = ranks::launched_ranks() else {
+        return Ok(Box::new(Solo));
+    };
+    #[cfg(feature = "mpi")]
+    {
+        match ranks::mpi::MpiRanks::init() {
+            Some(r) => Ok(Box::new(r)),
+            None => Err(Failure::Other(format!(
+                "started as one of {n} MPI ranks, but MPI did not initialise"
+            ))),
+        }
+    }
+    #[cfg(not(feature = "mpi"))]
+    Err(Failure::BadInput(format!(
+        "started as one of {n} MPI ranks, but this sphdem was built without MPI: build it with `cargo build --release --features mpi` (README, \"Over several processes\")"
+    )))
 }
 
 pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
@@ -154,6 +190,9 @@ fn run_failure(e: RunError, out: &Path) -> Failure {
             "{i}\n{note}\n  diagnosis written to {}",
             out.join("diagnosis.txt").display()
         )),
+        e @ RunError::Interrupted {
+            checkpoint: None, ..
+        } => Failure::Interrupted(e.to_string()),
         e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
             "{e}\n  continue with: sphdem resume {}",
             out.display()

@@ -45,6 +45,19 @@ impl CellList {
         }
     }
 
+    /// Keeps the particles whose flag is set, in order: the list of a
+    /// sorted set some of whose particles were dropped.
+    pub fn retain(&mut self, keep: &[bool]) {
+        crate::particles::retain(&mut self.cell_of, keep);
+        self.cell_start.fill(0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for k in 1..self.cell_start.len() {
+            self.cell_start[k] += self.cell_start[k - 1];
+        }
+    }
+
     pub fn coords(&self, grid: &Grid, i: usize) -> [usize; 3] {
         grid.unindex(self.cell_of[i] as usize)
     }

@@ -21,6 +21,7 @@ pub use report::{
 use crate::case::{Case, Override};
 use crate::io;
 use crate::output::{write_boundary, write_particles, write_series};
+use crate::ranks::{Ranks, Solo};
 use crate::simulation::Simulation;
 use crate::world::Instability;
 use checkpoint::Checkpoint;
@@ -48,11 +49,12 @@ pub enum RunError {
     Io(std::io::Error),
     /// The instability, and where the last good state was kept.
     Unstable(Box<Instability>, String),
-    /// Stopped by a signal after writing a checkpoint (exit 130).
+    /// Stopped by a signal after writing a checkpoint (exit 130); a run
+    /// over several ranks writes none yet.
     Interrupted {
         step: u64,
         time: f64,
-        checkpoint: PathBuf,
+        checkpoint: Option<PathBuf>,
     },
 }
 
@@ -66,11 +68,17 @@ impl std::fmt::Display for RunError {
                 step,
                 time,
                 checkpoint,
-            } => write!(
-                f,
-                "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
-                checkpoint.display()
-            ),
+            } => match checkpoint {
+                Some(c) => write!(
+                    f,
+                    "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
+                    c.display()
+                ),
+                None => write!(
+                    f,
+                    "interrupted at step {step} (t = {time:.6} s): no checkpoint (a run over several ranks writes none yet)"
+                ),
+            },
         }
     }
 }
@@ -138,26 +146,39 @@ fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Resul
 }
 
 pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
-    let sim = Simulation::try_new(case).map_err(RunError::Case)?;
+    run_over(case, opts, Box::new(Solo))
+}
+
+/// A run over `ranks` (one process: [`run`]): every rank builds the case
+/// and takes part in every step; rank 0 alone writes the folder, the
+/// snapshots gathered to it in one process's order.
+pub fn run_over(case: Case, opts: &RunOptions, ranks: Box<dyn Ranks>) -> Result<Summary, RunError> {
+    let mut sim = Simulation::try_new(case).map_err(RunError::Case)?;
     run_length(&sim, rayon::current_num_threads()).map_err(RunError::Case)?;
-    prepare_output(&opts.out, opts.force)?;
+    sim.distributable(ranks.size()).map_err(RunError::Case)?;
+    let root = ranks.rank() == 0;
     let out = &opts.out;
     let settings = resolved_settings(&sim);
-    io::write_atomic(&out.join("settings.toml"), |w| {
-        w.write_all(settings.as_bytes())
-    })?;
-    write_boundary(&sim, out)?;
-    let jets = nozzle_jets(&sim);
-    if !jets.is_empty() {
-        let text = nozzles_csv(&jets);
-        io::write_atomic(&out.join(NOZZLES_FILE), |w| w.write_all(text.as_bytes()))?;
+    let prepared = if root {
+        prepare_folder(&sim, out, &settings, opts.force)
+    } else {
+        Ok(())
+    };
+    // Every rank stops with the root if it could not write its folder.
+    let ready = ranks.all_gather(vec![prepared.is_ok() as u8])[0] == [1];
+    prepared?;
+    if !ready {
+        return Err(RunError::Output(
+            "rank 0 could not prepare the output folder".into(),
+        ));
     }
-    for w in nozzle_warnings(&sim, &jets)
-        .into_iter()
-        .chain(dt_warnings(&sim))
-    {
-        eprintln!("warning: {w}");
+    if ranks.size() > 1 && sim.case.checkpoint_interval().is_some() && root {
+        eprintln!(
+            "warning: output.checkpoint_interval: a run over {} ranks writes no checkpoints yet (issue 18)",
+            ranks.size()
+        );
     }
+    sim.distribute(ranks).map_err(RunError::Case)?;
     let progress = RunProgress {
         diagnostics: DiagnosticsCsv::new(&sim),
         series: Vec::new(),
@@ -166,15 +187,56 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
         last_written: None,
         snapshots: 0,
     };
-    drive(
-        sim,
-        settings,
-        progress,
-        out,
-        opts.progress,
-        None,
-        opts.max_steps,
-    )
+    let show = if root { opts.progress } else { Progress::Quiet };
+    drive(sim, settings, progress, out, show, None, opts.max_steps)
+}
+
+/// The run folder before the first step: `settings.toml`, the walls, the
+/// nozzles' table, and the warnings.
+fn prepare_folder(
+    sim: &Simulation,
+    out: &Path,
+    settings: &str,
+    force: bool,
+) -> Result<(), RunError> {
+    prepare_output(out, force)?;
+    io::write_atomic(&out.join("settings.toml"), |w| {
+        w.write_all(settings.as_bytes())
+    })?;
+    write_boundary(sim, out)?;
+    let jets = nozzle_jets(sim);
+    if !jets.is_empty() {
+        let text = nozzles_csv(&jets);
+        io::write_atomic(&out.join(NOZZLES_FILE), |w| w.write_all(text.as_bytes()))?;
+    }
+    for w in nozzle_warnings(sim, &jets)
+        .into_iter()
+        .chain(dt_warnings(sim))
+    {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
+/// A snapshot of the whole run: over several ranks, the particles gathered
+/// to rank 0, which writes them; the others only count it.
+fn snapshot_whole(sim: &mut Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
+    if sim.partition.is_none() {
+        return snapshot(sim, out, p);
+    }
+    match sim.gather_fluid() {
+        Some(whole) => {
+            let local = sim.hold_whole(whole);
+            let written = snapshot(sim, out, p);
+            sim.release_whole(local);
+            written
+        }
+        None => {
+            p.snapshots += 1;
+            p.last_written = Some(sim.state.step);
+            Ok(())
+        }
+    }
 }
 
 /// The keys `resume --set` may change: none of them changes what the state
@@ -304,17 +366,19 @@ fn drive(
 ) -> Result<Summary, RunError> {
     let end = sim.case.simulation.end_time;
     let interval = sim.case.simulation.output_interval;
-    let every = sim.case.checkpoint_interval();
+    let ranked = sim.partition.is_some();
+    let root = sim.partition.as_ref().is_none_or(|p| p.rank() == 0);
+    // Over several ranks nothing is checkpointed yet (issue 18).
+    let every = sim.case.checkpoint_interval().filter(|_| !ranked);
     let ckpt_path = out.join(checkpoint::FILE);
     let bar = (show == Progress::Bar).then(progress_bar);
     // The first frame, before a step has been timed.
+    let particles = sim.fluid_over_ranks();
     if let Some(b) = &bar {
         b.set_position((1000.0 * sim.state.time / end).min(1000.0) as u64);
         b.set_message(format!(
             "{:.4}/{end:.4} s  step {}  particles {}",
-            sim.state.time,
-            sim.state.step,
-            sim.n_fluid()
+            sim.state.time, sim.state.step, particles
         ));
     }
     let mut last_line = Instant::now();
@@ -330,7 +394,7 @@ fn drive(
     loop {
         let mut wrote = false;
         if due(sim.state.time, p.next_output, interval) {
-            snapshot(&sim, out, &mut p)?;
+            snapshot_whole(&mut sim, out, &mut p)?;
             wrote = true;
             p.next_output = next_multiple(sim.state.time, interval);
         }
@@ -341,8 +405,11 @@ fn drive(
             }
             _ => false,
         };
-        let stop = STOP.load(Ordering::SeqCst);
-        if periodic || stop {
+        // Every rank stops at the same step.
+        let stop = sim.any_over_ranks(STOP.load(Ordering::SeqCst));
+        if ranked {
+            // Nothing to keep: the state is in pieces.
+        } else if periodic || stop {
             checkpoint::write(&ckpt_path, &encode(&sim, &settings, &p))?;
             good = None;
             good_at = Some((sim.state.step, sim.state.time));
@@ -357,7 +424,7 @@ fn drive(
             return Err(RunError::Interrupted {
                 step: sim.state.step,
                 time: sim.state.time,
-                checkpoint: ckpt_path,
+                checkpoint: (!ranked).then_some(ckpt_path),
             });
         }
         if sim.state.time >= end - 1e-12 * end
@@ -365,7 +432,7 @@ fn drive(
         {
             break;
         }
-        let before = sim.n_fluid() as f64;
+        let before = sim.fluid_over_ranks() as f64;
         let left = end - sim.state.time;
         sim.cap_next_dt(Some(left));
         // The surface flag is only written out, so only snapshot steps compute it.
@@ -374,6 +441,9 @@ fn drive(
         if let Err(e) = sim.step() {
             if let Some(b) = &bar {
                 b.abandon();
+            }
+            if !root {
+                return Err(RunError::Unstable(e, String::new()));
             }
             return Err(diagnose(e, good.take(), good_at, &ckpt_path, out)?);
         }
@@ -404,7 +474,7 @@ fn drive(
                 sim.state.time,
                 end,
                 sim.state.step,
-                sim.n_fluid(),
+                before,
                 (sim.state.step - step0) as f64 / secs,
                 fluid_steps / secs * 1e-6
             );
@@ -429,7 +499,7 @@ fn drive(
         }
     }
     if p.last_written != Some(sim.state.step) {
-        snapshot(&sim, out, &mut p)?;
+        snapshot_whole(&mut sim, out, &mut p)?;
     }
     if let Some(b) = &bar {
         b.finish();

@@ -128,6 +128,9 @@ impl TimeScheme for Wcsph {
     /// buoyancy.
     fn evaluate(&self, w: &mut World, dt: Real) {
         let t0 = Instant::now();
+        // Over several ranks: the particles that moved to another's slab go
+        // there, and each rank receives its halo, before the search.
+        w.exchange_particles();
         w.sort_by_cells();
         let t1 = Instant::now();
         let mut pairs = 0;
@@ -153,6 +156,8 @@ impl TimeScheme for Wcsph {
             }
             update_pressure(f, &props.eos, self.clamp);
         }
+        // The halo's new densities and pressures from their owners.
+        w.refresh_halo();
         w.split_hydrostatic();
         let t2 = Instant::now();
         let fp = ForceParams {
@@ -166,6 +171,7 @@ impl TimeScheme for Wcsph {
             w.state.fluid[a].acc = acc;
             w.state.fluid[a].surface = surface;
         }
+        w.drop_halo();
         w.restore_hydrostatic();
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);

@@ -21,7 +21,9 @@ impl World {
         self.move_walls(self.state.time + dt);
         self.wrap_periodic();
         self.work.lost.fill((0, [0.0; 3]));
+        let before = self.loss_counts();
         self.delete_outside();
+        self.share_losses(&before);
         self.add_tracer_pulses(self.state.time, self.state.time + dt);
     }
 
@@ -188,6 +190,9 @@ impl World {
                 self.work.last_unexpected[a] = f.pos.get(i);
             }
             f.retain(&keep);
+            if let Some(p) = &mut self.partition {
+                p.retain(a, &keep);
+            }
             s.deleted[a] += gone as u64;
             s.leaked[a] += through_wall as u64;
         }

@@ -84,6 +84,7 @@ impl World {
             vmax2 = vmax2.max(v2);
             amax2 = amax2.max(a2);
         }
+        let (vmax2, amax2) = (self.max_over_ranks(vmax2), self.max_over_ranks(amax2));
         let hs = self.setup.hs;
         let c_max = self
             .setup

@@ -9,6 +9,7 @@ mod domain;
 mod hydrostatic;
 mod limits;
 mod motion;
+mod partition;
 mod room;
 mod setup;
 pub mod size;
@@ -16,6 +17,7 @@ mod stability;
 mod state;
 
 pub use limits::StepLimits;
+pub use partition::Partition;
 pub use setup::Discretisation;
 pub use stability::Instability;
 pub use state::{SavedState, State};
@@ -130,6 +132,8 @@ pub struct World {
     pub state: State,
     pub work: Workspace,
     pub timers: StageTimes,
+    /// This rank's part of a run over several (None: one process).
+    pub partition: Option<Partition>,
 }
 
 impl World {

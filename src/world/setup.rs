@@ -120,6 +120,7 @@ impl World {
             state,
             work,
             timers: Default::default(),
+            partition: None,
         };
         // The CSV rows now live in the particle arrays: a restarted bath is
         // not held twice.

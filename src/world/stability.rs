@@ -100,8 +100,31 @@ impl World {
     }
 
     /// The first particle, in storage order, with a non-finite value or a
-    /// speed above the limit, or a phase that lost too much in the step.
+    /// speed above the limit, or a phase that lost too much in the step
+    /// (over several ranks: the first rank's finding, on every rank).
     fn check(&self, dt: Real, limits: &StepLimits) -> Result<(), Box<Instability>> {
+        let lens = self.sum_over_ranks(self.state.fluid.iter().map(|f| f.len() as u64).collect());
+        let Some((a, position, reason)) = self.first_over_ranks(self.offender(&lens)) else {
+            return Ok(());
+        };
+        let (stable_dt, binding) = limits.stable_dt();
+        Err(Box::new(Instability {
+            step: self.state.step,
+            time: self.state.time,
+            phase: self.setup.props[a].name.clone(),
+            position,
+            reason,
+            dt,
+            stable_dt,
+            binding,
+            limits: *limits,
+            fixed_dt: matches!(self.case.simulation.dt, TimeStep::Fixed(_)),
+        }))
+    }
+
+    /// The phase, position and reason of [`Self::check`]'s finding on this
+    /// rank, with `lens` the particles of each phase on every rank.
+    fn offender(&self, lens: &[u64]) -> Option<(usize, [Real; 3], String)> {
         let n = &self.setup.numerics;
         let max2 = self.setup.max_speed * self.setup.max_speed;
         for (a, f) in self.state.fluid.iter().enumerate() {
@@ -132,14 +155,14 @@ impl World {
             // wall) between two checks, before their speed could be seen.
             let (gone, first) = self.work.lost[a];
             let found = found.map(|(i, r)| (f.pos.get(i), r)).or_else(|| {
-                (gone > n.loss_min && gone as f64 > n.loss_fraction * (f.len() as u64 + gone) as f64)
+                (gone > n.loss_min && gone as f64 > n.loss_fraction * (lens[a] + gone) as f64)
                     .then(|| {
                         (
                             first,
                             format!(
                                 "{gone} of its {} particles ({:.0} %) left the domain or leaked through a wall in one step (the first from here)",
-                                f.len() as u64 + gone,
-                                100.0 * gone as f64 / (f.len() as u64 + gone) as f64
+                                lens[a] + gone,
+                                100.0 * gone as f64 / (lens[a] + gone) as f64
                             ),
                         )
                     })
@@ -165,21 +188,9 @@ impl World {
                     })
             });
             if let Some((position, reason)) = found {
-                let (stable_dt, binding) = limits.stable_dt();
-                return Err(Box::new(Instability {
-                    step: self.state.step,
-                    time: self.state.time,
-                    phase: self.setup.props[a].name.clone(),
-                    position,
-                    reason,
-                    dt,
-                    stable_dt,
-                    binding,
-                    limits: *limits,
-                    fixed_dt: matches!(self.case.simulation.dt, TimeStep::Fixed(_)),
-                }));
+                return Some((a, position, reason));
             }
         }
-        Ok(())
+        None
     }
 }

@@ -1,0 +1,417 @@
+//! The world split over the ranks of a run (issue 18): each rank owns the
+//! particles in its slab of layers of cells across x
+//! (`crate::decomposition`), and before a pass that reads neighbours it
+//! holds copies of the particles within h of its faces (the halo).
+//!
+//! Results are the same bits as one process's because every per-particle
+//! sum runs over the same neighbours in the same order. One process keeps
+//! its particles sorted by cell, stably from their previous order; a cell
+//! belongs to one rank, and each rank keeps its owned particles in that
+//! same relative order. After a step moves them, each goes to the owner of
+//! its new layer with the cell it was in, and the owner merges its own and
+//! the arrivals by that previous cell (stably): exactly one process's order
+//! before its sort. The halo, sent in the owner's order, sorts into the
+//! same places within its cells. Reductions gather every rank's value and
+//! fold them in rank order (`crate::ranks`).
+//!
+//! Supported so far: the wcsph scheme, fixed walls, any number of liquid
+//! and gas phases meeting by SPH. Sources, DEM contacts, buoyancy, drag,
+//! the tracer, the hydrostatic split, a turning drum and the thesis scheme
+//! are refused by [`World::distribute`] until each has its exchange.
+
+use super::World;
+use crate::Real;
+use crate::decomposition::{Slabs, halo_depth, layer_counts};
+use crate::neighbors::CellList;
+use crate::particles::{self, PhaseParticles};
+use crate::ranks::Ranks;
+
+/// Slabs across x: a bath is wider than deep, and cuts across x balance the
+/// converters far better than across z (docs/performance.md).
+const AXIS: usize = 0;
+
+/// One rank's part of the world: which layers it owns and reads, and the
+/// cell each owned particle was in at the last search (migration's merge
+/// key).
+pub struct Partition {
+    ranks: Box<dyn Ranks>,
+    slabs: Slabs,
+    /// Per layer across [`AXIS`], its owner.
+    owner: Vec<usize>,
+    /// Per rank, per layer: whether that rank reads the layer as halo.
+    halo_of: Vec<Vec<bool>>,
+    /// Per phase, per owned particle, its cell at the last search.
+    prev_cell: Vec<Vec<u32>>,
+}
+
+impl Partition {
+    pub fn rank(&self) -> usize {
+        self.ranks.rank()
+    }
+
+    pub fn slabs(&self) -> &Slabs {
+        &self.slabs
+    }
+
+    /// Phase `a`'s particles that a deletion kept: their cells follow.
+    pub(super) fn retain(&mut self, a: usize, keep: &[bool]) {
+        particles::retain(&mut self.prev_cell[a], keep);
+    }
+}
+
+fn encode<T: serde::Serialize>(value: &T) -> Vec<u8> {
+    postcard::to_allocvec(value).expect("particles encode")
+}
+
+fn decode<'a, T: serde::Deserialize<'a>>(bytes: &'a [u8]) -> T {
+    postcard::from_bytes(bytes).expect("a rank's message decodes")
+}
+
+fn indices(keep: impl Iterator<Item = bool>) -> Vec<u32> {
+    keep.enumerate()
+        .filter_map(|(i, k)| k.then_some(i as u32))
+        .collect()
+}
+
+impl World {
+    /// What this world cannot yet run over several ranks, if anything.
+    fn undistributable(&self) -> Option<&'static str> {
+        let s = &self.setup;
+        [
+            (
+                !s.continuity,
+                "the thesis scheme (its fused density-and-force sweep)",
+            ),
+            (!self.state.emitters.is_empty(), "lances and tuyeres"),
+            (s.contact.is_some(), "DEM contacts"),
+            (
+                s.interactions.buoyancy.iter().any(|b| !b.is_empty()),
+                "buoyancy",
+            ),
+            (s.interactions.drag.iter().any(|d| !d.is_empty()), "drag"),
+            (
+                self.state.fluid.iter().any(|f| f.tracer.is_some()),
+                "the tracer",
+            ),
+            (
+                self.case.simulation.hydrostatic_split,
+                "the hydrostatic split",
+            ),
+            (self.walls_move(), "a turning drum"),
+            (self.case.settling.is_some(), "a settling stage"),
+        ]
+        .into_iter()
+        .find_map(|(refused, what)| refused.then_some(what))
+    }
+
+    /// Whether this world can run over `ranks` ranks; if not, what it
+    /// holds that cannot yet.
+    pub fn distributable(&self, ranks: usize) -> Result<(), String> {
+        match self.undistributable() {
+            Some(what) if ranks > 1 => Err(format!(
+                "a run over {ranks} ranks does not yet support {what} (issue 18): run it on one process"
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Splits the world, built whole on every rank, over `ranks`: each keeps
+    /// the particles of its slab, and the walls it reads (its slab and
+    /// halo). One rank leaves the world as it is.
+    pub fn distribute(&mut self, ranks: Box<dyn Ranks>) -> Result<(), String> {
+        self.distributable(ranks.size())?;
+        if ranks.size() == 1 {
+            return Ok(());
+        }
+        let grid = &self.setup.grid;
+        let counts = layer_counts(grid, &self.state.fluid, AXIS);
+        let halo = halo_depth(grid, self.case.kernel.h, AXIS);
+        let periodic = self.case.domain.is_periodic(AXIS);
+        let slabs = Slabs::balance(&counts, ranks.size(), halo, periodic);
+        let owner = (0..counts.len()).map(|l| slabs.owner(l)).collect();
+        let halo_of = (0..ranks.size())
+            .map(|r| {
+                let mut reads = vec![false; counts.len()];
+                for l in slabs.halo_layers(r) {
+                    reads[l] = true;
+                }
+                reads
+            })
+            .collect();
+        let part = Partition {
+            ranks,
+            slabs,
+            owner,
+            halo_of,
+            prev_cell: vec![Vec::new(); self.state.fluid.len()],
+        };
+        let me = part.rank();
+        let b = &mut self.state.boundary;
+        let reads: Vec<bool> = (0..b.len())
+            .map(|i| {
+                let l = grid.coords(b.pos.get(i))[AXIS];
+                part.owner[l] == me || part.halo_of[me][l]
+            })
+            .collect();
+        b.retain(&reads);
+        self.work.wall_cells.retain(&reads);
+        particles::retain(&mut self.state.wall_reference, &reads);
+        self.partition = Some(part);
+        self.drop_halo();
+        Ok(())
+    }
+
+    /// The layer across the cut of cell `c`.
+    fn layer_of_cell(&self, c: u32) -> usize {
+        self.setup.grid.unindex(c as usize)[AXIS]
+    }
+
+    /// Keeps the particles this rank owns (the halo of the last evaluation
+    /// goes) and records the cell of each.
+    pub fn drop_halo(&mut self) {
+        let Some(p) = &self.partition else { return };
+        let me = p.rank();
+        let keep: Vec<Vec<bool>> = (self.work.cells.iter())
+            .map(|c| {
+                (c.cell_of.iter())
+                    .map(|&c| p.owner[self.layer_of_cell(c)] == me)
+                    .collect()
+            })
+            .collect();
+        let p = self.partition.as_mut().expect("partitioned");
+        for (a, keep) in keep.iter().enumerate() {
+            self.state.fluid[a].retain(keep);
+            self.work.cells[a].retain(keep);
+            p.prev_cell[a].clone_from(&self.work.cells[a].cell_of);
+        }
+    }
+
+    /// Before the neighbour search: each particle goes to the owner of the
+    /// layer it moved into, each rank merges its own and the arrivals into
+    /// one process's order, then receives its halo (appended: the search
+    /// sorts it into its cells).
+    pub fn exchange_particles(&mut self) {
+        let Some(p) = &self.partition else { return };
+        let (me, size) = (p.rank(), p.ranks.size());
+        let grid = &self.setup.grid;
+        for a in 0..self.state.fluid.len() {
+            let f = &self.state.fluid[a];
+            let prev = &p.prev_cell[a];
+            let dest: Vec<usize> = (0..f.len())
+                .map(|i| p.owner[grid.coords(f.pos.get(i))[AXIS]])
+                .collect();
+            let leaving = |r: usize| {
+                let idx = indices(dest.iter().map(|&d| d == r));
+                let cells: Vec<u32> = idx.iter().map(|&i| prev[i as usize]).collect();
+                (f.select(&idx), cells)
+            };
+            let send = (0..size)
+                .map(|r| {
+                    if r == me {
+                        Vec::new()
+                    } else {
+                        encode(&leaving(r))
+                    }
+                })
+                .collect();
+            let received = p.ranks.exchange(send);
+            let (mut owned, mut cells) = leaving(me);
+            for (r, bytes) in received.iter().enumerate() {
+                if r != me {
+                    let (arrived, from): (PhaseParticles, Vec<u32>) = decode(bytes);
+                    owned.append(&arrived);
+                    cells.extend(from);
+                }
+            }
+            let mut order: Vec<u32> = (0..owned.len() as u32).collect();
+            order.sort_by_key(|&i| cells[i as usize]);
+            let mut owned = owned.select(&order);
+            let layer: Vec<usize> = (0..owned.len())
+                .map(|i| grid.coords(owned.pos.get(i))[AXIS])
+                .collect();
+            let send = (0..size)
+                .map(|r| {
+                    if r == me {
+                        return Vec::new();
+                    }
+                    let idx = indices(layer.iter().map(|&l| p.halo_of[r][l]));
+                    encode(&owned.select(&idx))
+                })
+                .collect();
+            for (r, bytes) in p.ranks.exchange(send).iter().enumerate() {
+                if r != me {
+                    owned.append(&decode(bytes));
+                }
+            }
+            self.state.fluid[a] = owned;
+        }
+    }
+
+    /// After a pass that changed what the next one reads of its neighbours
+    /// (the density and pressure): each halo copy takes its owner's values.
+    /// The owner's and the copies' orders agree within each cell, so the
+    /// values go in order.
+    pub fn refresh_halo(&mut self) {
+        let Some(p) = &self.partition else { return };
+        let (me, size) = (p.rank(), p.ranks.size());
+        for a in 0..self.state.fluid.len() {
+            let layers: Vec<usize> = (self.work.cells[a].cell_of.iter())
+                .map(|&c| self.layer_of_cell(c))
+                .collect();
+            let f = &self.state.fluid[a];
+            let send = (0..size)
+                .map(|r| {
+                    if r == me {
+                        return Vec::new();
+                    }
+                    let idx =
+                        indices((layers.iter()).map(|&l| p.owner[l] == me && p.halo_of[r][l]));
+                    encode(&f.select(&idx))
+                })
+                .collect();
+            let received = p.ranks.exchange(send);
+            let f = &mut self.state.fluid[a];
+            for (s, bytes) in received.iter().enumerate() {
+                if s != me {
+                    let slots = indices(layers.iter().map(|&l| p.owner[l] == s));
+                    f.overwrite(&slots, &decode(bytes));
+                }
+            }
+        }
+    }
+
+    /// Every phase's particles on rank 0, in one process's order (by cell:
+    /// each cell has one owner); None on the other ranks. Unpartitioned:
+    /// the particles as they are.
+    pub fn gather_fluid(&self) -> Option<Vec<PhaseParticles>> {
+        let Some(p) = &self.partition else {
+            return Some(self.state.fluid.clone());
+        };
+        let mine = encode(&(&self.state.fluid, &p.prev_cell));
+        let all = p.ranks.all_gather(mine);
+        if p.rank() != 0 {
+            return None;
+        }
+        let pieces: Vec<(Vec<PhaseParticles>, Vec<Vec<u32>>)> =
+            all.iter().map(|b| decode(b)).collect();
+        let phases = (0..self.state.fluid.len()).map(|a| {
+            let mut whole = self.state.fluid[a].select(&[]);
+            let mut cells = Vec::new();
+            for (f, c) in &pieces {
+                whole.append(&f[a]);
+                cells.extend_from_slice(&c[a]);
+            }
+            let mut order: Vec<u32> = (0..whole.len() as u32).collect();
+            order.sort_by_key(|&i| cells[i as usize]);
+            whole.select(&order)
+        });
+        Some(phases.collect())
+    }
+
+    /// Puts the gathered `whole` (rank 0's [`Self::gather_fluid`]) in place
+    /// of this rank's particles, their cell lists with them, for what reads
+    /// the whole (snapshots, diagnostics); returns what it replaced.
+    pub fn hold_whole(
+        &mut self,
+        whole: Vec<PhaseParticles>,
+    ) -> (Vec<PhaseParticles>, Vec<CellList>) {
+        let mut cells = vec![CellList::default(); whole.len()];
+        for (c, f) in cells.iter_mut().zip(&whole) {
+            // Already in cell order: the sort leaves it as it is.
+            c.build(&self.setup.grid, &f.pos, &mut self.work.order);
+        }
+        (
+            std::mem::replace(&mut self.state.fluid, whole),
+            std::mem::replace(&mut self.work.cells, cells),
+        )
+    }
+
+    /// Puts back what [`Self::hold_whole`] replaced.
+    pub fn release_whole(&mut self, (fluid, cells): (Vec<PhaseParticles>, Vec<CellList>)) {
+        self.state.fluid = fluid;
+        self.work.cells = cells;
+    }
+
+    /// The fluid particles on every rank.
+    pub fn fluid_over_ranks(&self) -> u64 {
+        self.sum_over_ranks(vec![self.n_fluid() as u64])[0]
+    }
+
+    /// Whether any rank says so.
+    pub fn any_over_ranks(&self, yes: bool) -> bool {
+        self.max_over_ranks(yes as u8 as Real) > 0.0
+    }
+
+    /// The largest `x` over the ranks.
+    pub(super) fn max_over_ranks(&self, x: Real) -> Real {
+        self.partition.as_ref().map_or(x, |p| p.ranks.max(x))
+    }
+
+    /// Each element summed over the ranks.
+    pub(super) fn sum_over_ranks(&self, counts: Vec<u64>) -> Vec<u64> {
+        self.partition
+            .as_ref()
+            .map_or(counts.clone(), |p| p.ranks.sum(&counts))
+    }
+
+    /// The first rank's `Some`, on every rank.
+    pub(super) fn first_over_ranks<T>(&self, found: Option<T>) -> Option<T>
+    where
+        T: serde::Serialize + serde::de::DeserializeOwned,
+    {
+        let Some(p) = &self.partition else {
+            return found;
+        };
+        let all = p.ranks.all_gather(encode(&found));
+        all.iter().find_map(|b| decode::<Option<T>>(b))
+    }
+}
+
+/// One rank's losses in a step, per phase: deleted, leaked, unexpected,
+/// flung (`Workspace::lost`), where the first flung and the last
+/// unexpected particle were.
+type StepLosses = Vec<([u64; 4], [Real; 3], [Real; 3])>;
+
+impl World {
+    /// Per phase: particles deleted, leaked, lost other than over an open
+    /// top, so far.
+    pub(super) fn loss_counts(&self) -> Vec<[u64; 3]> {
+        let s = &self.state;
+        (0..s.fluid.len())
+            .map(|a| [s.deleted[a], s.leaked[a], s.unexpected[a]])
+            .collect()
+    }
+
+    /// After every rank deleted its own: the step's losses summed over the
+    /// ranks, so each holds the run's counts; the positions the diagnosis
+    /// names from the first rank with any.
+    pub(super) fn share_losses(&mut self, before: &[[u64; 3]]) {
+        let Some(p) = &self.partition else { return };
+        let now = self.loss_counts();
+        let mine: StepLosses = (0..now.len())
+            .map(|a| {
+                let [d, l, u] = [0, 1, 2].map(|k| now[a][k] - before[a][k]);
+                let (flung, first) = self.work.lost[a];
+                ([d, l, u, flung], first, self.work.last_unexpected[a])
+            })
+            .collect();
+        let all: Vec<StepLosses> = (p.ranks.all_gather(encode(&mine)).iter())
+            .map(|b| decode(b))
+            .collect();
+        let s = &mut self.state;
+        for a in 0..now.len() {
+            let sum = |k: usize| all.iter().map(|r| r[a].0[k]).sum::<u64>();
+            s.deleted[a] = before[a][0] + sum(0);
+            s.leaked[a] = before[a][1] + sum(1);
+            s.unexpected[a] = before[a][2] + sum(2);
+            let first = all
+                .iter()
+                .find(|r| r[a].0[3] > 0)
+                .map_or([0.0; 3], |r| r[a].1);
+            self.work.lost[a] = (sum(3), first);
+            if let Some(r) = all.iter().find(|r| r[a].0[2] > 0) {
+                self.work.last_unexpected[a] = r[a].2;
+            }
+        }
+    }
+}
