@@ -1379,3 +1379,26 @@ fn check_plans_the_decomposition_over_ranks() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("--ranks"), "{}", stderr(&o));
 }
+
+/// Started by an MPI launcher, a build without the `mpi` feature refuses
+/// to run the case once per rank, and says how to build one that can.
+#[cfg(not(feature = "mpi"))]
+#[test]
+fn a_run_under_mpirun_without_the_feature_says_how_to_build_it() {
+    let dir = common::tempdir("mpi-without-feature");
+    assert!(
+        common::sphdem(&["init", "dam-break", "."], &dir)
+            .status
+            .success()
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_sphdem"))
+        .args(["run", "dam-break.toml", "--quiet"])
+        .env("OMPI_COMM_WORLD_SIZE", "2")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = common::stderr(&o);
+    assert!(err.contains("--features mpi"), "{err}");
+    assert!(!dir.join("runs").exists(), "nothing written");
+}

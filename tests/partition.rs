@@ -1,15 +1,19 @@
-//! A run split over ranks (threads standing for MPI processes, the same
-//! exchanges) gives the same bits as one process: every particle of every
-//! phase, the clock and the loss counts (issue 18).
+//! A run split over ranks (threads standing for MPI processes, through the
+//! same exchanges) gives the same bits as one process: every particle of
+//! every phase, the clock and the loss counts; and the exchanges lose and
+//! duplicate no particle (issue 18).
 
 mod common;
 
+use proptest::prelude::*;
+use sphdem::case::Case;
 use sphdem::ranks::threads;
 use sphdem::simulation::Simulation;
 
-/// The case run for `steps` on `ranks` ranks: the particles gathered on rank
-/// 0 in one process's order, encoded, and the time, step and deletions.
-fn run(case: &sphdem::case::Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>) {
+/// What a run of `steps` on `ranks` ranks leaves: the particles gathered on
+/// rank 0 in one process's order (encoded), the time, the deletions, and
+/// the particles that changed rank on the way.
+fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64) {
     let handles: Vec<_> = threads::ranks(ranks)
         .into_iter()
         .map(|rank| {
@@ -20,13 +24,13 @@ fn run(case: &sphdem::case::Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, 
                 for _ in 0..steps {
                     sim.step().unwrap();
                 }
+                let migrated = sim
+                    .traffic_over_ranks()
+                    .map_or(0, |t| t.iter().map(|r| r.migrated).sum());
                 let fluid = sim.gather_fluid();
                 fluid.map(|f| {
-                    (
-                        postcard::to_allocvec(&f).unwrap(),
-                        sim.state.time,
-                        sim.state.deleted.clone(),
-                    )
+                    let bytes = postcard::to_allocvec(&f).unwrap();
+                    (bytes, sim.state.time, sim.state.deleted.clone(), migrated)
                 })
             })
         })
@@ -35,14 +39,11 @@ fn run(case: &sphdem::case::Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, 
     results.remove(0).expect("rank 0 gathers")
 }
 
-#[test]
-fn a_dam_break_over_two_to_four_ranks_matches_one_process_bit_for_bit() {
-    // The column collapses across the cuts: particles migrate every step.
-    let case = common::example("dam-break", &[]);
-    let steps = 400;
-    let one = run(&case, 1, steps);
+fn matches_one_process(case: &Case, steps: usize) {
+    let one = run(case, 1, steps);
     for ranks in 2..=4 {
-        let many = run(&case, ranks, steps);
+        let many = run(case, ranks, steps);
+        assert!(many.3 > 0, "{ranks} ranks: no particle changed rank");
         assert_eq!(many.1, one.1, "{ranks} ranks: time");
         assert_eq!(many.2, one.2, "{ranks} ranks: deletions");
         assert!(
@@ -50,4 +51,116 @@ fn a_dam_break_over_two_to_four_ranks_matches_one_process_bit_for_bit() {
             "{ranks} ranks: the particles differ from one process's"
         );
     }
+}
+
+#[test]
+fn a_dam_break_thrown_across_the_cuts_matches_one_process_bit_for_bit() {
+    // The column collapses and moves at 1 m/s across the cuts.
+    let case = common::example("dam-break", &["block.0.velocity=[1.0, 0.0, 0.0]"]);
+    matches_one_process(&case, 150);
+}
+
+#[test]
+fn a_layer_wrapping_across_a_periodic_cut_matches_one_process_bit_for_bit() {
+    // Periodic along x too: the last rank's particles wrap into the first's.
+    let case = common::example(
+        "dam-break",
+        &[
+            r#"domain.periodic=["x", "y"]"#,
+            "block.0.max=[0.4, 0.02286, 0.02]",
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+        ],
+    );
+    matches_one_process(&case, 100);
+}
+
+/// A displacement in [-1, 1) from a seed and a particle's tag.
+fn jitter(seed: u64, tag: u64, axis: u64) -> f64 {
+    let mut x =
+        seed ^ tag.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ axis.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    x ^= x >> 33;
+    x = x.wrapping_mul(0xFF51_AFD7_ED55_8CCD);
+    x ^= x >> 33;
+    (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Particles displaced by up to h (more than a step moves them), then
+    /// exchanged: each is owned by exactly one rank, the owner of its
+    /// layer, and each rank's halo copies are exactly the particles in the
+    /// layers it reads.
+    #[test]
+    fn an_exchange_loses_and_duplicates_no_particle(
+        ranks in 2usize..=5,
+        seed in any::<u64>(),
+        periodic in any::<bool>(),
+    ) {
+        let mut sets = vec!["block.0.max=[0.2, 0.02286, 0.05]"];
+        if periodic {
+            sets.push(r#"domain.periodic=["x", "y"]"#);
+        }
+        let case = common::example("dam-break", &sets);
+        let handles: Vec<_> = threads::ranks(ranks)
+            .into_iter()
+            .map(|rank| {
+                let case = case.clone();
+                std::thread::spawn(move || {
+                    let mut sim = Simulation::new(case);
+                    let (h, total) = (sim.case.kernel.h, sim.state.fluid[0].len());
+                    // Each particle tagged by its index, in vy.
+                    for (i, vy) in sim.state.fluid[0].vel.y.iter_mut().enumerate() {
+                        *vy = i as f64;
+                    }
+                    sim.distribute(Box::new(rank)).unwrap();
+                    let f = &mut sim.state.fluid[0];
+                    for i in 0..f.len() {
+                        let tag = f.vel.y[i] as u64;
+                        f.pos.x[i] = (f.pos.x[i] + h * jitter(seed, tag, 0)).clamp(0.0, 0.2);
+                        f.pos.z[i] = (f.pos.z[i] + h * jitter(seed, tag, 2)).clamp(0.0, 0.05);
+                    }
+                    sim.exchange_particles();
+                    let p = sim.partition.as_ref().unwrap();
+                    let (me, slabs) = (p.rank(), p.slabs().clone());
+                    let f = &sim.state.fluid[0];
+                    let layer = |i: usize| sim.setup.grid.coords(f.pos.get(i))[0];
+                    let (mut owned, mut halo) = (Vec::new(), Vec::new());
+                    for i in 0..f.len() {
+                        let entry = (f.vel.y[i] as u64, layer(i));
+                        if slabs.owner(entry.1) == me { owned.push(entry) } else { halo.push(entry.0) }
+                    }
+                    (total, owned, halo, slabs.halo_layers(me))
+                })
+            })
+            .collect();
+        let results: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+        let total = results[0].0 as u64;
+        let mut owned: Vec<(u64, usize)> = results.iter().flat_map(|r| r.1.clone()).collect();
+        owned.sort_unstable();
+        let tags: Vec<u64> = owned.iter().map(|o| o.0).collect();
+        prop_assert_eq!(tags, (0..total).collect::<Vec<_>>());
+        for (r, (_, _, halo, reads)) in results.iter().enumerate() {
+            let mut expected: Vec<u64> = (owned.iter())
+                .filter(|o| reads.contains(&o.1))
+                .map(|o| o.0)
+                .collect();
+            let mut got = halo.clone();
+            expected.sort_unstable();
+            got.sort_unstable();
+            prop_assert_eq!(got, expected, "rank {}'s halo", r);
+        }
+    }
+}
+
+#[test]
+fn what_cannot_run_over_ranks_yet_is_refused_by_name() {
+    let case = common::example("converter-water", &[]);
+    let mut sim = Simulation::new(case);
+    let rank = threads::ranks(2).remove(0);
+    let e = sim.distribute(Box::new(rank)).unwrap_err();
+    assert!(
+        e.contains("lances and tuyeres") && e.contains("2 ranks"),
+        "{e}"
+    );
 }

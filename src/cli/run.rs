@@ -5,6 +5,7 @@ use clap::Args;
 use sphdem::ranks::{self, Ranks, Solo};
 use sphdem::render;
 use sphdem::run::{self, Progress, RunError, RunOptions};
+use sphdem::world::TrafficReport;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -64,7 +65,9 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
     set_threads(a.threads)?;
     let root = ranks.rank() == 0;
     if ranks.size() > 1 {
-        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        // The machine's cores: a launcher that binds each rank to a core
+        // narrows what the process itself may use.
+        let cores = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) }.max(1) as usize;
         let threads = rayon::current_num_threads();
         if threads * ranks.size() > cores && root {
             eprintln!(
@@ -214,5 +217,22 @@ fn print_summary(summary: &run::Summary, out: &Path) {
     );
     if let Some(m) = &summary.mixing {
         eprintln!("{m}");
+    }
+    if let Some(ranks) = &summary.traffic {
+        let steps = summary.steps_taken.max(1) as f64;
+        let per_step =
+            |f: fn(&TrafficReport) -> u64| ranks.iter().map(f).sum::<u64>() as f64 / steps;
+        let seconds: Vec<f64> = ranks.iter().map(|r| r.seconds).collect();
+        let mean = seconds.iter().sum::<f64>() / seconds.len() as f64;
+        eprintln!(
+            "over {} ranks, per step in all: {:.0} halo particles, {:.1} migrating, {:.0} messages, {:.1} kB; in the exchanges (waiting included) {mean:.2} s a rank on average ({:.0} % of the run), {:.2} s at most",
+            ranks.len(),
+            per_step(|r| r.halo),
+            per_step(|r| r.migrated),
+            per_step(|r| r.messages),
+            per_step(|r| r.bytes) * 1e-3,
+            100.0 * mean / summary.wall_seconds.max(1e-9),
+            seconds.iter().fold(0.0, |a: f64, &b| a.max(b)),
+        );
     }
 }

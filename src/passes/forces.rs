@@ -61,6 +61,9 @@ pub fn force_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(128)
         .map(|(i, (out, surf))| {
+            if src.is_copy(a, i) {
+                return 0;
+            }
             SCRATCH.with_borrow_mut(|scratch| {
                 let q = src.fluid[a].pos.get(i);
                 let rows = src.grid.rows(src.cells[a].coords(src.grid, i), q, src.h);

@@ -41,9 +41,18 @@ pub struct ParticleSets<'a> {
     pub walls: &'a BoundaryParticles,
     pub wall_cells: &'a CellList,
     pub interactions: &'a Interactions,
+    /// Per phase, per particle: a halo copy of another rank's particle,
+    /// whose sums its owner computes (empty on one process).
+    pub halo: &'a [Vec<bool>],
 }
 
 impl<'a> ParticleSets<'a> {
+    /// Whether particle `i` of phase `a` is a halo copy: a pass leaves it.
+    #[inline(always)]
+    pub fn is_copy(&self, a: usize, i: usize) -> bool {
+        self.halo.get(a).and_then(|h| h.get(i)).is_some_and(|&c| c)
+    }
+
     /// The phases phase `a` sums by SPH, itself first.
     #[inline(always)]
     pub fn sph(&self, a: usize) -> &'a [usize] {

@@ -43,6 +43,9 @@ pub fn rate_pass(
         .enumerate()
         .with_min_len(256)
         .map(|(i, (out, normal_i))| {
+            if src.is_copy(a, i) {
+                return 0;
+            }
             let q = me.pos.get(i);
             let vi = me.vel.get(i);
             let mut n = [0.0; 3];

@@ -5,9 +5,10 @@
 //! the `mpi` cargo feature (`mpi.rs`).
 //!
 //! Everything is built on one collective, [`Ranks::exchange`] (every rank
-//! sends a message to every rank), so a transport needs one operation. The
-//! reductions gather every rank's value and fold them in rank order: the
-//! same bits on every rank, whatever the transport.
+//! sends a message to every rank), so a transport needs one operation.
+//! Reductions gather every rank's value and fold them in rank order
+//! (`crate::world`'s partition): the same bits on every rank, whatever the
+//! transport.
 
 #[cfg(feature = "mpi")]
 pub mod mpi;
@@ -27,27 +28,6 @@ impl dyn Ranks + '_ {
     /// Every rank's `bytes`, in rank order, on every rank.
     pub fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
         self.exchange(vec![bytes; self.size()])
-    }
-
-    /// The largest of every rank's `x`.
-    pub fn max(&self, x: f64) -> f64 {
-        self.all_gather(x.to_le_bytes().to_vec())
-            .iter()
-            .map(|b| f64::from_le_bytes(b[..8].try_into().expect("eight bytes")))
-            .fold(f64::NEG_INFINITY, f64::max)
-    }
-
-    /// The element-wise sum of every rank's `counts` (the same length on
-    /// every rank).
-    pub fn sum(&self, counts: &[u64]) -> Vec<u64> {
-        let bytes = counts.iter().flat_map(|c| c.to_le_bytes()).collect();
-        let mut total = vec![0u64; counts.len()];
-        for b in self.all_gather(bytes) {
-            for (t, c) in total.iter_mut().zip(b.chunks_exact(8)) {
-                *t += u64::from_le_bytes(c.try_into().expect("eight bytes"));
-            }
-        }
-        total
     }
 }
 

@@ -74,19 +74,18 @@ mod tests {
                         rounds.push(r.exchange(send));
                     }
                     let dyn_r: &dyn Ranks = &r;
-                    (me, rounds, dyn_r.max(me as f64), dyn_r.sum(&[1, me as u64]))
+                    (me, rounds, dyn_r.all_gather(vec![me]))
                 })
             })
             .collect();
         for h in handles {
-            let (me, rounds, max, sum) = h.join().unwrap();
+            let (me, rounds, gathered) = h.join().unwrap();
             for (round, got) in rounds.iter().enumerate() {
                 let expect: Vec<Vec<u8>> =
                     (0..3u8).map(|from| vec![from, me, round as u8]).collect();
                 assert_eq!(got, &expect);
             }
-            assert_eq!(max, 2.0);
-            assert_eq!(sum, vec![3, 3]);
+            assert_eq!(gathered, vec![vec![0], vec![1], vec![2]]);
         }
     }
 }

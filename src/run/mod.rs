@@ -23,7 +23,7 @@ use crate::io;
 use crate::output::{write_boundary, write_particles, write_series};
 use crate::ranks::{Ranks, Solo};
 use crate::simulation::Simulation;
-use crate::world::Instability;
+use crate::world::{Instability, TrafficReport};
 use checkpoint::Checkpoint;
 use folder::remove_snapshots_after;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -124,6 +124,9 @@ pub struct Summary {
     pub resumed_from: Option<(u64, f64)>,
     /// The probes' mixing time, where the case has `[mixing]`.
     pub mixing: Option<MixingReport>,
+    /// Over several ranks: what each rank's exchanges carried, in rank
+    /// order.
+    pub traffic: Option<Vec<TrafficReport>>,
 }
 
 fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
@@ -512,6 +515,7 @@ fn drive(
         fluid_particle_steps: fluid_steps,
         resumed_from,
         mixing: p.diagnostics.mixing(&sim.case),
+        traffic: sim.traffic_over_ranks(),
     })
 }
 

@@ -17,7 +17,7 @@ mod stability;
 mod state;
 
 pub use limits::StepLimits;
-pub use partition::Partition;
+pub use partition::{Partition, TrafficReport};
 pub use setup::Discretisation;
 pub use stability::Instability;
 pub use state::{SavedState, State};
@@ -93,6 +93,9 @@ pub struct Workspace {
     tracer: TracerScratch,
     /// Per phase, the hydrostatic split's map and what it took out.
     hydrostatic: Vec<hydrostatic::HydrostaticScratch>,
+    /// Over several ranks, per phase and particle of the last search:
+    /// whether it is a halo copy (`ParticleSets::halo`).
+    pub halo: Vec<Vec<bool>>,
 }
 
 #[derive(Default)]
@@ -149,6 +152,7 @@ impl World {
             walls: &self.state.boundary,
             wall_cells: &self.work.wall_cells,
             interactions: &self.setup.interactions,
+            halo: &self.work.halo,
         }
     }
 

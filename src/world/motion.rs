@@ -94,6 +94,7 @@ impl World {
             }
             f.fit_derived(self.setup.continuity);
         }
+        self.mark_halo();
     }
 
     /// The immersion table of the scheme's density kernel, built the first

@@ -25,6 +25,8 @@ use crate::decomposition::{Slabs, halo_depth, layer_counts};
 use crate::neighbors::CellList;
 use crate::particles::{self, PhaseParticles};
 use crate::ranks::Ranks;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 /// Slabs across x: a bath is wider than deep, and cuts across x balance the
 /// converters far better than across z (docs/performance.md).
@@ -42,11 +44,78 @@ pub struct Partition {
     halo_of: Vec<Vec<bool>>,
     /// Per phase, per owned particle, its cell at the last search.
     prev_cell: Vec<Vec<u32>>,
+    traffic: Traffic,
+}
+
+/// What this rank's exchanges carried since the start (atomics: the
+/// reductions run behind a shared borrow of the world).
+#[derive(Default)]
+struct Traffic {
+    /// Non-empty messages to other ranks, and their bytes.
+    messages: AtomicU64,
+    bytes: AtomicU64,
+    /// Particles received: arriving to stay, and as halo copies.
+    migrated: AtomicU64,
+    halo: AtomicU64,
+    /// Wall time inside the collectives (waiting for the slowest rank too).
+    nanos: AtomicU64,
+}
+
+/// [`Partition::traffic`]: a rank's exchanges since the start.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TrafficReport {
+    pub messages: u64,
+    pub bytes: u64,
+    pub migrated: u64,
+    pub halo: u64,
+    pub seconds: f64,
 }
 
 impl Partition {
     pub fn rank(&self) -> usize {
         self.ranks.rank()
+    }
+
+    pub fn size(&self) -> usize {
+        self.ranks.size()
+    }
+
+    /// What this rank's exchanges carried since the start.
+    pub fn traffic(&self) -> TrafficReport {
+        let t = &self.traffic;
+        let get = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        TrafficReport {
+            messages: get(&t.messages),
+            bytes: get(&t.bytes),
+            migrated: get(&t.migrated),
+            halo: get(&t.halo),
+            seconds: get(&t.nanos) as f64 * 1e-9,
+        }
+    }
+
+    /// [`Ranks::exchange`], counted.
+    fn exchange(&self, send: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        let me = self.rank();
+        let others = send
+            .iter()
+            .enumerate()
+            .filter(|&(r, m)| r != me && !m.is_empty());
+        let (messages, bytes) = others.fold((0, 0), |(n, b), (_, m)| (n + 1, b + m.len() as u64));
+        self.traffic.messages.fetch_add(messages, Ordering::Relaxed);
+        self.traffic.bytes.fetch_add(bytes, Ordering::Relaxed);
+        let start = Instant::now();
+        let got = self.ranks.exchange(send);
+        let nanos = start.elapsed().as_nanos() as u64;
+        self.traffic.nanos.fetch_add(nanos, Ordering::Relaxed);
+        got
+    }
+
+    fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
+        self.exchange(vec![bytes; self.size()])
+    }
+
+    fn received(&self, counter: &AtomicU64, particles: usize) {
+        counter.fetch_add(particles as u64, Ordering::Relaxed);
     }
 
     pub fn slabs(&self) -> &Slabs {
@@ -144,6 +213,7 @@ impl World {
             owner,
             halo_of,
             prev_cell: vec![Vec::new(); self.state.fluid.len()],
+            traffic: Traffic::default(),
         };
         let me = part.rank();
         let b = &mut self.state.boundary;
@@ -157,6 +227,8 @@ impl World {
         self.work.wall_cells.retain(&reads);
         particles::retain(&mut self.state.wall_reference, &reads);
         self.partition = Some(part);
+        // The whole world, sorted, is this rank's slab and everyone else's.
+        self.mark_halo();
         self.drop_halo();
         Ok(())
     }
@@ -166,23 +238,31 @@ impl World {
         self.setup.grid.unindex(c as usize)[AXIS]
     }
 
-    /// Keeps the particles this rank owns (the halo of the last evaluation
-    /// goes) and records the cell of each.
-    pub fn drop_halo(&mut self) {
+    /// After the neighbour search: which particles are halo copies (the
+    /// passes leave them to their owners).
+    pub(super) fn mark_halo(&mut self) {
         let Some(p) = &self.partition else { return };
         let me = p.rank();
-        let keep: Vec<Vec<bool>> = (self.work.cells.iter())
+        let halo: Vec<Vec<bool>> = (self.work.cells.iter())
             .map(|c| {
                 (c.cell_of.iter())
-                    .map(|&c| p.owner[self.layer_of_cell(c)] == me)
+                    .map(|&c| p.owner[self.layer_of_cell(c)] != me)
                     .collect()
             })
             .collect();
-        let p = self.partition.as_mut().expect("partitioned");
-        for (a, keep) in keep.iter().enumerate() {
-            self.state.fluid[a].retain(keep);
-            self.work.cells[a].retain(keep);
+        self.work.halo = halo;
+    }
+
+    /// Keeps the particles this rank owns (the halo of the last evaluation
+    /// goes) and records the cell of each.
+    pub fn drop_halo(&mut self) {
+        let Some(p) = &mut self.partition else { return };
+        for (a, copies) in self.work.halo.iter_mut().enumerate() {
+            let keep: Vec<bool> = copies.iter().map(|&c| !c).collect();
+            self.state.fluid[a].retain(&keep);
+            self.work.cells[a].retain(&keep);
             p.prev_cell[a].clone_from(&self.work.cells[a].cell_of);
+            copies.clear();
         }
     }
 
@@ -214,11 +294,12 @@ impl World {
                     }
                 })
                 .collect();
-            let received = p.ranks.exchange(send);
+            let received = p.exchange(send);
             let (mut owned, mut cells) = leaving(me);
             for (r, bytes) in received.iter().enumerate() {
                 if r != me {
                     let (arrived, from): (PhaseParticles, Vec<u32>) = decode(bytes);
+                    p.received(&p.traffic.migrated, arrived.len());
                     owned.append(&arrived);
                     cells.extend(from);
                 }
@@ -238,9 +319,11 @@ impl World {
                     encode(&owned.select(&idx))
                 })
                 .collect();
-            for (r, bytes) in p.ranks.exchange(send).iter().enumerate() {
+            for (r, bytes) in p.exchange(send).iter().enumerate() {
                 if r != me {
-                    owned.append(&decode(bytes));
+                    let copies: PhaseParticles = decode(bytes);
+                    p.received(&p.traffic.halo, copies.len());
+                    owned.append(&copies);
                 }
             }
             self.state.fluid[a] = owned;
@@ -269,7 +352,7 @@ impl World {
                     encode(&f.select(&idx))
                 })
                 .collect();
-            let received = p.ranks.exchange(send);
+            let received = p.exchange(send);
             let f = &mut self.state.fluid[a];
             for (s, bytes) in received.iter().enumerate() {
                 if s != me {
@@ -288,7 +371,7 @@ impl World {
             return Some(self.state.fluid.clone());
         };
         let mine = encode(&(&self.state.fluid, &p.prev_cell));
-        let all = p.ranks.all_gather(mine);
+        let all = p.all_gather(mine);
         if p.rank() != 0 {
             return None;
         }
@@ -332,6 +415,14 @@ impl World {
         self.work.cells = cells;
     }
 
+    /// Every rank's traffic since the start, in rank order (None on one
+    /// process).
+    pub fn traffic_over_ranks(&self) -> Option<Vec<TrafficReport>> {
+        let p = self.partition.as_ref()?;
+        let all = p.all_gather(encode(&p.traffic()));
+        Some(all.iter().map(|b| decode(b)).collect())
+    }
+
     /// The fluid particles on every rank.
     pub fn fluid_over_ranks(&self) -> u64 {
         self.sum_over_ranks(vec![self.n_fluid() as u64])[0]
@@ -344,14 +435,24 @@ impl World {
 
     /// The largest `x` over the ranks.
     pub(super) fn max_over_ranks(&self, x: Real) -> Real {
-        self.partition.as_ref().map_or(x, |p| p.ranks.max(x))
+        let Some(p) = &self.partition else { return x };
+        (p.all_gather(x.to_le_bytes().to_vec()).iter())
+            .map(|b| Real::from_le_bytes(b[..8].try_into().expect("eight bytes")))
+            .fold(Real::NEG_INFINITY, Real::max)
     }
 
     /// Each element summed over the ranks.
     pub(super) fn sum_over_ranks(&self, counts: Vec<u64>) -> Vec<u64> {
-        self.partition
-            .as_ref()
-            .map_or(counts.clone(), |p| p.ranks.sum(&counts))
+        let Some(p) = &self.partition else {
+            return counts;
+        };
+        let mut total = vec![0u64; counts.len()];
+        for b in p.all_gather(encode(&counts)) {
+            for (t, c) in total.iter_mut().zip(decode::<Vec<u64>>(&b)) {
+                *t += c;
+            }
+        }
+        total
     }
 
     /// The first rank's `Some`, on every rank.
@@ -362,7 +463,7 @@ impl World {
         let Some(p) = &self.partition else {
             return found;
         };
-        let all = p.ranks.all_gather(encode(&found));
+        let all = p.all_gather(encode(&found));
         all.iter().find_map(|b| decode::<Option<T>>(b))
     }
 }
@@ -395,7 +496,7 @@ impl World {
                 ([d, l, u, flung], first, self.work.last_unexpected[a])
             })
             .collect();
-        let all: Vec<StepLosses> = (p.ranks.all_gather(encode(&mine)).iter())
+        let all: Vec<StepLosses> = (p.all_gather(encode(&mine)).iter())
             .map(|b| decode(b))
             .collect();
         let s = &mut self.state;

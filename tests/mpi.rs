@@ -1,0 +1,84 @@
+//! Over MPI (the `mpi` feature; `.ci/run` installs Open MPI): a run under
+//! `mpirun -np 1..4` writes the same files, byte for byte, as one process
+//! (issue 18).
+#![cfg(feature = "mpi")]
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn mpirun(ranks: usize, args: &[&str], dir: &Path) -> Output {
+    Command::new("mpirun")
+        .args(["--allow-run-as-root", "--oversubscribe", "-np"])
+        .arg(ranks.to_string())
+        .arg(env!("CARGO_BIN_EXE_sphdem"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("mpirun runs (Open MPI's openmpi-bin)")
+}
+
+/// Every file under `a` and `b` but the checkpoint (which a run over
+/// several ranks does not write yet), compared byte for byte.
+fn same_files(a: &Path, b: &Path) -> Result<usize, String> {
+    let mut files = 0;
+    for entry in std::fs::read_dir(a).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap();
+        let other = b.join(name);
+        if path.is_dir() {
+            files += same_files(&path, &other)?;
+        } else if name != "checkpoint.bin" {
+            let (x, y) = (std::fs::read(&path).unwrap(), std::fs::read(&other));
+            if y.as_ref().ok() != Some(&x) {
+                return Err(format!("{} differs or is missing", other.display()));
+            }
+            files += 1;
+        }
+    }
+    Ok(files)
+}
+
+#[test]
+fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
+    let dir = common::tempdir("mpi-dam-break");
+    assert!(
+        common::sphdem(&["init", "dam-break", "."], &dir)
+            .status
+            .success()
+    );
+    let run = |out: &str, threads: &str| {
+        [
+            "run",
+            "dam-break.toml",
+            "--out",
+            out,
+            "--threads",
+            threads,
+            "--max-steps",
+            "150",
+            "--set",
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+            "--quiet",
+            "--no-preview",
+        ]
+        .map(String::from)
+    };
+    let args = run("one", "1");
+    let one = common::sphdem(&args.iter().map(|s| s.as_str()).collect::<Vec<_>>(), &dir);
+    assert!(one.status.success(), "{}", common::stderr(&one));
+    for (ranks, threads) in [(1, "1"), (2, "1"), (3, "1"), (4, "1"), (2, "2")] {
+        let out = format!("mpi{ranks}x{threads}");
+        let args = run(&out, threads);
+        let o = mpirun(
+            ranks,
+            &args.iter().map(|s| s.as_str()).collect::<Vec<_>>(),
+            &dir,
+        );
+        assert!(o.status.success(), "{ranks} ranks: {}", common::stderr(&o));
+        let files = same_files(&dir.join("one"), &dir.join(&out))
+            .unwrap_or_else(|e| panic!("{ranks} ranks x {threads} threads: {e}"));
+        assert!(files > 5, "{files} files compared");
+    }
+}
