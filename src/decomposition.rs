@@ -86,8 +86,18 @@ impl Slabs {
         self.bounds.len() - 1
     }
 
-    fn layers(&self) -> usize {
+    /// The layers cut.
+    pub fn layer_count(&self) -> usize {
         self.bounds[self.ranks()]
+    }
+
+    /// Layers of halo each side.
+    pub fn halo(&self) -> usize {
+        self.halo
+    }
+
+    pub fn periodic(&self) -> bool {
+        self.periodic
     }
 
     /// The layers rank `r` owns.
@@ -98,7 +108,7 @@ impl Slabs {
     /// The rank that owns `layer`: the last whose slab starts at or before
     /// it (empty slabs own nothing).
     pub fn owner(&self, layer: usize) -> usize {
-        assert!(layer < self.layers(), "layer {layer} beyond the grid");
+        assert!(layer < self.layer_count(), "layer {layer} beyond the grid");
         self.bounds.partition_point(|&b| b <= layer) - 1
     }
 
@@ -108,7 +118,7 @@ impl Slabs {
     /// without repeats.
     pub fn halo_layers(&self, r: usize) -> Vec<usize> {
         let own = self.owned(r);
-        let n = self.layers();
+        let n = self.layer_count();
         if own.is_empty() {
             return Vec::new();
         }

@@ -297,10 +297,6 @@ impl BoundaryParticles {
     pub fn len(&self) -> usize {
         self.pos.len()
     }
-    pub fn retain(&mut self, keep: &[bool]) {
-        self.pos.retain(keep);
-        self.vel.retain(keep);
-    }
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
     }

@@ -11,9 +11,10 @@ use sphdem::ranks::threads;
 use sphdem::simulation::Simulation;
 
 /// What a run of `steps` on `ranks` ranks leaves: the particles gathered on
-/// rank 0 in one process's order (encoded), the time, the deletions, and
-/// the particles that changed rank on the way.
-fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64) {
+/// rank 0 in one process's order (encoded), the time, the deletions, the
+/// particles that changed rank on the way, and the times the slabs were cut
+/// again.
+fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64, u64) {
     let handles: Vec<_> = threads::ranks(ranks)
         .into_iter()
         .map(|rank| {
@@ -24,13 +25,14 @@ fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64)
                 for _ in 0..steps {
                     sim.step().unwrap();
                 }
-                let migrated = sim
-                    .traffic_over_ranks()
-                    .map_or(0, |t| t.iter().map(|r| r.migrated).sum());
+                let traffic = sim.traffic_over_ranks().unwrap_or_default();
+                let migrated = traffic.iter().map(|r| r.migrated).sum();
+                let rebalanced = traffic.first().map_or(0, |r| r.rebalanced);
                 let fluid = sim.gather_fluid();
                 fluid.map(|f| {
                     let bytes = postcard::to_allocvec(&f).unwrap();
-                    (bytes, sim.state.time, sim.state.deleted.clone(), migrated)
+                    let deleted = sim.state.deleted.clone();
+                    (bytes, sim.state.time, deleted, migrated, rebalanced)
                 })
             })
         })
@@ -39,10 +41,13 @@ fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64)
     results.remove(0).expect("rank 0 gathers")
 }
 
-fn matches_one_process(case: &Case, steps: usize) {
+/// Runs `case` on 1 to 4 ranks; returns the times the slabs were cut again.
+fn matches_one_process(case: &Case, steps: usize) -> u64 {
     let one = run(case, 1, steps);
+    let mut rebalanced = 0;
     for ranks in 2..=4 {
         let many = run(case, ranks, steps);
+        rebalanced += many.4;
         assert!(many.3 > 0, "{ranks} ranks: no particle changed rank");
         assert_eq!(many.1, one.1, "{ranks} ranks: time");
         assert_eq!(many.2, one.2, "{ranks} ranks: deletions");
@@ -51,13 +56,18 @@ fn matches_one_process(case: &Case, steps: usize) {
             "{ranks} ranks: the particles differ from one process's"
         );
     }
+    rebalanced
 }
 
 #[test]
 fn a_dam_break_thrown_across_the_cuts_matches_one_process_bit_for_bit() {
-    // The column collapses and moves at 1 m/s across the cuts.
+    // The column collapses and moves at 1 m/s across the cuts, whose
+    // slabs are cut again as it goes.
     let case = common::example("dam-break", &["block.0.velocity=[1.0, 0.0, 0.0]"]);
-    matches_one_process(&case, 150);
+    assert!(
+        matches_one_process(&case, 150) > 0,
+        "the slabs were never cut again"
+    );
 }
 
 #[test]

@@ -225,8 +225,9 @@ fn print_summary(summary: &run::Summary, out: &Path) {
         let seconds: Vec<f64> = ranks.iter().map(|r| r.seconds).collect();
         let mean = seconds.iter().sum::<f64>() / seconds.len() as f64;
         eprintln!(
-            "over {} ranks, per step in all: {:.0} halo particles, {:.1} migrating, {:.0} messages, {:.1} kB; in the exchanges (waiting included) {mean:.2} s a rank on average ({:.0} % of the run), {:.2} s at most",
+            "over {} ranks (the slabs cut again {} times), per step in all: {:.0} halo particles, {:.1} migrating, {:.0} messages, {:.1} kB; in the exchanges (waiting included) {mean:.2} s a rank on average ({:.0} % of the run), {:.2} s at most",
             ranks.len(),
+            ranks[0].rebalanced,
             per_step(|r| r.halo),
             per_step(|r| r.migrated),
             per_step(|r| r.messages),

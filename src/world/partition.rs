@@ -32,6 +32,11 @@ use std::time::Instant;
 /// converters far better than across z (docs/performance.md).
 const AXIS: usize = 0;
 
+/// The imbalance (largest load over the mean) above which the slabs are
+/// cut again: a tenth of the run lost to waiting on the busiest rank, at
+/// the cost of one gather of the layer counts a step.
+pub const REBALANCE_ABOVE: f64 = 1.1;
+
 /// One rank's part of the world: which layers it owns and reads, and the
 /// cell each owned particle was in at the last search (migration's merge
 /// key).
@@ -59,6 +64,8 @@ struct Traffic {
     halo: AtomicU64,
     /// Wall time inside the collectives (waiting for the slowest rank too).
     nanos: AtomicU64,
+    /// Times the slabs were cut again.
+    rebalanced: AtomicU64,
 }
 
 /// [`Partition::traffic`]: a rank's exchanges since the start.
@@ -69,6 +76,7 @@ pub struct TrafficReport {
     pub migrated: u64,
     pub halo: u64,
     pub seconds: f64,
+    pub rebalanced: u64,
 }
 
 impl Partition {
@@ -90,7 +98,25 @@ impl Partition {
             migrated: get(&t.migrated),
             halo: get(&t.halo),
             seconds: get(&t.nanos) as f64 * 1e-9,
+            rebalanced: get(&t.rebalanced),
         }
+    }
+
+    /// Takes `slabs` as the cut: each layer's owner and the layers each
+    /// rank reads.
+    fn cut(&mut self, slabs: Slabs) {
+        let layers = slabs.layer_count();
+        self.owner = (0..layers).map(|l| slabs.owner(l)).collect();
+        self.halo_of = (0..self.size())
+            .map(|r| {
+                let mut reads = vec![false; layers];
+                for l in slabs.halo_layers(r) {
+                    reads[l] = true;
+                }
+                reads
+            })
+            .collect();
+        self.slabs = slabs;
     }
 
     /// [`Ranks::exchange`], counted.
@@ -185,8 +211,9 @@ impl World {
     }
 
     /// Splits the world, built whole on every rank, over `ranks`: each keeps
-    /// the particles of its slab, and the walls it reads (its slab and
-    /// halo). One rank leaves the world as it is.
+    /// the particles of its slab. Every rank keeps every wall particle
+    /// (fixed, a surface's worth): a slab cut again finds its walls there.
+    /// One rank leaves the world as it is.
     pub fn distribute(&mut self, ranks: Box<dyn Ranks>) -> Result<(), String> {
         self.distributable(ranks.size())?;
         if ranks.size() == 1 {
@@ -197,35 +224,15 @@ impl World {
         let halo = halo_depth(grid, self.case.kernel.h, AXIS);
         let periodic = self.case.domain.is_periodic(AXIS);
         let slabs = Slabs::balance(&counts, ranks.size(), halo, periodic);
-        let owner = (0..counts.len()).map(|l| slabs.owner(l)).collect();
-        let halo_of = (0..ranks.size())
-            .map(|r| {
-                let mut reads = vec![false; counts.len()];
-                for l in slabs.halo_layers(r) {
-                    reads[l] = true;
-                }
-                reads
-            })
-            .collect();
-        let part = Partition {
+        let mut part = Partition {
             ranks,
-            slabs,
-            owner,
-            halo_of,
+            slabs: slabs.clone(),
+            owner: Vec::new(),
+            halo_of: Vec::new(),
             prev_cell: vec![Vec::new(); self.state.fluid.len()],
             traffic: Traffic::default(),
         };
-        let me = part.rank();
-        let b = &mut self.state.boundary;
-        let reads: Vec<bool> = (0..b.len())
-            .map(|i| {
-                let l = grid.coords(b.pos.get(i))[AXIS];
-                part.owner[l] == me || part.halo_of[me][l]
-            })
-            .collect();
-        b.retain(&reads);
-        self.work.wall_cells.retain(&reads);
-        particles::retain(&mut self.state.wall_reference, &reads);
+        part.cut(slabs);
         self.partition = Some(part);
         // The whole world, sorted, is this rank's slab and everyone else's.
         self.mark_halo();
@@ -236,6 +243,35 @@ impl World {
     /// The layer across the cut of cell `c`.
     fn layer_of_cell(&self, c: u32) -> usize {
         self.setup.grid.unindex(c as usize)[AXIS]
+    }
+
+    /// Cuts the slabs again where the particles have moved so that the most
+    /// loaded rank carries more than [`REBALANCE_ABOVE`] times the mean and
+    /// a new cut would carry less; the next exchange then moves the
+    /// particles to their new owners (the merge by previous cell holds
+    /// whoever owned it).
+    fn rebalance(&mut self) {
+        if self.partition.is_none() {
+            return;
+        }
+        let grid = &self.setup.grid;
+        let mut mine = vec![0u64; grid.cells_along(AXIS)];
+        for f in &self.state.fluid {
+            for i in 0..f.len() {
+                mine[grid.coords(f.pos.get(i))[AXIS]] += 1;
+            }
+        }
+        let counts = self.sum_over_ranks(mine);
+        let p = self.partition.as_mut().expect("partitioned");
+        let now = p.slabs.imbalance(&counts);
+        if now <= REBALANCE_ABOVE {
+            return;
+        }
+        let cut = Slabs::balance(&counts, p.size(), p.slabs.halo(), p.slabs.periodic());
+        if cut.imbalance(&counts) < now {
+            p.cut(cut);
+            p.traffic.rebalanced.fetch_add(1, Ordering::Relaxed);
+        }
     }
 
     /// After the neighbour search: which particles are halo copies (the
@@ -271,6 +307,7 @@ impl World {
     /// one process's order, then receives its halo (appended: the search
     /// sorts it into its cells).
     pub fn exchange_particles(&mut self) {
+        self.rebalance();
         let Some(p) = &self.partition else { return };
         let (me, size) = (p.rank(), p.ranks.size());
         let grid = &self.setup.grid;
