@@ -84,6 +84,20 @@ fn a_layer_wrapping_across_a_periodic_cut_matches_one_process_bit_for_bit() {
     matches_one_process(&case, 100);
 }
 
+#[test]
+fn the_thesis_scheme_over_ranks_matches_one_process_bit_for_bit() {
+    // Its density and forces in two passes over several ranks, against
+    // the one sweep of one process.
+    let case = common::example(
+        "dam-break",
+        &[
+            r#"simulation.scheme="thesis""#,
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+        ],
+    );
+    matches_one_process(&case, 250);
+}
+
 /// A displacement in [-1, 1) from a seed and a particle's tag.
 fn jitter(seed: u64, tag: u64, axis: u64) -> f64 {
     let mut x =

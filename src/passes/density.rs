@@ -58,6 +58,11 @@ pub fn density_layer<M: PairTerms>(
             let mut pairs = 0;
             for l in 0..rho.len() {
                 let i = range.start + block * LAYER_BLOCK + l;
+                if src.is_copy(a, i) {
+                    // Its owner sums it; its lists stay empty.
+                    (0..sets).for_each(|_| store.close());
+                    continue;
+                }
                 let q = me.pos.get(i);
                 let rows = src.grid.rows(src.cells[a].coords(src.grid, i), q, src.h);
                 let mut sum = 0.0;

@@ -9,7 +9,7 @@ use crate::Real;
 use crate::case::{Case, Slip};
 use crate::neighbors::{CellList, HitStore};
 use crate::passes::density::{DensityOut, density_layer};
-use crate::passes::forces::{ForceParams, force_layer};
+use crate::passes::forces::{ForceParams, force_layer, force_pass};
 use crate::physics::kernels::Poly6;
 use crate::physics::numerics::Numerics;
 use crate::physics::pair::ThesisPairs;
@@ -91,6 +91,8 @@ impl TimeScheme for Thesis {
     /// are held. Then buoyancy.
     fn evaluate(&self, w: &mut World, dt: Real) {
         let t0 = Instant::now();
+        // Over several ranks: migration and the halo, before the search.
+        w.exchange_particles();
         w.sort_by_cells();
         w.timers.neighbours += t0.elapsed();
         let fp = ForceParams {
@@ -157,17 +159,39 @@ impl TimeScheme for Thesis {
             pairs
         };
         let mut pairs = 0;
-        // Periodic in z, layer 0's forces need the top layer's density (its
-        // lists are kept when it comes round again).
-        if periodic_z {
-            pairs += density(w, layers - 1, &mut kept[1]);
-        }
-        for s in 0..=layers {
-            if s < layers {
-                pairs += density(w, s, &mut kept[s % 2]);
+        if w.partition.is_some() {
+            // Over several ranks the halo's densities come from their
+            // owners between the two passes, so they are not fused: every
+            // layer's density, the halo refreshed, then the forces by a
+            // search of their own (the same bits as the sweep's kept lists,
+            // `the_layer_sweep_gives_the_searched_forces...` below).
+            for s in 0..layers {
+                pairs += density(w, s, &mut kept[0]);
             }
-            if s > 0 {
-                pairs += forces(w, s - 1, &kept[(s - 1) % 2]);
+            w.refresh_halo();
+            let t = Instant::now();
+            for a in 0..w.state.fluid.len() {
+                let mut acc = std::mem::take(&mut w.state.fluid[a].acc);
+                let mut surface = std::mem::take(&mut w.state.fluid[a].surface);
+                pairs += force_pass(&self.pairs, &w.sets(), a, &fp, &mut acc, &mut surface);
+                w.state.fluid[a].acc = acc;
+                w.state.fluid[a].surface = surface;
+            }
+            w.drop_halo();
+            force_time += t.elapsed();
+        } else {
+            // Periodic in z, layer 0's forces need the top layer's density
+            // (its lists are kept when it comes round again).
+            if periodic_z {
+                pairs += density(w, layers - 1, &mut kept[1]);
+            }
+            for s in 0..=layers {
+                if s < layers {
+                    pairs += density(w, s, &mut kept[s % 2]);
+                }
+                if s > 0 {
+                    pairs += forces(w, s - 1, &kept[(s - 1) % 2]);
+                }
             }
         }
         w.work.kept = kept;

@@ -14,10 +14,12 @@
 //! same places within its cells. Reductions gather every rank's value and
 //! fold them in rank order (`crate::ranks`).
 //!
-//! Supported so far: the wcsph scheme, fixed walls, any number of liquid
-//! and gas phases meeting by SPH. Sources, DEM contacts, buoyancy, drag,
-//! the tracer, the hydrostatic split, a turning drum and the thesis scheme
-//! are refused by [`World::distribute`] until each has its exchange.
+//! Supported so far: both schemes (the thesis scheme's density and forces
+//! then in two passes, the halo refreshed between), fixed walls, any
+//! number of liquid and gas phases meeting by SPH. Sources, DEM contacts,
+//! buoyancy, drag, the tracer, the hydrostatic split, a turning drum and a
+//! settling stage are refused by [`World::distribute`] until each has its
+//! exchange.
 
 use super::World;
 use crate::Real;
@@ -173,10 +175,6 @@ impl World {
     fn undistributable(&self) -> Option<&'static str> {
         let s = &self.setup;
         [
-            (
-                !s.continuity,
-                "the thesis scheme (its fused density-and-force sweep)",
-            ),
             (!self.state.emitters.is_empty(), "lances and tuyeres"),
             (s.contact.is_some(), "DEM contacts"),
             (
