@@ -222,32 +222,74 @@ impl Vec3s {
     }
 }
 
-/// Whole particles moved between the ranks of a run (`crate::world`'s
-/// partition): every array, derived ones too, so a copy is the particle.
+/// Which arrays a copy of particles carries between the ranks of a run
+/// (`crate::world`'s partition).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Carry {
+    /// Every array: the snapshots.
+    Whole,
+    /// What a step carries over (the arrays the neighbour search keeps in
+    /// order): a particle changing rank, a halo copy before the search. The
+    /// derived arrays are recomputed before anything reads them.
+    State,
+    /// What the density pass changed and the force pass reads of a
+    /// neighbour: a halo copy's refresh.
+    Pressure,
+}
+
 impl PhaseParticles {
-    /// The particles `idx`, in that order.
-    pub fn select(&self, idx: &[u32]) -> Self {
+    /// The particles `idx`, in that order, with the arrays `carry` names
+    /// (the others empty).
+    pub fn select(&self, idx: &[u32], carry: Carry) -> Self {
         let n = self.len();
+        let (state, pressure) = match carry {
+            Carry::Whole => (true, true),
+            Carry::State => (true, false),
+            Carry::Pressure => (false, true),
+        };
+        let whole = carry == Carry::Whole;
+        let take = |v: &[Real], on: bool| if on { pick(v, idx, n) } else { Vec::new() };
         Self {
-            pos: self.pos.pick(idx),
-            vel: self.vel.pick(idx),
-            acc: pick(&self.acc, idx, n),
-            density: pick(&self.density, idx, n),
-            drho: pick(&self.drho, idx, n),
-            pressure: pick(&self.pressure, idx, n),
-            inv_density: pick(&self.inv_density, idx, n),
-            pressure_term: pick(&self.pressure_term, idx, n),
-            normal: pick(&self.normal, idx, n),
-            surface: pick(&self.surface, idx, n),
-            inertia: pick(&self.inertia, idx, n),
-            added_mass: pick(&self.added_mass, idx, n),
-            tracer: self.tracer.as_ref().map(|t| pick(t, idx, n)),
+            pos: if state {
+                self.pos.pick(idx)
+            } else {
+                Vec3s::default()
+            },
+            vel: if state {
+                self.vel.pick(idx)
+            } else {
+                Vec3s::default()
+            },
+            acc: if whole {
+                pick(&self.acc, idx, n)
+            } else {
+                Vec::new()
+            },
+            density: take(&self.density, true),
+            drho: take(&self.drho, whole),
+            pressure: take(&self.pressure, pressure),
+            inv_density: take(&self.inv_density, true),
+            pressure_term: take(&self.pressure_term, pressure),
+            normal: if pressure {
+                pick(&self.normal, idx, n)
+            } else {
+                Vec::new()
+            },
+            surface: if whole {
+                pick(&self.surface, idx, n)
+            } else {
+                Vec::new()
+            },
+            inertia: take(&self.inertia, state),
+            added_mass: take(&self.added_mass, state),
+            tracer: (self.tracer.as_ref()).map(|t| take(t, state)),
         }
     }
 
     /// Overwrites the particles `idx` with `from`'s (as many, in order).
     pub fn overwrite(&mut self, idx: &[u32], from: &Self) {
-        assert_eq!(idx.len(), from.len(), "one particle per slot");
+        // The density travels with every carry.
+        assert_eq!(idx.len(), from.density.len(), "one particle per slot");
         self.pos.put(idx, &from.pos);
         self.vel.put(idx, &from.vel);
         put(&mut self.acc, idx, &from.acc);
@@ -265,8 +307,9 @@ impl PhaseParticles {
         }
     }
 
-    /// Appends `other`'s particles (every array the same length as the
-    /// particle count in both, or left out in both).
+    /// Appends `other`'s particles, array by array (an array `other`
+    /// leaves out leaves this one short: the search's `fit_derived` sizes
+    /// the derived arrays again).
     pub fn append(&mut self, other: &Self) {
         self.pos.append(&other.pos);
         self.vel.append(&other.vel);

@@ -25,7 +25,7 @@ use super::World;
 use crate::Real;
 use crate::decomposition::{Slabs, halo_depth, layer_counts};
 use crate::neighbors::CellList;
-use crate::particles::{self, PhaseParticles};
+use crate::particles::{self, Carry, PhaseParticles};
 use crate::ranks::Ranks;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -318,7 +318,7 @@ impl World {
             let leaving = |r: usize| {
                 let idx = indices(dest.iter().map(|&d| d == r));
                 let cells: Vec<u32> = idx.iter().map(|&i| prev[i as usize]).collect();
-                (f.select(&idx), cells)
+                (f.select(&idx, Carry::State), cells)
             };
             let send = (0..size)
                 .map(|r| {
@@ -341,7 +341,7 @@ impl World {
             }
             let mut order: Vec<u32> = (0..owned.len() as u32).collect();
             order.sort_by_key(|&i| cells[i as usize]);
-            let mut owned = owned.select(&order);
+            let mut owned = owned.select(&order, Carry::State);
             let layer: Vec<usize> = (0..owned.len())
                 .map(|i| grid.coords(owned.pos.get(i))[AXIS])
                 .collect();
@@ -351,7 +351,7 @@ impl World {
                         return Vec::new();
                     }
                     let idx = indices(layer.iter().map(|&l| p.halo_of[r][l]));
-                    encode(&owned.select(&idx))
+                    encode(&owned.select(&idx, Carry::State))
                 })
                 .collect();
             for (r, bytes) in p.exchange(send).iter().enumerate() {
@@ -384,7 +384,7 @@ impl World {
                     }
                     let idx =
                         indices((layers.iter()).map(|&l| p.owner[l] == me && p.halo_of[r][l]));
-                    encode(&f.select(&idx))
+                    encode(&f.select(&idx, Carry::Pressure))
                 })
                 .collect();
             let received = p.exchange(send);
@@ -413,7 +413,7 @@ impl World {
         let pieces: Vec<(Vec<PhaseParticles>, Vec<Vec<u32>>)> =
             all.iter().map(|b| decode(b)).collect();
         let phases = (0..self.state.fluid.len()).map(|a| {
-            let mut whole = self.state.fluid[a].select(&[]);
+            let mut whole = self.state.fluid[a].select(&[], Carry::Whole);
             let mut cells = Vec::new();
             for (f, c) in &pieces {
                 whole.append(&f[a]);
@@ -421,7 +421,7 @@ impl World {
             }
             let mut order: Vec<u32> = (0..whole.len() as u32).collect();
             order.sort_by_key(|&i| cells[i as usize]);
-            whole.select(&order)
+            whole.select(&order, Carry::Whole)
         });
         Some(phases.collect())
     }
