@@ -82,6 +82,28 @@ impl Slabs {
         }
     }
 
+    /// The cut a checkpoint saved (`bounds()`), if it cuts `layers` layers
+    /// into slabs in order.
+    pub fn from_bounds(
+        bounds: Vec<usize>,
+        layers: usize,
+        halo: usize,
+        periodic: bool,
+    ) -> Option<Self> {
+        let ordered = bounds.windows(2).all(|w| w[0] <= w[1]);
+        (bounds.len() >= 2 && bounds[0] == 0 && bounds.last() == Some(&layers) && ordered)
+            .then_some(Self {
+                bounds,
+                halo,
+                periodic,
+            })
+    }
+
+    /// Rank r owns layers `bounds()[r] .. bounds()[r + 1]`.
+    pub fn bounds(&self) -> &[usize] {
+        &self.bounds
+    }
+
     pub fn ranks(&self) -> usize {
         self.bounds.len() - 1
     }

@@ -82,3 +82,46 @@ fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
         assert!(files > 5, "{files} files compared");
     }
 }
+
+#[test]
+fn a_run_over_two_mpi_ranks_resumes_over_two_and_not_on_one_process() {
+    let dir = common::tempdir("mpi-resume");
+    assert!(
+        common::sphdem(&["init", "dam-break", "."], &dir)
+            .status
+            .success()
+    );
+    let first = [
+        "run",
+        "dam-break.toml",
+        "--out",
+        "two",
+        "--threads",
+        "1",
+        "--set",
+        "simulation.end_time=0.003",
+        "--quiet",
+        "--no-preview",
+    ];
+    let o = mpirun(2, &first, &dir);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let later = [
+        "resume",
+        "two",
+        "--set",
+        "simulation.end_time=0.006",
+        "--quiet",
+        "--no-preview",
+    ];
+    let alone = common::sphdem(&later, &dir);
+    assert_eq!(alone.status.code(), Some(2), "{}", common::stderr(&alone));
+    assert!(
+        common::stderr(&alone).contains("mpirun -np 2"),
+        "{}",
+        common::stderr(&alone)
+    );
+    let o = mpirun(2, &later, &dir);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let steps = std::fs::read_to_string(dir.join("two/diagnostics.csv")).unwrap();
+    assert!(steps.lines().last().unwrap().contains(",0.006,"), "{steps}");
+}

@@ -188,3 +188,67 @@ fn what_cannot_run_over_ranks_yet_is_refused_by_name() {
         "{e}"
     );
 }
+
+/// Runs `case` to 4 ms and resumes it from its checkpoint to 8 ms, in
+/// `dir`, over `ranks` thread ranks.
+fn run_and_resume(case: &Case, ranks: usize, dir: &std::path::Path) {
+    use sphdem::case::Override;
+    use sphdem::run::{Progress, RunOptions, resume_over, run_over};
+    let handles: Vec<_> = threads::ranks(ranks)
+        .into_iter()
+        .zip(threads::ranks(ranks))
+        .map(|(first, second)| {
+            let (case, dir) = (case.clone(), dir.to_path_buf());
+            std::thread::spawn(move || {
+                let later = [Override::parse("simulation.end_time=0.008").unwrap()];
+                let options = RunOptions {
+                    out: dir.clone(),
+                    force: true,
+                    progress: Progress::Quiet,
+                    max_steps: None,
+                };
+                run_over(case, &options, Box::new(first)).unwrap();
+                resume_over(&dir, &later, Progress::Quiet, Box::new(second)).unwrap();
+            })
+        })
+        .collect();
+    handles.into_iter().for_each(|h| h.join().unwrap());
+}
+
+#[test]
+fn a_run_over_ranks_resumes_from_its_checkpoints_as_one_process_does() {
+    let case = common::example(
+        "dam-break",
+        &[
+            "simulation.end_time=0.004",
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+        ],
+    );
+    let (one, three) = (
+        common::tempdir("resume-one"),
+        common::tempdir("resume-three"),
+    );
+    run_and_resume(&case, 1, &one);
+    run_and_resume(&case, 3, &three);
+    assert!(
+        three.join("checkpoint.rank2.bin").exists(),
+        "each rank its part"
+    );
+    let mut compared = 0;
+    for dir in ["", "csv", "vtu"] {
+        for e in std::fs::read_dir(one.join(dir)).unwrap() {
+            let path = e.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            if path.is_dir() || name.starts_with("checkpoint") {
+                continue;
+            }
+            let other = three.join(dir).join(&name);
+            assert!(
+                std::fs::read(&path).unwrap() == std::fs::read(&other).unwrap(),
+                "{dir}/{name} differs"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 6, "{compared} files");
+}

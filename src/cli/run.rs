@@ -64,19 +64,7 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
     let ranks = launched()?;
     set_threads(a.threads)?;
     let root = ranks.rank() == 0;
-    if ranks.size() > 1 {
-        // The machine's cores: a launcher that binds each rank to a core
-        // narrows what the process itself may use.
-        let cores = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) }.max(1) as usize;
-        let threads = rayon::current_num_threads();
-        if threads * ranks.size() > cores && root {
-            eprintln!(
-                "warning: {} ranks x {threads} threads exceed this machine's {cores} cores: give --threads {} (or fewer ranks)",
-                ranks.size(),
-                (cores / ranks.size()).max(1)
-            );
-        }
-    }
+    warn_oversubscribed(ranks.as_ref());
     let c = load(&a.case, &a.set)?;
     check_size(&a.case, &c, a.no_memory_check)?;
     let stem = a
@@ -106,6 +94,26 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Rank 0 warns when the ranks' threads exceed the machine's cores.
+fn warn_oversubscribed(ranks: &dyn Ranks) {
+    // The machine's cores: a launcher that binds each rank to a core
+    // narrows what the process itself may use.
+    let cores = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) }.max(1) as usize;
+    let threads = rayon::current_num_threads();
+    if ranks.size() > 1 && threads * ranks.size() > cores && ranks.rank() == 0 {
+        let fit = cores / ranks.size();
+        let advice = if fit >= 1 && fit < threads {
+            format!("give --threads {fit}")
+        } else {
+            "start fewer ranks".to_string()
+        };
+        eprintln!(
+            "warning: {} ranks x {threads} threads exceed this machine's {cores} cores: {advice}",
+            ranks.size()
+        );
+    }
+}
+
 /// The ranks this process is one of: MPI's under an MPI launcher (with the
 /// `mpi` feature), else one process. A build without the feature refuses
 /// to run the case once per rank.
@@ -129,15 +137,19 @@ fn launched() -> Result<Box<dyn Ranks>, Failure> {
 }
 
 pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
+    let ranks = launched()?;
     set_threads(a.threads)?;
+    let root = ranks.rank() == 0;
+    warn_oversubscribed(ranks.as_ref());
     let overrides = overrides(&a.set)?;
-    let progress = progress(a.quiet);
+    let progress = progress(a.quiet || !root);
     catch_signals()?;
-    let summary = run::resume(&a.dir, &overrides, progress).map_err(|e| run_failure(e, &a.dir))?;
-    if !a.quiet {
+    let summary = run::resume_over(&a.dir, &overrides, progress, ranks)
+        .map_err(|e| run_failure(e, &a.dir))?;
+    if !a.quiet && root {
         print_summary(&summary, &a.dir);
     }
-    if !a.no_preview {
+    if !a.no_preview && root {
         draw_preview(&a.dir);
     }
     Ok(())
@@ -193,9 +205,6 @@ fn run_failure(e: RunError, out: &Path) -> Failure {
             "{i}\n{note}\n  diagnosis written to {}",
             out.join("diagnosis.txt").display()
         )),
-        e @ RunError::Interrupted {
-            checkpoint: None, ..
-        } => Failure::Interrupted(e.to_string()),
         e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
             "{e}\n  continue with: sphdem resume {}",
             out.display()

@@ -1,12 +1,13 @@
 //! `checkpoint.bin`: the whole state of a run, so that `sphdem resume`
-//! continues it bit for bit.
+//! continues it bit for bit. A run over several ranks writes one file per
+//! rank ([`file`]), each that rank's part, resumed over as many ranks.
 //!
 //! Layout (little-endian): the magic `SPHDEMCK` (8 bytes), the format
 //! version (u32), the payload length (u64), the payload's CRC-32 (u32), then
 //! the payload: a [`Checkpoint`] in postcard's encoding.
 
 use super::RunProgress;
-use crate::world::SavedState;
+use crate::world::{SavedPartition, SavedState};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
@@ -15,8 +16,8 @@ use std::path::Path;
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"SPHDEMCK";
 /// Raised whenever the layout of [`Checkpoint`] changes; older versions
-/// that [`decode`] still reads are converted (`v1`, `v2`).
-pub const VERSION: u32 = 3;
+/// that [`decode`] still reads are converted (`v1`, `v2`, `v3`).
+pub const VERSION: u32 = 4;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -28,6 +29,18 @@ pub struct Checkpoint {
     pub settings: String,
     pub state: SavedState,
     pub run: RunProgress,
+    /// Over several ranks: which part of the run this file holds.
+    pub part: Option<SavedPartition>,
+}
+
+/// The checkpoint file of `rank` (of a run over several ranks; rank 0's is
+/// the one file of a single process).
+pub fn file(rank: usize) -> String {
+    if rank == 0 {
+        FILE.to_string()
+    } else {
+        format!("checkpoint.rank{rank}.bin")
+    }
 }
 
 /// An encoded checkpoint, ready to write.
@@ -106,7 +119,37 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
         2 => postcard::from_bytes::<v2::Checkpoint>(payload)
             .map(v2::Checkpoint::upgrade)
             .map_err(corrupt),
+        3 => postcard::from_bytes::<v3::Checkpoint>(payload)
+            .map(v3::Checkpoint::upgrade)
+            .map_err(corrupt),
         _ => postcard::from_bytes(payload).map_err(corrupt),
+    }
+}
+
+/// Format version 3, before runs over several ranks: one process's.
+mod v3 {
+    use crate::run::RunProgress;
+    use crate::world::SavedState;
+    use serde::Deserialize;
+
+    #[derive(Deserialize)]
+    pub struct Checkpoint {
+        sphdem_version: String,
+        settings: String,
+        state: SavedState,
+        run: RunProgress,
+    }
+
+    impl Checkpoint {
+        pub fn upgrade(self) -> super::Checkpoint {
+            super::Checkpoint {
+                sphdem_version: self.sphdem_version,
+                settings: self.settings,
+                state: self.state,
+                run: self.run,
+                part: None,
+            }
+        }
     }
 }
 
@@ -211,6 +254,7 @@ mod v2 {
                     dem_substeps: s.dem_substeps,
                     pair_count: s.pair_count,
                 },
+                part: None,
             }
         }
     }
@@ -319,6 +363,7 @@ mod v1 {
                     dem_substeps: s.dem_substeps,
                     pair_count: s.pair_count,
                 },
+                part: None,
             }
         }
     }

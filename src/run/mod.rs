@@ -49,12 +49,11 @@ pub enum RunError {
     Io(std::io::Error),
     /// The instability, and where the last good state was kept.
     Unstable(Box<Instability>, String),
-    /// Stopped by a signal after writing a checkpoint (exit 130); a run
-    /// over several ranks writes none yet.
+    /// Stopped by a signal after writing a checkpoint (exit 130).
     Interrupted {
         step: u64,
         time: f64,
-        checkpoint: Option<PathBuf>,
+        checkpoint: PathBuf,
     },
 }
 
@@ -68,17 +67,11 @@ impl std::fmt::Display for RunError {
                 step,
                 time,
                 checkpoint,
-            } => match checkpoint {
-                Some(c) => write!(
-                    f,
-                    "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
-                    c.display()
-                ),
-                None => write!(
-                    f,
-                    "interrupted at step {step} (t = {time:.6} s): no checkpoint (a run over several ranks writes none yet)"
-                ),
-            },
+            } => write!(
+                f,
+                "interrupted at step {step} (t = {time:.6} s): checkpoint written to {}",
+                checkpoint.display()
+            ),
         }
     }
 }
@@ -175,12 +168,6 @@ pub fn run_over(case: Case, opts: &RunOptions, ranks: Box<dyn Ranks>) -> Result<
             "rank 0 could not prepare the output folder".into(),
         ));
     }
-    if ranks.size() > 1 && sim.case.checkpoint_interval().is_some() && root {
-        eprintln!(
-            "warning: output.checkpoint_interval: a run over {} ranks writes no checkpoints yet (issue 18)",
-            ranks.size()
-        );
-    }
     sim.distribute(ranks).map_err(RunError::Case)?;
     let progress = RunProgress {
         diagnostics: DiagnosticsCsv::new(&sim),
@@ -256,6 +243,26 @@ pub const RESUME_KEYS: [&str; 5] = [
 /// those of an uninterrupted run. `overrides` may change the keys of
 /// [`RESUME_KEYS`] (a smaller dt after an instability, a later end).
 pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summary, RunError> {
+    resume_over(dir, overrides, show, Box::new(Solo))
+}
+
+/// A checkpoint read and checked against its folder, before a world is
+/// built from it.
+struct Loaded {
+    case: Case,
+    checkpoint: Checkpoint,
+    old_interval: Option<f64>,
+    path: PathBuf,
+}
+
+/// Reads rank `rank`'s checkpoint in `dir` (of a run over `ranks`) and
+/// checks it against the folder's settings and the rank count.
+fn load_checkpoint(
+    dir: &Path,
+    overrides: &[Override],
+    rank: usize,
+    ranks: usize,
+) -> Result<Loaded, RunError> {
     if let Some(o) = overrides
         .iter()
         .find(|o| !RESUME_KEYS.contains(&o.key.as_str()))
@@ -266,7 +273,7 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
             RESUME_KEYS.join(", ")
         )));
     }
-    let path = dir.join(checkpoint::FILE);
+    let path = dir.join(checkpoint::file(rank));
     if !path.exists() {
         return Err(RunError::Output(format!(
             "{}: no checkpoint to resume from (is {} a run folder? checkpoints follow output.checkpoint_interval, Ctrl-C and an instability)",
@@ -275,6 +282,24 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
         )));
     }
     let c = checkpoint::read(&path).map_err(RunError::Output)?;
+    let part = c.part.as_ref().map(|p| (p.rank as usize, p.ranks as usize));
+    match part {
+        None if ranks == 1 => {}
+        Some((r, n)) if (r, n) == (rank, ranks) => {}
+        Some((_, n)) => {
+            return Err(RunError::Output(format!(
+                "{}: taken over {n} ranks; resume it over as many: mpirun -np {n} sphdem resume {}",
+                path.display(),
+                dir.display()
+            )));
+        }
+        None => {
+            return Err(RunError::Output(format!(
+                "{}: taken by one process; resume it without mpirun",
+                path.display()
+            )));
+        }
+    }
     let settings_path = dir.join("settings.toml");
     match std::fs::read_to_string(&settings_path) {
         Ok(text) if text == c.settings => {}
@@ -295,15 +320,72 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
     let name = settings_path.display().to_string();
     let case = crate::case::parse_settings(&name, &c.settings, overrides)
         .map_err(|e| RunError::Output(e.to_string()))?;
-    check_writable(dir)?;
+    if rank == 0 {
+        check_writable(dir)?;
+    }
     let old_interval = {
         let old = crate::case::parse_settings(&name, &c.settings, &[])
             .map_err(|e| RunError::Output(e.to_string()))?;
         old.checkpoint_interval()
     };
+    Ok(Loaded {
+        case,
+        checkpoint: c,
+        old_interval,
+        path,
+    })
+}
+
+/// [`resume`] over `ranks`, each from its own part of the checkpoint (taken
+/// over as many ranks); rank 0 alone touches the folder's other files.
+pub fn resume_over(
+    dir: &Path,
+    overrides: &[Override],
+    show: Progress,
+    ranks: Box<dyn Ranks>,
+) -> Result<Summary, RunError> {
+    let (rank, size) = (ranks.rank(), ranks.size());
+    let loaded = load_checkpoint(dir, overrides, rank, size);
+    // Every rank stops if one cannot resume, or if the parts are of
+    // different steps (a run stopped while they were being written).
+    let mine = match &loaded {
+        Ok(l) => Ok(l.checkpoint.state.step),
+        Err(e) => Err(e.to_string()),
+    };
+    let all: Vec<Result<u64, String>> = (ranks
+        .all_gather(postcard::to_allocvec(&mine).expect("encodes"))
+        .iter())
+    .map(|b| postcard::from_bytes(b).expect("a rank's answer decodes"))
+    .collect();
+    let failed = all
+        .iter()
+        .enumerate()
+        .find_map(|(r, a)| a.as_ref().err().map(|e| (r, e)));
+    let loaded = match (loaded, failed) {
+        (Err(e), _) => return Err(e),
+        (Ok(_), Some((r, e))) => return Err(RunError::Output(format!("rank {r}: {e}"))),
+        (Ok(l), None) => l,
+    };
+    if let Some(steps) = Some(all.iter().flatten().collect::<Vec<_>>())
+        .filter(|s| s.windows(2).any(|w| w[0] != w[1]))
+    {
+        return Err(RunError::Output(format!(
+            "{}: the ranks' checkpoints are of different steps ({steps:?}): the run stopped while writing them; resume needs one step's",
+            dir.display()
+        )));
+    }
+    let Loaded {
+        case,
+        checkpoint: c,
+        old_interval,
+        path,
+    } = loaded;
     let mut sim = Simulation::try_new(case).map_err(RunError::Output)?;
-    sim.restore(c.state)
-        .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))?;
+    match &c.part {
+        Some(part) => sim.restore_partition(ranks, part, c.state),
+        None => sim.restore(c.state),
+    }
+    .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))?;
     let end = sim.case.simulation.end_time;
     if end < sim.state.time {
         return Err(RunError::Output(format!(
@@ -316,10 +398,13 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
     if every != old_interval {
         progress.next_checkpoint = every.map(|e| next_multiple(sim.state.time, e));
     }
-    // Snapshots after the checkpoint are written again (the same, unless
-    // --set changed the run); a diagnosis of a stop after it is stale.
-    remove_snapshots_after(dir, sim.state.step)?;
-    let _ = std::fs::remove_file(dir.join("diagnosis.txt"));
+    let settings_path = dir.join("settings.toml");
+    if rank == 0 {
+        // Snapshots after the checkpoint are written again (the same, unless
+        // --set changed the run); a diagnosis of a stop after it is stale.
+        remove_snapshots_after(dir, sim.state.step)?;
+        let _ = std::fs::remove_file(dir.join("diagnosis.txt"));
+    }
     let settings = if overrides.is_empty() {
         c.settings
     } else {
@@ -327,13 +412,18 @@ pub fn resume(dir: &Path, overrides: &[Override], show: Progress) -> Result<Summ
         // stopped between the two renames finds them differing and says so.
         let s = resolved_settings(&sim);
         checkpoint::write(&path, &encode(&sim, &s, &progress))?;
-        io::write_atomic(&settings_path, |w| w.write_all(s.as_bytes()))?;
+        if rank == 0 {
+            io::write_atomic(&settings_path, |w| w.write_all(s.as_bytes()))?;
+        }
         s
     };
-    for w in dt_warnings(&sim) {
-        eprintln!("warning: {w}");
+    if rank == 0 {
+        for w in dt_warnings(&sim) {
+            eprintln!("warning: {w}");
+        }
     }
     let from = (sim.state.step, sim.state.time);
+    let show = if rank == 0 { show } else { Progress::Quiet };
     drive(sim, settings, progress, dir, show, Some(from), None)
 }
 
@@ -343,6 +433,7 @@ fn encode(sim: &Simulation, settings: &str, p: &RunProgress) -> checkpoint::Enco
         settings: settings.to_string(),
         state: sim.save(),
         run: p.clone(),
+        part: sim.save_partition(),
     })
 }
 
@@ -369,11 +460,10 @@ fn drive(
 ) -> Result<Summary, RunError> {
     let end = sim.case.simulation.end_time;
     let interval = sim.case.simulation.output_interval;
-    let ranked = sim.partition.is_some();
-    let root = sim.partition.as_ref().is_none_or(|p| p.rank() == 0);
-    // Over several ranks nothing is checkpointed yet (issue 18).
-    let every = sim.case.checkpoint_interval().filter(|_| !ranked);
-    let ckpt_path = out.join(checkpoint::FILE);
+    let rank = sim.partition.as_ref().map_or(0, |p| p.rank());
+    let every = sim.case.checkpoint_interval();
+    // Over several ranks each writes its own part.
+    let ckpt_path = out.join(checkpoint::file(rank));
     let bar = (show == Progress::Bar).then(progress_bar);
     // The first frame, before a step has been timed.
     let particles = sim.fluid_over_ranks();
@@ -410,9 +500,7 @@ fn drive(
         };
         // Every rank stops at the same step.
         let stop = sim.any_over_ranks(STOP.load(Ordering::SeqCst));
-        if ranked {
-            // Nothing to keep: the state is in pieces.
-        } else if periodic || stop {
+        if periodic || stop {
             checkpoint::write(&ckpt_path, &encode(&sim, &settings, &p))?;
             good = None;
             good_at = Some((sim.state.step, sim.state.time));
@@ -427,7 +515,7 @@ fn drive(
             return Err(RunError::Interrupted {
                 step: sim.state.step,
                 time: sim.state.time,
-                checkpoint: (!ranked).then_some(ckpt_path),
+                checkpoint: ckpt_path,
             });
         }
         if sim.state.time >= end - 1e-12 * end
@@ -445,7 +533,11 @@ fn drive(
             if let Some(b) = &bar {
                 b.abandon();
             }
-            if !root {
+            if rank != 0 {
+                // Rank 0 writes the diagnosis; each rank its last good part.
+                if let Some(g) = good.take() {
+                    checkpoint::write(&ckpt_path, &g)?;
+                }
                 return Err(RunError::Unstable(e, String::new()));
             }
             return Err(diagnose(e, good.take(), good_at, &ckpt_path, out)?);

@@ -17,7 +17,7 @@ mod stability;
 mod state;
 
 pub use limits::StepLimits;
-pub use partition::{Partition, TrafficReport};
+pub use partition::{Partition, SavedPartition, TrafficReport};
 pub use setup::Discretisation;
 pub use stability::Instability;
 pub use state::{SavedState, State};

@@ -70,6 +70,16 @@ struct Traffic {
     rebalanced: AtomicU64,
 }
 
+/// What a checkpoint keeps of a rank's part: its place and the cut (the
+/// cells of its particles are those of their positions, saved in cell
+/// order).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct SavedPartition {
+    pub ranks: u64,
+    pub rank: u64,
+    pub bounds: Vec<u64>,
+}
+
 /// [`Partition::traffic`]: a rank's exchanges since the start.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrafficReport {
@@ -206,6 +216,79 @@ impl World {
             )),
             _ => Ok(()),
         }
+    }
+
+    /// This rank's part, for its checkpoint (None on one process).
+    pub fn save_partition(&self) -> Option<SavedPartition> {
+        let p = self.partition.as_ref()?;
+        Some(SavedPartition {
+            ranks: p.size() as u64,
+            rank: p.rank() as u64,
+            bounds: p.slabs.bounds().iter().map(|&b| b as u64).collect(),
+        })
+    }
+
+    /// Resumes this rank's part from its checkpoint: the world, built whole
+    /// from the case, takes the saved cut and this rank's saved state.
+    pub fn restore_partition(
+        &mut self,
+        ranks: Box<dyn Ranks>,
+        part: &SavedPartition,
+        state: super::SavedState,
+    ) -> Result<(), String> {
+        self.distributable(ranks.size())?;
+        if (part.ranks, part.rank) != (ranks.size() as u64, ranks.rank() as u64) {
+            return Err(format!(
+                "the checkpoint is rank {} of {}, this process rank {} of {}: resume over as many ranks as the run had",
+                part.rank,
+                part.ranks,
+                ranks.rank(),
+                ranks.size()
+            ));
+        }
+        let grid = &self.setup.grid;
+        let bounds = part.bounds.iter().map(|&b| b as usize).collect();
+        let slabs = Slabs::from_bounds(
+            bounds,
+            grid.cells_along(AXIS),
+            halo_depth(grid, self.case.kernel.h, AXIS),
+            self.case.domain.is_periodic(AXIS),
+        )
+        .filter(|s| s.ranks() == ranks.size())
+        .ok_or("the checkpoint's cut does not fit the case's grid")?;
+        let mut part = Partition {
+            ranks,
+            slabs: slabs.clone(),
+            owner: Vec::new(),
+            halo_of: Vec::new(),
+            prev_cell: vec![Vec::new(); self.state.fluid.len()],
+            traffic: Traffic::default(),
+        };
+        part.cut(slabs);
+        self.partition = Some(part);
+        // Every saved particle is this rank's: marking them records their
+        // cells. Every rank learns whether any failed, so none waits alone.
+        let restored = self.restore(state).and_then(|()| {
+            self.mark_halo();
+            match self.work.halo.iter().flatten().any(|&copy| copy) {
+                true => Err("the checkpoint holds particles outside its rank's slab".to_string()),
+                false => Ok(()),
+            }
+        });
+        let failed =
+            self.first_over_ranks(restored.as_ref().err().map(|e| (self.rank_of(), e.clone())));
+        match (restored, failed) {
+            (Err(e), _) => Err(e),
+            (Ok(()), Some((r, e))) => Err(format!("rank {r}: {e}")),
+            (Ok(()), None) => {
+                self.drop_halo();
+                Ok(())
+            }
+        }
+    }
+
+    fn rank_of(&self) -> usize {
+        self.partition.as_ref().map_or(0, |p| p.rank())
     }
 
     /// Splits the world, built whole on every rank, over `ranks`: each keeps
