@@ -98,6 +98,17 @@ fn the_thesis_scheme_over_ranks_matches_one_process_bit_for_bit() {
     matches_one_process(&case, 250);
 }
 
+#[test]
+fn ranks_with_nothing_to_own_still_take_part() {
+    // A column two spacings wide: three or four layers of cells across x,
+    // so of four ranks some own none at the start.
+    let case = common::example(
+        "dam-break",
+        &["block.0.max=[0.0057, 0.02286, 0.1143]", "block.0.velocity=[1.0, 0.0, 0.0]"],
+    );
+    matches_one_process(&case, 120);
+}
+
 /// A displacement in [-1, 1) from a seed and a particle's tag.
 fn jitter(seed: u64, tag: u64, axis: u64) -> f64 {
     let mut x =
