@@ -3,6 +3,7 @@
 
 use crate::case::Case;
 use crate::io::Format;
+use crate::ranks::Ranks;
 use crate::simulation::Simulation;
 use std::path::Path;
 use std::time::Instant;
@@ -28,6 +29,8 @@ pub const CASES: &[(&str, &str, Option<usize>, &[&str])] = &[
 
 pub struct BenchResult {
     pub case: String,
+    /// Processes (MPI ranks), each with `threads` threads.
+    pub ranks: usize,
     pub threads: usize,
     /// Fluid particles per phase (name, count) at the end.
     pub phases: Vec<(String, usize)>,
@@ -75,11 +78,21 @@ pub fn scale_to(case: &mut Case, target: usize) -> Result<(), String> {
 }
 
 /// Steps `case` `steps` times after one warm-up step, then writes one
-/// snapshot into `scratch` (removed afterwards).
-pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchResult, String> {
+/// snapshot into `scratch` (removed afterwards); over `ranks` (one process:
+/// `Solo`), every rank steps and the figures are the run's (rank 0's clock
+/// and stage times, the particles and pairs of every rank).
+pub fn run(
+    name: &str,
+    case: Case,
+    steps: u64,
+    scratch: &Path,
+    ranks: Box<dyn Ranks>,
+) -> Result<BenchResult, String> {
     let mut sim = Simulation::try_new(case)?;
     sim.set_need_colour(false);
     let neighbours = sim.mean_neighbours();
+    let ranks_n = ranks.size();
+    sim.distribute(ranks)?;
     // One warm-up step: page faults and buffer growth are not the steady state.
     sim.step().ok();
     sim.timers = Default::default();
@@ -88,7 +101,7 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
     let mut done = 0;
     let start = Instant::now();
     for _ in 0..steps {
-        fluid_steps += sim.n_fluid() as f64;
+        fluid_steps += sim.fluid_over_ranks() as f64;
         if let Err(e) = sim.step() {
             eprintln!("warning: stopped early: {e}");
             break;
@@ -96,31 +109,43 @@ pub fn run(name: &str, case: Case, steps: u64, scratch: &Path) -> Result<BenchRe
         done += 1;
     }
     let seconds = start.elapsed().as_secs_f64();
+    let pairs = sim.sum_over_ranks(vec![sim.state.pair_count - pairs0])[0];
+    let lens = sim.sum_over_ranks(sim.state.fluid.iter().map(|f| f.len() as u64).collect());
+    // Over several ranks the snapshot is written from the particles
+    // gathered to rank 0, as a run writes it.
+    let root = sim.partition.as_ref().is_none_or(|p| p.rank() == 0);
+    let whole = if ranks_n > 1 {
+        sim.gather_fluid()
+    } else {
+        None
+    };
+    let local = whole.map(|w| sim.hold_whole(w));
     let mut output_by_format = Vec::new();
-    for &f in &sim.case.output.format {
+    for &f in sim.case.output.format.iter().filter(|_| root) {
         let seconds = time_snapshot(&sim, scratch, &[f]).map_err(|e| e.to_string())?;
         output_by_format.push((f, seconds));
+    }
+    if let Some(l) = local {
+        sim.release_whole(l);
     }
     let output_seconds = output_by_format.iter().map(|&(_, s)| s).sum();
     let t = &sim.timers;
     Ok(BenchResult {
         case: name.to_string(),
+        ranks: ranks_n,
         threads: rayon::current_num_threads(),
-        phases: sim
-            .case
-            .phases
-            .iter()
-            .zip(&sim.state.fluid)
-            .map(|(p, f)| (p.name.clone(), f.len()))
+        phases: (sim.case.phases.iter())
+            .zip(&lens)
+            .map(|(p, &n)| (p.name.clone(), n as usize))
             .collect(),
-        particles: sim.n_fluid(),
+        particles: lens.iter().sum::<u64>() as usize,
         boundary: sim.state.boundary.len(),
         neighbours,
         steps: done,
         seconds,
         steps_per_s: done as f64 / seconds,
         fluid_particle_steps_per_s: fluid_steps / seconds,
-        pair_interactions_per_s: (sim.state.pair_count - pairs0) as f64 / seconds,
+        pair_interactions_per_s: pairs as f64 / seconds,
         stage_seconds: [t.neighbours, t.density, t.forces, t.dem, t.integration]
             .map(|d| d.as_secs_f64()),
         output_seconds,

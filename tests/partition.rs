@@ -104,7 +104,10 @@ fn ranks_with_nothing_to_own_still_take_part() {
     // so of four ranks some own none at the start.
     let case = common::example(
         "dam-break",
-        &["block.0.max=[0.0057, 0.02286, 0.1143]", "block.0.velocity=[1.0, 0.0, 0.0]"],
+        &[
+            "block.0.max=[0.0057, 0.02286, 0.1143]",
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+        ],
     );
     matches_one_process(&case, 120);
 }

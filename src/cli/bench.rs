@@ -1,6 +1,6 @@
 //! `sphdem bench`: throughput on a named case, an example or a case file.
 
-use super::{Failure, check_size, load, set_threads};
+use super::{Failure, check_size, launched, load, set_threads, warn_oversubscribed};
 use clap::Args;
 use sphdem::case::{self, Override};
 use sphdem::{bench, examples};
@@ -40,7 +40,10 @@ pub fn bench(a: BenchArgs) -> Result<(), Failure> {
         no_memory_check,
         csv,
     } = a;
+    let ranks = launched()?;
     set_threads(threads)?;
+    warn_oversubscribed(ranks.as_ref());
+    let root = ranks.rank() == 0;
     let name = case.unwrap_or_else(|| "converter-thesis".into());
     let named = bench::CASES.iter().find(|c| c.0 == name);
     let (example, scale, mut overrides) = match named {
@@ -81,16 +84,21 @@ pub fn bench(a: BenchArgs) -> Result<(), Failure> {
     }
     check_size(Path::new(&name), &c, no_memory_check)?;
     let scratch = std::env::temp_dir().join(format!("sphdem-bench-{}", std::process::id()));
-    let r = bench::run(&name, c, steps, &scratch).map_err(Failure::BadInput)?;
-    print_result(&r);
-    if let Some(path) = csv {
-        append_row(&path, &r)?;
+    let r = bench::run(&name, c, steps, &scratch, ranks).map_err(Failure::BadInput)?;
+    if root {
+        print_result(&r);
+        if let Some(path) = csv {
+            append_row(&path, &r)?;
+        }
     }
     Ok(())
 }
 
 /// The result of a bench run, as `sphdem bench` prints it.
 fn print_result(r: &bench::BenchResult) {
+    if r.ranks > 1 {
+        println!("over {} ranks of {} threads each", r.ranks, r.threads);
+    }
     println!(
         "case {}  threads {}  build {}  fluid particles {} ({})  boundary particles {}  neighbours/particle {:.1}",
         r.case,

@@ -9,6 +9,7 @@ pub mod run;
 pub mod validate;
 
 use sphdem::case::{self, ConfigError, Override};
+use sphdem::ranks::{self, Ranks, Solo};
 use std::path::Path;
 
 /// How a command failed, and so its exit code.
@@ -81,4 +82,46 @@ pub fn check_size(path: &Path, case: &case::Case, unchecked: bool) -> Result<(),
 /// A case file with its overrides.
 pub fn load(path: &Path, set: &[String]) -> Result<case::Case, Failure> {
     Ok(case::load(path, &overrides(set)?)?)
+}
+
+/// Rank 0 warns when the ranks' threads exceed the machine's cores.
+pub fn warn_oversubscribed(ranks: &dyn Ranks) {
+    // The machine's cores: a launcher that binds each rank to a core
+    // narrows what the process itself may use.
+    let cores = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) }.max(1) as usize;
+    let threads = rayon::current_num_threads();
+    if ranks.size() > 1 && threads * ranks.size() > cores && ranks.rank() == 0 {
+        let fit = cores / ranks.size();
+        let advice = if fit >= 1 && fit < threads {
+            format!("give --threads {fit}")
+        } else {
+            "start fewer ranks".to_string()
+        };
+        eprintln!(
+            "warning: {} ranks x {threads} threads exceed this machine's {cores} cores: {advice}",
+            ranks.size()
+        );
+    }
+}
+
+/// The ranks this process is one of: MPI's under an MPI launcher (with the
+/// `mpi` feature), else one process. A build without the feature refuses
+/// to run the case once per rank.
+pub fn launched() -> Result<Box<dyn Ranks>, Failure> {
+    let Some(n) = ranks::launched_ranks() else {
+        return Ok(Box::new(Solo));
+    };
+    #[cfg(feature = "mpi")]
+    {
+        match ranks::mpi::MpiRanks::init() {
+            Some(r) => Ok(Box::new(r)),
+            None => Err(Failure::Other(format!(
+                "started as one of {n} MPI ranks, but MPI did not initialise"
+            ))),
+        }
+    }
+    #[cfg(not(feature = "mpi"))]
+    Err(Failure::BadInput(format!(
+        "started as one of {n} MPI ranks, but this sphdem was built without MPI: build it with `cargo build --release --features mpi` (README, \"Over several processes\")"
+    )))
 }

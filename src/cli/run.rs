@@ -1,8 +1,7 @@
 //! `sphdem run` and `sphdem resume`.
 
-use super::{Failure, check_size, load, overrides, set_threads};
+use super::{Failure, check_size, launched, load, overrides, set_threads, warn_oversubscribed};
 use clap::Args;
-use sphdem::ranks::{self, Ranks, Solo};
 use sphdem::render;
 use sphdem::run::{self, Progress, RunError, RunOptions};
 use sphdem::world::TrafficReport;
@@ -92,48 +91,6 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         draw_preview(&out);
     }
     Ok(())
-}
-
-/// Rank 0 warns when the ranks' threads exceed the machine's cores.
-fn warn_oversubscribed(ranks: &dyn Ranks) {
-    // The machine's cores: a launcher that binds each rank to a core
-    // narrows what the process itself may use.
-    let cores = unsafe { libc::sysconf(libc::_SC_NPROCESSORS_ONLN) }.max(1) as usize;
-    let threads = rayon::current_num_threads();
-    if ranks.size() > 1 && threads * ranks.size() > cores && ranks.rank() == 0 {
-        let fit = cores / ranks.size();
-        let advice = if fit >= 1 && fit < threads {
-            format!("give --threads {fit}")
-        } else {
-            "start fewer ranks".to_string()
-        };
-        eprintln!(
-            "warning: {} ranks x {threads} threads exceed this machine's {cores} cores: {advice}",
-            ranks.size()
-        );
-    }
-}
-
-/// The ranks this process is one of: MPI's under an MPI launcher (with the
-/// `mpi` feature), else one process. A build without the feature refuses
-/// to run the case once per rank.
-fn launched() -> Result<Box<dyn Ranks>, Failure> {
-    let Some(n) = ranks::launched_ranks() else {
-        return Ok(Box::new(Solo));
-    };
-    #[cfg(feature = "mpi")]
-    {
-        match ranks::mpi::MpiRanks::init() {
-            Some(r) => Ok(Box::new(r)),
-            None => Err(Failure::Other(format!(
-                "started as one of {n} MPI ranks, but MPI did not initialise"
-            ))),
-        }
-    }
-    #[cfg(not(feature = "mpi"))]
-    Err(Failure::BadInput(format!(
-        "started as one of {n} MPI ranks, but this sphdem was built without MPI: build it with `cargo build --release --features mpi` (README, \"Over several processes\")"
-    )))
 }
 
 pub fn resume(a: ResumeArgs) -> Result<(), Failure> {

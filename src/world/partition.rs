@@ -560,7 +560,7 @@ impl World {
     }
 
     /// Each element summed over the ranks.
-    pub(super) fn sum_over_ranks(&self, counts: Vec<u64>) -> Vec<u64> {
+    pub fn sum_over_ranks(&self, counts: Vec<u64>) -> Vec<u64> {
         let Some(p) = &self.partition else {
             return counts;
         };
