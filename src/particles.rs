@@ -286,6 +286,32 @@ impl PhaseParticles {
         }
     }
 
+    /// Gives back the room of particles no longer held.
+    pub fn shrink_to_fit(&mut self) {
+        for v in [&mut self.pos, &mut self.vel] {
+            for c in [&mut v.x, &mut v.y, &mut v.z] {
+                c.shrink_to_fit();
+            }
+        }
+        self.acc.shrink_to_fit();
+        self.normal.shrink_to_fit();
+        self.surface.shrink_to_fit();
+        for v in [
+            &mut self.density,
+            &mut self.drho,
+            &mut self.pressure,
+            &mut self.inv_density,
+            &mut self.pressure_term,
+            &mut self.inertia,
+            &mut self.added_mass,
+        ] {
+            v.shrink_to_fit();
+        }
+        if let Some(t) = &mut self.tracer {
+            t.shrink_to_fit();
+        }
+    }
+
     /// Overwrites the particles `idx` with `from`'s (as many, in order).
     pub fn overwrite(&mut self, idx: &[u32], from: &Self) {
         // The density travels with every carry.

@@ -318,6 +318,11 @@ impl World {
         // The whole world, sorted, is this rank's slab and everyone else's.
         self.mark_halo();
         self.drop_halo();
+        // The other slabs' room goes back (the set-up's peak stays).
+        self.state
+            .fluid
+            .iter_mut()
+            .for_each(PhaseParticles::shrink_to_fit);
         Ok(())
     }
 
