@@ -9,7 +9,7 @@ use crate::Real;
 use crate::case::{Case, Slip};
 use crate::neighbors::{CellList, HitStore};
 use crate::passes::density::{DensityOut, density_layer};
-use crate::passes::forces::{ForceParams, force_layer, force_pass};
+use crate::passes::forces::{ForceParams, force_layer};
 use crate::physics::kernels::Poly6;
 use crate::physics::numerics::Numerics;
 use crate::physics::pair::ThesisPairs;
@@ -170,13 +170,7 @@ impl TimeScheme for Thesis {
             }
             w.refresh_halo();
             let t = Instant::now();
-            for a in 0..w.state.fluid.len() {
-                let mut acc = std::mem::take(&mut w.state.fluid[a].acc);
-                let mut surface = std::mem::take(&mut w.state.fluid[a].surface);
-                pairs += force_pass(&self.pairs, &w.sets(), a, &fp, &mut acc, &mut surface);
-                w.state.fluid[a].acc = acc;
-                w.state.fluid[a].surface = surface;
-            }
+            pairs += w.forces(&self.pairs, &fp);
             w.drop_halo();
             force_time += t.elapsed();
         } else {

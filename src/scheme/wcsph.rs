@@ -9,7 +9,7 @@ use super::TimeScheme;
 use crate::Real;
 use crate::case::{Case, Slip};
 use crate::particles::PhaseParticles;
-use crate::passes::forces::{ForceParams, force_pass};
+use crate::passes::forces::ForceParams;
 use crate::passes::rates::rate_pass;
 use crate::physics::eos::Eos;
 use crate::physics::kernels::Poly6;
@@ -164,13 +164,7 @@ impl TimeScheme for Wcsph {
             need_colour: w.work.need_colour,
             ..self.force
         };
-        for a in 0..w.state.fluid.len() {
-            let mut acc = std::mem::take(&mut w.state.fluid[a].acc);
-            let mut surface = std::mem::take(&mut w.state.fluid[a].surface);
-            pairs += force_pass(&self.pairs, &w.sets(), a, &fp, &mut acc, &mut surface);
-            w.state.fluid[a].acc = acc;
-            w.state.fluid[a].surface = surface;
-        }
+        pairs += w.forces(&self.pairs, &fp);
         w.drop_halo();
         w.restore_hydrostatic();
         w.buoyancy(&self.pairs);

@@ -8,6 +8,7 @@ use crate::Real;
 use crate::particles::{self, PhaseParticles};
 use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
 use crate::passes::drag::{drag_pass, reaction_pass};
+use crate::passes::forces::{ForceParams, force_pass};
 use crate::passes::tracer::{diffusion_pass, diffusivity_pass};
 use crate::physics::buoyancy::{Immersion, hand_over};
 use crate::physics::drag::BubbleDrag;
@@ -73,6 +74,20 @@ impl World {
         contacts.integrate(contact, dt, n, |a, i| slow(fluid, a, i), advance);
         contacts.store(&mut self.state.fluid);
         self.state.dem_substeps = n;
+    }
+
+    /// Every phase's accelerations (and surface flags) by its own search
+    /// (`passes::forces::force_pass`); the pairs evaluated.
+    pub fn forces(&mut self, model: &impl PairTerms, fp: &ForceParams) -> u64 {
+        let mut pairs = 0;
+        for a in 0..self.state.fluid.len() {
+            let mut acc = std::mem::take(&mut self.state.fluid[a].acc);
+            let mut surface = std::mem::take(&mut self.state.fluid[a].surface);
+            pairs += force_pass(model, &self.sets(), a, fp, &mut acc, &mut surface);
+            self.state.fluid[a].acc = acc;
+            self.state.fluid[a].surface = surface;
+        }
+        pairs
     }
 
     /// The neighbour search: each phase's cell list, its particle arrays

@@ -114,6 +114,20 @@ impl Partition {
         }
     }
 
+    /// `ranks`' part of a world of `phases` phases under the cut `slabs`.
+    fn new(ranks: Box<dyn Ranks>, slabs: Slabs, phases: usize) -> Self {
+        let mut part = Partition {
+            ranks,
+            slabs: slabs.clone(),
+            owner: Vec::new(),
+            halo_of: Vec::new(),
+            prev_cell: vec![Vec::new(); phases],
+            traffic: Traffic::default(),
+        };
+        part.cut(slabs);
+        part
+    }
+
     /// Takes `slabs` as the cut: each layer's owner and the layers each
     /// rank reads.
     fn cut(&mut self, slabs: Slabs) {
@@ -256,16 +270,7 @@ impl World {
         )
         .filter(|s| s.ranks() == ranks.size())
         .ok_or("the checkpoint's cut does not fit the case's grid")?;
-        let mut part = Partition {
-            ranks,
-            slabs: slabs.clone(),
-            owner: Vec::new(),
-            halo_of: Vec::new(),
-            prev_cell: vec![Vec::new(); self.state.fluid.len()],
-            traffic: Traffic::default(),
-        };
-        part.cut(slabs);
-        self.partition = Some(part);
+        self.partition = Some(Partition::new(ranks, slabs, self.state.fluid.len()));
         // Every saved particle is this rank's: marking them records their
         // cells. Every rank learns whether any failed, so none waits alone.
         let restored = self.restore(state).and_then(|()| {
@@ -305,16 +310,7 @@ impl World {
         let halo = halo_depth(grid, self.case.kernel.h, AXIS);
         let periodic = self.case.domain.is_periodic(AXIS);
         let slabs = Slabs::balance(&counts, ranks.size(), halo, periodic);
-        let mut part = Partition {
-            ranks,
-            slabs: slabs.clone(),
-            owner: Vec::new(),
-            halo_of: Vec::new(),
-            prev_cell: vec![Vec::new(); self.state.fluid.len()],
-            traffic: Traffic::default(),
-        };
-        part.cut(slabs);
-        self.partition = Some(part);
+        self.partition = Some(Partition::new(ranks, slabs, self.state.fluid.len()));
         // The whole world, sorted, is this rank's slab and everyone else's.
         self.mark_halo();
         self.drop_halo();
