@@ -14,6 +14,7 @@
 //! atmosphere.
 
 mod common;
+use common::DRUM;
 use sphdem::simulation::Simulation;
 use std::f64::consts::TAU;
 
@@ -31,44 +32,6 @@ const ZEROS: [f64; 8] = [
     22.76008438,
     25.90367209,
 ];
-
-const DRUM: &str = r#"
-[simulation]
-scheme = "wcsph"
-end_time = 1.0
-output_interval = 0.1
-dt = "auto"
-cfl = 0.25
-clamp_negative_pressure = false
-gravity = [0.0, 0.0, 0.0]
-[kernel]
-h = 0.01
-[domain]
-min = [-0.06, -0.015, -0.06]
-max = [0.06, 0.015, 0.06]
-periodic = ["y"]
-[[phase]]
-name = "glycerol"
-kind = "liquid"
-rest_density = 1260.0
-spacing = 0.004
-eos = "tait"
-sound_speed = 5.0
-viscosity = 1.41
-[[fill]]
-phase = "glycerol"
-height = 1.0
-[boundary]
-shape = "drum"
-spacing = 0.002
-[boundary.drum]
-centre = [0.0, 0.0, 0.0]
-axis = "y"
-radius = 0.05
-length = 0.03
-end_caps = false
-angular_velocity = 6.283185307179586
-"#;
 
 /// The spin-up's angular momentum over that of solid-body rotation.
 fn spun_up(t: f64) -> f64 {

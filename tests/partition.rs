@@ -112,6 +112,13 @@ fn ranks_with_nothing_to_own_still_take_part() {
     matches_one_process(&case, 120);
 }
 
+#[test]
+fn a_turning_drum_over_ranks_matches_one_process_bit_for_bit() {
+    // Every rank turns every wall; the liquid dragged round crosses the cuts.
+    let case = common::case(common::DRUM);
+    matches_one_process(&case, 300);
+}
+
 /// A displacement in [-1, 1) from a seed and a particle's tag.
 fn jitter(seed: u64, tag: u64, axis: u64) -> f64 {
     let mut x =

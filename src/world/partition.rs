@@ -15,11 +15,11 @@
 //! fold them in rank order (`crate::ranks`).
 //!
 //! Supported so far: both schemes (the thesis scheme's density and forces
-//! then in two passes, the halo refreshed between), fixed walls, any
-//! number of liquid and gas phases meeting by SPH. Sources, DEM contacts,
-//! buoyancy, drag, the tracer, the hydrostatic split, a turning drum and a
-//! settling stage are refused by [`World::distribute`] until each has its
-//! exchange.
+//! then in two passes, the halo refreshed between), fixed walls and a
+//! turning drum (every rank holds and turns every wall), any number of
+//! liquid and gas phases meeting by SPH. Sources, DEM contacts, buoyancy,
+//! drag, the tracer, the hydrostatic split and a settling stage are
+//! refused by [`World::distribute`] until each has its exchange.
 
 use super::World;
 use crate::Real;
@@ -214,7 +214,6 @@ impl World {
                 self.case.simulation.hydrostatic_split,
                 "the hydrostatic split",
             ),
-            (self.walls_move(), "a turning drum"),
             (self.case.settling.is_some(), "a settling stage"),
         ]
         .into_iter()

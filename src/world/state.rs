@@ -106,7 +106,7 @@ impl World {
     }
 
     /// Whether the walls turn (a drum): a checkpoint then saves them.
-    pub(super) fn walls_move(&self) -> bool {
+    fn walls_move(&self) -> bool {
         matches!(&self.setup.vessel, Vessel::Drum(d) if d.angular_velocity != 0.0)
     }
 
