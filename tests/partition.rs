@@ -238,13 +238,14 @@ fn run_and_resume(case: &Case, ranks: usize, dir: &std::path::Path) {
 
 #[test]
 fn a_run_over_ranks_resumes_from_its_checkpoints_as_one_process_does() {
-    let case = common::example(
-        "dam-break",
-        &[
-            "simulation.end_time=0.004",
-            "block.0.velocity=[1.0, 0.0, 0.0]",
-        ],
+    // A settling stage to 2 ms too: its damping and its report on the way.
+    let text = format!(
+        "{}\n[settling]\nuntil = 0.002\ndamping_time = 0.01\n",
+        sphdem::examples::find("dam-break").unwrap()
     );
+    let mut case = common::case(&text);
+    case.simulation.end_time = 0.004;
+    case.blocks[0].velocity = [1.0, 0.0, 0.0];
     let (one, three) = (
         common::tempdir("resume-one"),
         common::tempdir("resume-three"),

@@ -554,10 +554,20 @@ fn drive(
         if reached(sim.state.time) && !reached(sim.state.time - sim.state.dt) {
             // The stage's result: printed as the warnings are, also
             // where no bar is drawn.
-            let line = settled(&sim);
-            match &bar {
-                Some(b) => b.suspend(|| eprintln!("{line}")),
-                None => eprintln!("{line}"),
+            // Over several ranks, from the particles gathered to rank 0.
+            let line = match sim.partition.is_some() {
+                false => Some(settled(&sim)),
+                true => sim.gather_fluid().map(|whole| {
+                    let local = sim.hold_whole(whole);
+                    let line = settled(&sim);
+                    sim.release_whole(local);
+                    line
+                }),
+            };
+            match (&bar, line) {
+                (Some(b), Some(line)) => b.suspend(|| eprintln!("{line}")),
+                (None, Some(line)) => eprintln!("{line}"),
+                (_, None) => {}
             }
         }
         let line_due =

@@ -17,8 +17,8 @@
 //! Supported so far: both schemes (the thesis scheme's density and forces
 //! then in two passes, the halo refreshed between), fixed walls and a
 //! turning drum (every rank holds and turns every wall), any number of
-//! liquid and gas phases meeting by SPH. Sources, DEM contacts, buoyancy,
-//! drag, the tracer, the hydrostatic split and a settling stage are
+//! liquid and gas phases meeting by SPH, a settling stage. Sources, DEM
+//! contacts, buoyancy, drag, the tracer and the hydrostatic split are
 //! refused by [`World::distribute`] until each has its exchange.
 
 use super::World;
@@ -214,7 +214,6 @@ impl World {
                 self.case.simulation.hydrostatic_split,
                 "the hydrostatic split",
             ),
-            (self.case.settling.is_some(), "a settling stage"),
         ]
         .into_iter()
         .find_map(|(refused, what)| refused.then_some(what))
