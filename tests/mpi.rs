@@ -125,3 +125,48 @@ fn a_run_over_two_mpi_ranks_resumes_over_two_and_not_on_one_process() {
     let steps = std::fs::read_to_string(dir.join("two/diagnostics.csv")).unwrap();
     assert!(steps.lines().last().unwrap().contains(",0.006,"), "{steps}");
 }
+
+/// SIGUSR1 to mpirun, which Open MPI forwards to every rank, stops them
+/// all at the end of the same step with their checkpoints (exit 130).
+#[test]
+fn sigusr1_to_mpirun_stops_every_rank_with_its_checkpoint() {
+    let dir = common::tempdir("mpi-sigusr1");
+    assert!(
+        common::sphdem(&["init", "dam-break", "."], &dir)
+            .status
+            .success()
+    );
+    let mut child = Command::new("mpirun")
+        .args(["--allow-run-as-root", "--oversubscribe", "-np", "2"])
+        .arg(env!("CARGO_BIN_EXE_sphdem"))
+        .args([
+            "run",
+            "dam-break.toml",
+            "--out",
+            "two",
+            "--threads",
+            "1",
+            "--quiet",
+            "--no-preview",
+        ])
+        .current_dir(&dir)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("mpirun runs");
+    // Under way once its second snapshot is on disk.
+    let start = std::time::Instant::now();
+    while std::fs::read_dir(dir.join("two/csv")).map_or(0, |d| d.count()) < 3 {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "no snapshot after 2 minutes"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGUSR1) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("mpirun -np 2 sphdem resume"), "{err}");
+    let part = |f: &str| std::fs::read(dir.join("two").join(f)).map(|b| b.len());
+    assert!(part("checkpoint.bin").is_ok() && part("checkpoint.rank1.bin").is_ok());
+}

@@ -80,9 +80,10 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         progress,
         max_steps: a.max_steps,
     };
+    let size = ranks.size();
     let summary = run::run_over(c, &options, ranks).map_err(|e| match e {
         RunError::Case(m) => Failure::BadInput(format!("{}: {m}", a.case.display())),
-        e => run_failure(e, &out),
+        e => run_failure(e, &out, size),
     })?;
     if !a.quiet && root {
         print_summary(&summary, &out);
@@ -101,8 +102,9 @@ pub fn resume(a: ResumeArgs) -> Result<(), Failure> {
     let overrides = overrides(&a.set)?;
     let progress = progress(a.quiet || !root);
     catch_signals()?;
+    let size = ranks.size();
     let summary = run::resume_over(&a.dir, &overrides, progress, ranks)
-        .map_err(|e| run_failure(e, &a.dir))?;
+        .map_err(|e| run_failure(e, &a.dir, size))?;
     if !a.quiet && root {
         print_summary(&summary, &a.dir);
     }
@@ -145,16 +147,21 @@ fn preview(out: &Path) -> Result<(), String> {
 /// SIGINT and SIGTERM stop a run at the end of the current step with a
 /// checkpoint; a second one exits at once (130).
 fn catch_signals() -> Result<(), Failure> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGINT, SIGTERM, SIGUSR1};
+    let failed = |e: std::io::Error| Failure::Other(format!("cannot handle signals: {e}"));
     for sig in [SIGINT, SIGTERM] {
         signal_hook::flag::register_conditional_shutdown(sig, 130, &run::STOP)
             .and_then(|_| signal_hook::flag::register(sig, &run::STOP))
-            .map_err(|e| Failure::Other(format!("cannot handle signals: {e}")))?;
+            .map_err(failed)?;
     }
+    // mpirun kills its ranks on Ctrl-C but forwards SIGUSR1 to every one:
+    // the stop with a checkpoint over MPI.
+    signal_hook::flag::register(SIGUSR1, &run::STOP).map_err(failed)?;
     Ok(())
 }
 
-fn run_failure(e: RunError, out: &Path) -> Failure {
+/// What a failed run or resume over `ranks` ranks says.
+fn run_failure(e: RunError, out: &Path, ranks: usize) -> Failure {
     match e {
         RunError::Output(m) | RunError::Case(m) => Failure::BadInput(m),
         RunError::Io(e) => Failure::Other(e.to_string()),
@@ -163,7 +170,12 @@ fn run_failure(e: RunError, out: &Path) -> Failure {
             out.join("diagnosis.txt").display()
         )),
         e @ RunError::Interrupted { .. } => Failure::Interrupted(format!(
-            "{e}\n  continue with: sphdem resume {}",
+            "{e}\n  continue with: {}sphdem resume {}",
+            if ranks > 1 {
+                format!("mpirun -np {ranks} ")
+            } else {
+                String::new()
+            },
             out.display()
         )),
     }
