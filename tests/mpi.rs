@@ -136,7 +136,7 @@ fn sigusr1_to_mpirun_stops_every_rank_with_its_checkpoint() {
             .status
             .success()
     );
-    let mut child = Command::new("mpirun")
+    let child = Command::new("mpirun")
         .args(["--allow-run-as-root", "--oversubscribe", "-np", "2"])
         .arg(env!("CARGO_BIN_EXE_sphdem"))
         .args([
