@@ -21,4 +21,4 @@ ip netns exec sphdem-a mpirun --allow-run-as-root -np 2 --bind-to none \
   $B "${common[@]}" --out tcp 2>&1 | grep -E "done|over"
 mpirun --allow-run-as-root -np 2 $B "${common[@]}" --out shm 2>&1 | grep -E "done|over"
 $B run dam-break.toml --threads 2 --max-steps "$steps" --no-preview --force --out one2 2>&1 | grep done
-for d in tcp shm one2; do diff -r -x checkpoint.bin one $d > /dev/null && echo "$d: byte-identical to one process" || echo "$d: DIFFERS"; done
+for d in tcp shm one2; do diff -r -x 'checkpoint*' one $d > /dev/null && echo "$d: byte-identical to one process" || echo "$d: DIFFERS"; done

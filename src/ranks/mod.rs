@@ -22,11 +22,10 @@ pub trait Ranks: Send + Sync {
     /// possibly empty) and returns the message each rank sent to this one,
     /// in rank order. Every rank calls it, in the same sequence.
     fn exchange(&self, send: Vec<Vec<u8>>) -> Vec<Vec<u8>>;
-}
-
-impl dyn Ranks + '_ {
-    /// Every rank's `bytes`, in rank order, on every rank.
-    pub fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
+    /// Every rank's `bytes`, in rank order, on every rank: the reductions'
+    /// collective (a transport may do better than an exchange of copies,
+    /// MPI's Allgatherv).
+    fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
         self.exchange(vec![bytes; self.size()])
     }
 }

@@ -63,8 +63,27 @@ impl Ranks for MpiRanks {
             let mut incoming = PartitionMut::new(&mut buffer[..], &received[..], &in_at[..]);
             world.all_to_all_varcount_into(&outgoing, &mut incoming);
         }
-        (in_at.iter().zip(&received))
-            .map(|(&at, &n)| buffer[at as usize..(at + n) as usize].to_vec())
-            .collect()
+        split(&buffer, &in_at, &received)
     }
+
+    fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
+        let world = self.universe.world();
+        let mine = Count::try_from(bytes.len()).expect("a message under 2 GiB");
+        let mut counts = vec![0 as Count; self.size];
+        world.all_gather_into(&mine, &mut counts[..]);
+        let at = offsets(&counts);
+        let mut buffer = vec![0u8; counts.iter().map(|&c| c as usize).sum()];
+        {
+            let mut incoming = PartitionMut::new(&mut buffer[..], &counts[..], &at[..]);
+            world.all_gather_varcount_into(&bytes[..], &mut incoming);
+        }
+        split(&buffer, &at, &counts)
+    }
+}
+
+/// The messages at `at`, `counts` bytes each, of a received buffer.
+fn split(buffer: &[u8], at: &[Count], counts: &[Count]) -> Vec<Vec<u8>> {
+    (at.iter().zip(counts))
+        .map(|(&at, &n)| buffer[at as usize..(at + n) as usize].to_vec())
+        .collect()
 }

@@ -155,15 +155,24 @@ impl Partition {
         let (messages, bytes) = others.fold((0, 0), |(n, b), (_, m)| (n + 1, b + m.len() as u64));
         self.traffic.messages.fetch_add(messages, Ordering::Relaxed);
         self.traffic.bytes.fetch_add(bytes, Ordering::Relaxed);
+        self.timed(|| self.ranks.exchange(send))
+    }
+
+    /// `collective`, its wall time counted.
+    fn timed<T>(&self, collective: impl FnOnce() -> T) -> T {
         let start = Instant::now();
-        let got = self.ranks.exchange(send);
+        let got = collective();
         let nanos = start.elapsed().as_nanos() as u64;
         self.traffic.nanos.fetch_add(nanos, Ordering::Relaxed);
         got
     }
 
+    /// [`Ranks::all_gather`], counted (as a message to each other rank).
     fn all_gather(&self, bytes: Vec<u8>) -> Vec<Vec<u8>> {
-        self.exchange(vec![bytes; self.size()])
+        let others = self.size() as u64 - 1;
+        self.traffic.messages.fetch_add(others, Ordering::Relaxed);
+        (self.traffic.bytes).fetch_add(others * bytes.len() as u64, Ordering::Relaxed);
+        self.timed(|| self.ranks.all_gather(bytes))
     }
 
     fn received(&self, counter: &AtomicU64, particles: usize) {
