@@ -8,15 +8,32 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn mpirun(ranks: usize, args: &[&str], dir: &Path) -> Output {
-    Command::new("mpirun")
-        .args(["--allow-run-as-root", "--oversubscribe", "-np"])
+/// `sphdem args` in `dir` under `mpirun -np ranks`.
+fn mpirun_command(ranks: usize, args: &[&str], dir: &Path) -> Command {
+    let mut c = Command::new("mpirun");
+    c.args(["--allow-run-as-root", "--oversubscribe", "-np"])
         .arg(ranks.to_string())
         .arg(env!("CARGO_BIN_EXE_sphdem"))
         .args(args)
-        .current_dir(dir)
+        .current_dir(dir);
+    c
+}
+
+fn mpirun(ranks: usize, args: &[&str], dir: &Path) -> Output {
+    mpirun_command(ranks, args, dir)
         .output()
         .expect("mpirun runs (Open MPI's openmpi-bin)")
+}
+
+/// A test's own folder holding the dam-break example's case file.
+fn dam_break_folder(name: &str) -> std::path::PathBuf {
+    let dir = common::tempdir(name);
+    assert!(
+        common::sphdem(&["init", "dam-break", "."], &dir)
+            .status
+            .success()
+    );
+    dir
 }
 
 /// Every file under `a` and `b` but the checkpoint (which a run over
@@ -42,12 +59,7 @@ fn same_files(a: &Path, b: &Path) -> Result<usize, String> {
 
 #[test]
 fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
-    let dir = common::tempdir("mpi-dam-break");
-    assert!(
-        common::sphdem(&["init", "dam-break", "."], &dir)
-            .status
-            .success()
-    );
+    let dir = dam_break_folder("mpi-dam-break");
     let run = |out: &str, threads: &str| {
         [
             "run",
@@ -85,12 +97,7 @@ fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
 
 #[test]
 fn a_run_over_two_mpi_ranks_resumes_over_two_and_not_on_one_process() {
-    let dir = common::tempdir("mpi-resume");
-    assert!(
-        common::sphdem(&["init", "dam-break", "."], &dir)
-            .status
-            .success()
-    );
+    let dir = dam_break_folder("mpi-resume");
     let first = [
         "run",
         "dam-break.toml",
@@ -130,26 +137,18 @@ fn a_run_over_two_mpi_ranks_resumes_over_two_and_not_on_one_process() {
 /// all at the end of the same step with their checkpoints (exit 130).
 #[test]
 fn sigusr1_to_mpirun_stops_every_rank_with_its_checkpoint() {
-    let dir = common::tempdir("mpi-sigusr1");
-    assert!(
-        common::sphdem(&["init", "dam-break", "."], &dir)
-            .status
-            .success()
-    );
-    let child = Command::new("mpirun")
-        .args(["--allow-run-as-root", "--oversubscribe", "-np", "2"])
-        .arg(env!("CARGO_BIN_EXE_sphdem"))
-        .args([
-            "run",
-            "dam-break.toml",
-            "--out",
-            "two",
-            "--threads",
-            "1",
-            "--quiet",
-            "--no-preview",
-        ])
-        .current_dir(&dir)
+    let dir = dam_break_folder("mpi-sigusr1");
+    let args = [
+        "run",
+        "dam-break.toml",
+        "--out",
+        "two",
+        "--threads",
+        "1",
+        "--quiet",
+        "--no-preview",
+    ];
+    let child = mpirun_command(2, &args, &dir)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("mpirun runs");
