@@ -119,6 +119,73 @@ fn a_turning_drum_over_ranks_matches_one_process_bit_for_bit() {
     matches_one_process(&case, 300);
 }
 
+/// Gas fired down and along x at a water layer across every cut: the
+/// two meet by DEM contacts. Each gas particle lands in a hollow between
+/// two water particles (half a spacing along x), so pairs touch across
+/// every cut and the sub-steps need the copies' states from their owners
+/// (without that exchange the test fails at 2 ranks); `scheme` the step's.
+fn gas_fired_at_water(scheme: &str) -> Case {
+    let text = r#"
+[simulation]
+scheme = "SCHEME"
+coupling = "sph-dem"
+end_time = 1.0
+output_interval = 1.0
+dt = DT
+[kernel]
+h = 0.05
+[domain]
+min = [0.0, 0.0, 0.0]
+max = [0.42, 0.175, 0.4]
+periodic = ["y"]
+[[phase]]
+name = "water"
+kind = "liquid"
+rest_density = 1000.0
+spacing = 0.0175
+eos = "tait"
+sound_speed = 15.0
+viscosity = 1.0e-3
+[[phase]]
+name = "gas"
+kind = "gas"
+rest_density = 10.0
+spacing = 0.0175
+eos = "ideal-gas"
+stiffness = 100.0
+viscosity = 1.8e-5
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0]
+max = [0.42, 0.175, 0.105]
+[[block]]
+phase = "gas"
+min = [0.00875, 0.0, 0.115]
+max = [0.41125, 0.175, 0.15]
+velocity = [0.3, 0.0, -1.5]
+[dem]
+buoyancy = false
+[boundary]
+shape = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.42, 0.175, 0.4]
+open_top = true
+"#;
+    let dt = if scheme == "thesis" {
+        "2.0e-4"
+    } else {
+        "\"auto\""
+    };
+    common::case(&text.replace("SCHEME", scheme).replace("DT", dt))
+}
+
+#[test]
+fn dem_contacts_across_the_cuts_match_one_process_bit_for_bit() {
+    for scheme in ["wcsph", "thesis"] {
+        matches_one_process(&gas_fired_at_water(scheme), 300);
+    }
+}
+
 /// A displacement in [-1, 1) from a seed and a particle's tag.
 fn jitter(seed: u64, tag: u64, axis: u64) -> f64 {
     let mut x =

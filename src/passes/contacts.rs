@@ -24,8 +24,9 @@ struct Partner {
 }
 
 /// The fastest a particle of a phase with DEM partners can move within a
-/// step `dt` under its SPH acceleration.
-fn top_speed(src: &ParticleSets, dt: Real) -> Real {
+/// step `dt` under its SPH acceleration (a halo copy's is its owner's to
+/// tell: the largest over the ranks is one process's).
+pub fn top_speed(src: &ParticleSets, dt: Real) -> Real {
     let mut vmax: Real = 0.0;
     for (a, f) in src.fluid.iter().enumerate() {
         if src.interactions.dem[a].is_empty() {
@@ -35,6 +36,9 @@ fn top_speed(src: &ParticleSets, dt: Real) -> Real {
             .into_par_iter()
             .with_min_len(4096)
             .map(|i| {
+                if src.is_copy(a, i) {
+                    return 0.0;
+                }
                 let (v, a) = (f.vel.get(i), f.acc[i]);
                 (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
                     + (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() * dt
@@ -51,6 +55,9 @@ fn top_speed(src: &ParticleSets, dt: Real) -> Real {
 pub struct Contacts {
     /// (phase, index) of each participant.
     members: Vec<(u32, u32)>,
+    /// Per participant: a halo copy, moved by its owner (over several
+    /// ranks, `integrate`'s `sync`).
+    copy: Vec<bool>,
     start: Vec<u32>,
     partners: Vec<Partner>,
     /// local[a][i]: the participant index of particle i of phase a, or MAX.
@@ -73,12 +80,14 @@ impl Contacts {
     }
 
     /// Lists every particle with a DEM partner that can touch it within the
-    /// next `dt`: closer than 2 r plus the distance two particles at the top
-    /// speed close in `dt` (at most h, which the `DEM reach` limit keeps
-    /// above that), from the current (sorted) arrays and cell lists.
-    pub fn build(&mut self, src: &ParticleSets, contact: &ContactLaws, dt: Real) {
+    /// next `dt`: closer than 2 r plus the distance two particles at `top`
+    /// speed ([`top_speed`]) close in `dt` (at most h, which the `DEM
+    /// reach` limit keeps above that), from the current (sorted) arrays
+    /// and cell lists.
+    pub fn build(&mut self, src: &ParticleSets, contact: &ContactLaws, top: Real, dt: Real) {
         let n_phases = src.fluid.len();
         self.members.clear();
+        self.copy.clear();
         // Before the lance starts, no pair exists: nothing to look for.
         let meet = |a: usize| {
             !src.fluid[a].is_empty()
@@ -93,7 +102,7 @@ impl Contacts {
             self.max_overlap = 0.0;
             return;
         }
-        let list_reach = (contact.reach + 2.0 * top_speed(src, dt) * dt).min(src.h2.sqrt());
+        let list_reach = (contact.reach + 2.0 * top * dt).min(src.h2.sqrt());
         self.local.resize(n_phases, Vec::new());
         // Per phase, (particle, partner) in a fixed order: particle, then
         // partner phase, then cell order; and each member's run of it.
@@ -130,6 +139,7 @@ impl Contacts {
                 if k == 0 || found[k - 1].0 != i {
                     local[i as usize] = self.members.len() as u32;
                     self.members.push((a as u32, i));
+                    self.copy.push(src.is_copy(a, i as usize));
                     runs_of.push(k..k);
                 }
                 runs_of.last_mut().expect("pushed above").end = k + 1;
@@ -198,7 +208,8 @@ impl Contacts {
     }
 
     fn compute_forces(&mut self, contact: &ContactLaws, dt: Real) {
-        let (members, pos, vel, mass, start, partners) = (
+        let (copy, members, pos, vel, mass, start, partners) = (
+            &self.copy,
             &self.members,
             &self.pos,
             &self.vel,
@@ -211,6 +222,10 @@ impl Contacts {
             .enumerate()
             .with_min_len(256)
             .for_each(|(k, out)| {
+                if copy[k] {
+                    *out = [0.0; 3];
+                    return;
+                }
                 let (p, v, m) = (pos[k], vel[k], mass[k]);
                 let a = members[k].0 as usize;
                 let mut f = [0.0; 3];
@@ -235,7 +250,9 @@ impl Contacts {
     /// Advances the participants over `dt` in `n` contact sub-steps of the
     /// scheme's own integrator `advance(x, v, a, h)`; `slow` gives each
     /// one's constant acceleration from everything else during the
-    /// sub-steps. Returns nothing: write back with `store`.
+    /// sub-steps; `sync` then gives the halo copies among the participants
+    /// their owners' new positions and velocities. Returns nothing: write
+    /// back with `store`.
     pub fn integrate(
         &mut self,
         contact: &ContactLaws,
@@ -243,6 +260,7 @@ impl Contacts {
         n: usize,
         slow: impl Fn(usize, usize) -> [Real; 3] + Sync,
         advance: impl Fn(&mut [Real; 3], &mut [Real; 3], [Real; 3], Real) + Sync,
+        mut sync: impl FnMut(&mut [[Real; 3]], &mut [[Real; 3]]),
     ) {
         let h = dt / n as Real;
         let slow_acc: Vec<[Real; 3]> = self
@@ -262,6 +280,7 @@ impl Contacts {
                     let a = [0, 1, 2].map(|k| s[k] + f[k] / m);
                     advance(p, v, a, h);
                 });
+            sync(&mut self.pos, &mut self.vel);
         }
     }
 
@@ -277,9 +296,16 @@ impl Contacts {
     /// Whether particle i of phase a is integrated by the contact sub-steps.
     #[inline]
     pub fn is_member(&self, a: usize, i: usize) -> bool {
+        self.participant(a, i).is_some()
+    }
+
+    /// The participant index of particle i of phase a, if it is one.
+    #[inline]
+    pub fn participant(&self, a: usize, i: usize) -> Option<u32> {
         self.local
             .get(a)
             .and_then(|l| l.get(i))
-            .is_some_and(|&k| k != u32::MAX)
+            .copied()
+            .filter(|&k| k != u32::MAX)
     }
 }

@@ -7,6 +7,7 @@ use super::World;
 use crate::Real;
 use crate::particles::{self, PhaseParticles};
 use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
+use crate::passes::contacts::top_speed;
 use crate::passes::drag::{drag_pass, reaction_pass};
 use crate::passes::forces::{ForceParams, force_pass};
 use crate::passes::tracer::{diffusion_pass, diffusivity_pass};
@@ -40,20 +41,25 @@ impl World {
     }
 
     /// Lists the particles with a DEM partner in reach this step, from the
-    /// arrays and cell lists the last evaluation sorted.
+    /// arrays and cell lists the last evaluation sorted (over several
+    /// ranks, with the halo again: the partners across a cut).
     pub fn list_contacts(&mut self, dt: Real) {
-        let Some(contact) = &self.setup.contact else {
+        if self.setup.contact.is_none() {
             return;
-        };
+        }
+        self.bring_halo();
+        let top = self.max_over_ranks(top_speed(&self.sets(), dt));
         let mut contacts = std::mem::take(&mut self.work.contacts);
-        contacts.build(&self.sets(), contact, dt);
+        let contact = self.setup.contact.as_ref().expect("checked above");
+        contacts.build(&self.sets(), contact, top, dt);
         self.work.contacts = contacts;
+        self.link_contacts();
     }
 
     /// Moves the contact list's particles over `dt` in contact sub-steps of
     /// the scheme's integrator `advance(x, v, a, h)`, each under its
     /// constant acceleration `slow(phase, particle)` from everything else
-    /// and the contact forces.
+    /// and the contact forces; then the halo the list needed goes.
     pub fn substep_contacts(
         &mut self,
         dt: Real,
@@ -64,16 +70,27 @@ impl World {
         let Some(contact) = &self.setup.contact else {
             return;
         };
-        let contacts = &mut self.work.contacts;
-        if contacts.is_empty() {
-            return;
+        let mut contacts = std::mem::take(&mut self.work.contacts);
+        // Every rank takes as many sub-steps, exchanging at each.
+        if self.any_over_ranks(!contacts.is_empty()) {
+            [contacts.max_rel_speed, contacts.max_overlap] =
+                self.maxima_over_ranks([contacts.max_rel_speed, contacts.max_overlap]);
+            let sub = contacts.sub_dt(contact, self.case.dem.steps_per_contact);
+            let n = ((dt / sub).ceil() as usize).max(1);
+            let fluid = &self.state.fluid;
+            contacts.integrate(
+                contact,
+                dt,
+                n,
+                |a, i| slow(fluid, a, i),
+                advance,
+                |pos, vel| self.sync_contacts(pos, vel),
+            );
+            contacts.store(&mut self.state.fluid);
+            self.state.dem_substeps = n;
         }
-        let sub = contacts.sub_dt(contact, self.case.dem.steps_per_contact);
-        let n = ((dt / sub).ceil() as usize).max(1);
-        let fluid = &self.state.fluid;
-        contacts.integrate(contact, dt, n, |a, i| slow(fluid, a, i), advance);
-        contacts.store(&mut self.state.fluid);
-        self.state.dem_substeps = n;
+        self.work.contacts = contacts;
+        self.drop_halo();
     }
 
     /// Every phase's accelerations (and surface flags) by its own search

@@ -17,9 +17,12 @@
 //! Supported so far: both schemes (the thesis scheme's density and forces
 //! then in two passes, the halo refreshed between), fixed walls and a
 //! turning drum (every rank holds and turns every wall), any number of
-//! liquid and gas phases meeting by SPH, a settling stage. Sources, DEM
-//! contacts, buoyancy, drag, the tracer and the hydrostatic split are
-//! refused by [`World::distribute`] until each has its exchange.
+//! liquid and gas phases meeting by SPH or DEM contacts, a settling stage.
+//! The contact list is built with the halo brought back; at every contact
+//! sub-step each rank moves its own participants and its copies take their
+//! owners' new states. Sources, buoyancy, drag, the tracer and the
+//! hydrostatic split are refused by [`World::distribute`] until each has
+//! its exchange.
 
 use super::World;
 use crate::Real;
@@ -51,7 +54,18 @@ pub struct Partition {
     halo_of: Vec<Vec<bool>>,
     /// Per phase, per owned particle, its cell at the last search.
     prev_cell: Vec<Vec<u32>>,
+    contact_halo: ContactHalo,
     traffic: Traffic,
+}
+
+/// Which DEM participants' states cross between the ranks at every
+/// contact sub-step: per other rank, the participants this rank sends (its
+/// own that rank holds as halo and lists), and the participants it
+/// receives (its copies of that rank's), in the same order on both sides.
+#[derive(Default)]
+struct ContactHalo {
+    send: Vec<Vec<u32>>,
+    receive: Vec<Vec<u32>>,
 }
 
 /// What this rank's exchanges carried since the start (atomics: the
@@ -122,6 +136,7 @@ impl Partition {
             owner: Vec::new(),
             halo_of: Vec::new(),
             prev_cell: vec![Vec::new(); phases],
+            contact_halo: ContactHalo::default(),
             traffic: Traffic::default(),
         };
         part.cut(slabs);
@@ -209,7 +224,6 @@ impl World {
         let s = &self.setup;
         [
             (!self.state.emitters.is_empty(), "lances and tuyeres"),
-            (s.contact.is_some(), "DEM contacts"),
             (
                 s.interactions.buoyancy.iter().any(|b| !b.is_empty()),
                 "buoyancy",
@@ -489,6 +503,125 @@ impl World {
         }
     }
 
+    /// Before the DEM contact list: the halo again, as the last search left
+    /// it (the particles have not moved since; the opening kick changed
+    /// their velocities), sorted into its cells. The owned particles keep
+    /// their order and [`Self::drop_halo`] takes the copies away again.
+    pub fn bring_halo(&mut self) {
+        let Some(p) = &self.partition else { return };
+        let (me, size) = (p.rank(), p.ranks.size());
+        for a in 0..self.state.fluid.len() {
+            let layers: Vec<usize> = (self.work.cells[a].cell_of.iter())
+                .map(|&c| self.layer_of_cell(c))
+                .collect();
+            let f = &self.state.fluid[a];
+            let send = (0..size)
+                .map(|r| match r == me {
+                    true => Vec::new(),
+                    false => {
+                        let idx = indices(layers.iter().map(|&l| p.halo_of[r][l]));
+                        encode(&f.select(&idx, Carry::State))
+                    }
+                })
+                .collect();
+            let mut all = f.select(&indices(layers.iter().map(|_| true)), Carry::Whole);
+            for (r, bytes) in p.exchange(send).iter().enumerate() {
+                if r != me {
+                    let copies: PhaseParticles = decode(bytes);
+                    p.received(&p.traffic.halo, copies.len());
+                    all.append(&copies);
+                }
+            }
+            all.fit_derived(self.setup.continuity);
+            let (cells, order) = (&mut self.work.cells[a], &mut self.work.order);
+            cells.build(&self.setup.grid, &all.pos, order);
+            self.state.fluid[a] = all.select(order, Carry::Whole);
+        }
+        self.mark_halo();
+    }
+
+    /// After the contact list: which of this rank's participants the other
+    /// ranks list as copies, and where theirs go here ([`ContactHalo`]).
+    /// A copy's position among its owner's copies here is its position
+    /// among the owner's particles in this rank's halo: each cell keeps its
+    /// owner's order.
+    pub(super) fn link_contacts(&mut self) {
+        let Some(p) = &self.partition else { return };
+        let (me, size) = (p.rank(), p.ranks.size());
+        let contacts = &self.work.contacts;
+        let phases = self.state.fluid.len();
+        let layers: Vec<Vec<usize>> = (self.work.cells.iter())
+            .map(|c| c.cell_of.iter().map(|&c| self.layer_of_cell(c)).collect())
+            .collect();
+        // Per owner, per phase, which of its copies here are participants.
+        let mut wanted = vec![vec![Vec::<u32>::new(); phases]; size];
+        let mut receive = vec![Vec::new(); size];
+        for (a, layers) in layers.iter().enumerate() {
+            let mut seen = vec![0u32; size];
+            for (i, &l) in layers.iter().enumerate() {
+                let s = p.owner[l];
+                if s == me {
+                    continue;
+                }
+                if let Some(k) = contacts.participant(a, i) {
+                    wanted[s][a].push(seen[s]);
+                    receive[s].push(k);
+                }
+                seen[s] += 1;
+            }
+        }
+        let ask = (0..size)
+            .map(|r| match r == me {
+                true => Vec::new(),
+                false => encode(&wanted[r]),
+            })
+            .collect();
+        let mut send = vec![Vec::new(); size];
+        for (r, bytes) in p.exchange(ask).iter().enumerate() {
+            if r == me {
+                continue;
+            }
+            let wanted: Vec<Vec<u32>> = decode(bytes);
+            for (a, (wanted, layers)) in wanted.iter().zip(&layers).enumerate() {
+                let theirs = indices(layers.iter().map(|&l| p.owner[l] == me && p.halo_of[r][l]));
+                for &k in wanted {
+                    let i = theirs[k as usize] as usize;
+                    let own = contacts.participant(a, i);
+                    send[r].push(own.expect("a copy's partner across the cut is its owner's too"));
+                }
+            }
+        }
+        let p = self.partition.as_mut().expect("partitioned");
+        p.contact_halo = ContactHalo { send, receive };
+    }
+
+    /// After each contact sub-step: the participants that are copies take
+    /// their owners' positions and velocities.
+    pub(super) fn sync_contacts(&self, pos: &mut [[Real; 3]], vel: &mut [[Real; 3]]) {
+        let Some(p) = &self.partition else { return };
+        let (me, halo) = (p.rank(), &p.contact_halo);
+        let send = (halo.send.iter().enumerate())
+            .map(|(r, send)| match r == me || send.is_empty() {
+                true => Vec::new(),
+                false => {
+                    let states: Vec<([Real; 3], [Real; 3])> = (send.iter())
+                        .map(|&k| (pos[k as usize], vel[k as usize]))
+                        .collect();
+                    encode(&states)
+                }
+            })
+            .collect();
+        for (s, bytes) in p.exchange(send).iter().enumerate() {
+            if s == me || halo.receive[s].is_empty() {
+                continue;
+            }
+            let states: Vec<([Real; 3], [Real; 3])> = decode(bytes);
+            for (&k, (x, v)) in halo.receive[s].iter().zip(states) {
+                (pos[k as usize], vel[k as usize]) = (x, v);
+            }
+        }
+    }
+
     /// Every phase's particles on rank 0, in one process's order (by cell:
     /// each cell has one owner); None on the other ranks. Unpartitioned:
     /// the particles as they are.
@@ -561,10 +694,21 @@ impl World {
 
     /// The largest `x` over the ranks.
     pub(super) fn max_over_ranks(&self, x: Real) -> Real {
-        let Some(p) = &self.partition else { return x };
-        (p.all_gather(x.to_le_bytes().to_vec()).iter())
-            .map(|b| Real::from_le_bytes(b[..8].try_into().expect("eight bytes")))
-            .fold(Real::NEG_INFINITY, Real::max)
+        let [m] = self.maxima_over_ranks([x]);
+        m
+    }
+
+    /// Each of `xs`' largest over the ranks, in one gather.
+    pub(super) fn maxima_over_ranks<const N: usize>(&self, xs: [Real; N]) -> [Real; N] {
+        let Some(p) = &self.partition else { return xs };
+        let bytes = xs.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let mut most = [Real::NEG_INFINITY; N];
+        for b in p.all_gather(bytes) {
+            for (m, x) in most.iter_mut().zip(b.chunks_exact(8)) {
+                *m = m.max(Real::from_le_bytes(x.try_into().expect("eight bytes")));
+            }
+        }
+        most
     }
 
     /// Each element summed over the ranks.
