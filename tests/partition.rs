@@ -125,6 +125,10 @@ fn a_turning_drum_over_ranks_matches_one_process_bit_for_bit() {
 /// every cut and the sub-steps need the copies' states from their owners
 /// (without that exchange the test fails at 2 ranks); `scheme` the step's.
 fn gas_fired_at_water(scheme: &str) -> Case {
+    common::case(&gas_fired_at_water_text(scheme))
+}
+
+fn gas_fired_at_water_text(scheme: &str) -> String {
     let text = r#"
 [simulation]
 scheme = "SCHEME"
@@ -163,8 +167,6 @@ phase = "gas"
 min = [0.00875, 0.0, 0.115]
 max = [0.41125, 0.175, 0.15]
 velocity = [0.3, 0.0, -1.5]
-[dem]
-buoyancy = false
 [boundary]
 shape = "box"
 min = [0.0, 0.0, 0.0]
@@ -176,7 +178,7 @@ open_top = true
     } else {
         "\"auto\""
     };
-    common::case(&text.replace("SCHEME", scheme).replace("DT", dt))
+    text.replace("SCHEME", scheme).replace("DT", dt)
 }
 
 #[test]
@@ -184,6 +186,37 @@ fn dem_contacts_across_the_cuts_match_one_process_bit_for_bit() {
     for scheme in ["wcsph", "thesis"] {
         matches_one_process(&gas_fired_at_water(scheme), 300);
     }
+}
+
+#[test]
+fn gas_buoyed_up_through_water_across_the_cuts_matches_one_process_bit_for_bit() {
+    // A pocket of gas across the cuts under a layer of water, thrown up
+    // and along x, lifted by buoyancy, meeting the water by DEM: the added
+    // mass it sheds leaving the water hands its momentum to the water
+    // about it, on whichever rank that water is (without gathering every
+    // rank's releases the test fails at 2 ranks).
+    let gas = r#"
+[[block]]
+phase = "gas"
+min = [0.00875, 0.0, 0.115]
+max = [0.41125, 0.175, 0.15]
+velocity = [0.3, 0.0, -1.5]
+"#;
+    let inside = r#"
+[[block]]
+phase = "gas"
+min = [0.09625, 0.0, 0.045]
+max = [0.32375, 0.0875, 0.0625]
+velocity = [1.0, 0.0, 1.0]
+[[block]]
+phase = "water"
+min = [0.0, 0.0, 0.0725]
+max = [0.42, 0.175, 0.09]
+"#;
+    let text = gas_fired_at_water_text("wcsph")
+        .replace(gas, inside)
+        .replace("max = [0.42, 0.175, 0.105]", "max = [0.42, 0.175, 0.035]");
+    matches_one_process(&common::case(&text), 400);
 }
 
 /// A displacement in [-1, 1) from a seed and a particle's tag.

@@ -40,6 +40,10 @@ pub fn buoyancy_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (out, (added, coverage)))| {
+            if src.is_copy(a, i) {
+                *coverage = 0.0;
+                return;
+            }
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let mut fit = PressureFit::default();
@@ -67,42 +71,42 @@ pub fn buoyancy_pass<M: PairTerms>(
         });
 }
 
+/// Momentum a gas particle's added mass left behind, to hand to the liquid
+/// about it: where the particle is (its cell at the search), its
+/// liquids' coverage there, and the momentum (kg m/s).
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+pub struct Release {
+    pub cell: u32,
+    pub pos: [Real; 3],
+    pub coverage: Real,
+    pub momentum: [Real; 3],
+}
+
 /// Adds to `dv` (per particle of liquid `b`) the velocity change of the
-/// momentum `released` (per gas particle of phase `a`, kg m/s) that the
-/// gas's added mass leaves behind, shared among each gas particle's liquid
-/// neighbours by (m_j / rho0_j) W_ij / coverage_i, which sum to 1 over the
-/// liquids (each liquid's pass hands over its share): the momentum is
-/// handed over exactly. Sequential over the few gas particles that
-/// release anything, in their order, so the sums do not depend on the
-/// thread count.
+/// momenta `released` (gas particles' in their storage order; over several
+/// ranks every rank's, in one process's order) that the gas's added mass
+/// leaves behind, shared among each gas particle's liquid neighbours by
+/// (m_j / rho0_j) W_ij / coverage_i, which sum to 1 over the liquids (each
+/// liquid's pass hands over its share): the momentum is handed over
+/// exactly. Sequential over the few gas particles that release anything,
+/// in their order, so the sums do not depend on the thread count.
 pub fn release_pass<M: PairTerms>(
     model: &M,
     src: &ParticleSets,
     b: usize,
-    a: usize,
-    coverage: &[Real],
-    released: &[[Real; 3]],
+    released: &[Release],
     dv: &mut [[Real; 3]],
 ) {
-    let (gas, liquid) = (&src.fluid[a], &src.fluid[b]);
+    let liquid = &src.fluid[b];
     let inv_rest_density = 1.0 / src.phases[b].rest_density;
-    for (i, p) in released.iter().enumerate() {
-        if *p == [0.0; 3] || coverage[i] <= 0.0 {
-            continue;
-        }
-        let cell = src.cells[a].coords(src.grid, i);
-        src.gather(
-            cell,
-            gas.pos.get(i),
-            &liquid.pos,
-            &src.cells[b],
-            |j, _, r2| {
-                // (m_j / rho0_j) W_ij / coverage_i of p, over m_j.
-                let k = model.density_w(r2) * inv_rest_density / coverage[i];
-                for c in 0..3 {
-                    dv[j][c] += k * p[c];
-                }
-            },
-        );
+    for r in released {
+        let cell = src.grid.unindex(r.cell as usize);
+        src.gather(cell, r.pos, &liquid.pos, &src.cells[b], |j, _, r2| {
+            // (m_j / rho0_j) W_ij / coverage_i of p, over m_j.
+            let k = model.density_w(r2) * inv_rest_density / r.coverage;
+            for (d, p) in dv[j].iter_mut().zip(r.momentum) {
+                *d += k * p;
+            }
+        });
     }
 }

@@ -171,7 +171,6 @@ impl TimeScheme for Thesis {
             w.refresh_halo();
             let t = Instant::now();
             pairs += w.forces(&self.pairs, &fp);
-            w.drop_halo();
             force_time += t.elapsed();
         } else {
             // Periodic in z, layer 0's forces need the top layer's density
@@ -190,9 +189,11 @@ impl TimeScheme for Thesis {
         }
         w.work.kept = kept;
         let t = Instant::now();
+        // Buoyancy reads the liquids' halo too.
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);
         w.mix_tracers(&self.pairs, dt);
+        w.drop_halo();
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.density += density_time;

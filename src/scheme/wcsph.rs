@@ -165,11 +165,12 @@ impl TimeScheme for Wcsph {
             ..self.force
         };
         pairs += w.forces(&self.pairs, &fp);
-        w.drop_halo();
         w.restore_hydrostatic();
+        // Buoyancy reads the liquids' halo too.
         w.buoyancy(&self.pairs);
         w.drag(&self.pairs, dt);
         w.mix_tracers(&self.pairs, dt);
+        w.drop_halo();
         w.divide_by_inertia();
         w.state.pair_count += pairs;
         w.timers.neighbours += t1 - t0;

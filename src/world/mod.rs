@@ -114,7 +114,7 @@ struct DragScratch {
 struct BuoyancyScratch {
     old: Vec<Real>,
     coverage: Vec<Real>,
-    released: Vec<[Real; 3]>,
+    released: Vec<crate::passes::buoyancy::Release>,
     dv: Vec<[Real; 3]>,
 }
 

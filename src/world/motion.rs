@@ -6,7 +6,7 @@
 use super::World;
 use crate::Real;
 use crate::particles::{self, PhaseParticles};
-use crate::passes::buoyancy::{Lift, buoyancy_pass, release_pass};
+use crate::passes::buoyancy::{Lift, Release, buoyancy_pass, release_pass};
 use crate::passes::contacts::top_speed;
 use crate::passes::drag::{drag_pass, reaction_pass};
 use crate::passes::forces::{ForceParams, force_pass};
@@ -184,23 +184,38 @@ impl World {
             let f = &mut self.state.fluid[a];
             let released = &mut scratch.released;
             released.clear();
-            released.resize(n, [0.0; 3]);
+            let cell_of = &self.work.cells[a].cell_of;
+            let copies = self.work.halo.get(a);
             for i in 0..n {
+                // A copy's owner hands over its momentum.
+                if copies.is_some_and(|c| c[i]) {
+                    continue;
+                }
                 let (before, now) = (f.inertia[i] + scratch.old[i], f.inertia[i] + added[i]);
                 if before != now {
                     let (v, left) = hand_over(before, now, f.vel.get(i));
                     f.vel.set(i, v);
-                    released[i] = left.map(|c| mass * c);
+                    let momentum = left.map(|c| mass * c);
+                    if momentum != [0.0; 3] && scratch.coverage[i] > 0.0 {
+                        released.push(Release {
+                            cell: cell_of[i],
+                            pos: f.pos.get(i),
+                            coverage: scratch.coverage[i],
+                            momentum,
+                        });
+                    }
                 }
             }
             (f.acc, f.added_mass) = (acc, added);
-            if scratch.released.iter().any(|p| *p != [0.0; 3]) {
+            // Over several ranks every rank's, in one process's order; each
+            // rank hands them to its liquid particles, copies too.
+            let released = self.released_over_ranks(std::mem::take(&mut scratch.released));
+            if !released.is_empty() {
                 for b in self.setup.interactions.buoyancy[a].clone() {
                     let dv = &mut scratch.dv;
                     dv.clear();
                     dv.resize(self.state.fluid[b].len(), [0.0; 3]);
-                    let sets = self.sets();
-                    release_pass(model, &sets, b, a, &scratch.coverage, &scratch.released, dv);
+                    release_pass(model, &self.sets(), b, &released, dv);
                     let liquid = &mut self.state.fluid[b];
                     for (j, d) in dv.iter().enumerate() {
                         let v = liquid.vel.get(j);
@@ -208,6 +223,7 @@ impl World {
                     }
                 }
             }
+            scratch.released = released;
             self.work.buoyancy = scratch;
         }
         self.work.immersion = Some(immersion);

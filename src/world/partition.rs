@@ -29,6 +29,7 @@ use crate::Real;
 use crate::decomposition::{Slabs, halo_depth, layer_counts};
 use crate::neighbors::CellList;
 use crate::particles::{self, Carry, PhaseParticles};
+use crate::passes::buoyancy::Release;
 use crate::ranks::Ranks;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -224,10 +225,6 @@ impl World {
         let s = &self.setup;
         [
             (!self.state.emitters.is_empty(), "lances and tuyeres"),
-            (
-                s.interactions.buoyancy.iter().any(|b| !b.is_empty()),
-                "buoyancy",
-            ),
             (s.interactions.drag.iter().any(|d| !d.is_empty()), "drag"),
             (
                 self.state.fluid.iter().any(|f| f.tracer.is_some()),
@@ -620,6 +617,19 @@ impl World {
                 (pos[k as usize], vel[k as usize]) = (x, v);
             }
         }
+    }
+
+    /// Every rank's `released` (its gas particles' in storage order), in
+    /// one process's order: by cell, each cell's from its one owner.
+    pub(super) fn released_over_ranks(&self, released: Vec<Release>) -> Vec<Release> {
+        let Some(p) = &self.partition else {
+            return released;
+        };
+        let mut all: Vec<Release> = (p.all_gather(encode(&released)).iter())
+            .flat_map(|b| decode::<Vec<Release>>(b))
+            .collect();
+        all.sort_by_key(|r| r.cell);
+        all
     }
 
     /// Every phase's particles on rank 0, in one process's order (by cell:
