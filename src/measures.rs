@@ -8,10 +8,14 @@ use crate::particles::PhaseParticles;
 /// heights (inside the top layer of any settled bath, below stray splashes)
 /// plus half a spacing, the surface of that layer.
 pub fn still_level(f: &PhaseParticles, spacing: Real) -> Option<Real> {
-    if f.is_empty() {
+    still_level_of(f.pos.z.clone(), spacing)
+}
+
+/// [`still_level`] from the particles' heights `z`, in any order.
+pub fn still_level_of(mut z: Vec<Real>, spacing: Real) -> Option<Real> {
+    if z.is_empty() {
         return None;
     }
-    let mut z = f.pos.z.clone();
     let k = ((z.len() - 1) as Real * 0.995).round() as usize;
     let (_, v, _) = z.select_nth_unstable_by(k, Real::total_cmp);
     Some(*v + 0.5 * spacing)

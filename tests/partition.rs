@@ -81,7 +81,7 @@ fn a_layer_wrapping_across_a_periodic_cut_matches_one_process_bit_for_bit() {
             "block.0.velocity=[1.0, 0.0, 0.0]",
         ],
     );
-    matches_one_process(&case, 100);
+    matches_one_process(&case, 150);
 }
 
 #[test]
@@ -299,15 +299,49 @@ proptest! {
 }
 
 #[test]
+fn the_water_model_converter_over_ranks_matches_one_process_bit_for_bit() {
+    // The lance on the axis, where the cuts of 2 and 4 ranks lie, lowered
+    // so that its jet reaches the bath within 30 steps: seeding among the
+    // particles of several ranks, the DEM contacts and buoyancy of the gas
+    // in the cavity across the cuts.
+    let case = common::example("converter-water", &["lance.0.height=0.08"]);
+    matches_one_process(&case, 150);
+}
+
+#[test]
+fn a_tuyere_seeding_inside_a_bath_over_ranks_matches_one_process_bit_for_bit() {
+    // The ladle's tuyere on the axis (the cuts of 2 and 4 ranks), its gas
+    // meeting the water by DEM rather than dispersed, blowing from the
+    // start and faster: every batch makes room among the water of several
+    // ranks, moving it out of the seeds' reach.
+    let text = sphdem::examples::find("ladle-water").expect("example exists");
+    let text = text
+        .replace(
+            "[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n",
+            "",
+        )
+        .replace("hydrostatic_split = true", "hydrostatic_split = false")
+        .replace("[settling]\nuntil = 0.5\ndamping_time = 0.05\n", "");
+    let sets = [
+        "tuyere.0.start_time=0.0",
+        "tuyere.0.diameter=0.06",
+        "tuyere.0.speed=5.0",
+        "tuyere.0.mass_rate=1.0e-2",
+    ];
+    let overrides: Vec<_> = (sets.iter())
+        .map(|s| sphdem::case::Override::parse(s).unwrap())
+        .collect();
+    let case = sphdem::case::parse("ladle-water", &text, &overrides).unwrap();
+    matches_one_process(&case, 400);
+}
+
+#[test]
 fn what_cannot_run_over_ranks_yet_is_refused_by_name() {
-    let case = common::example("converter-water", &[]);
+    let case = common::example("ladle-water", &[]);
     let mut sim = Simulation::new(case);
     let rank = threads::ranks(2).remove(0);
     let e = sim.distribute(Box::new(rank)).unwrap_err();
-    assert!(
-        e.contains("lances and tuyeres") && e.contains("2 ranks"),
-        "{e}"
-    );
+    assert!(e.contains("drag") && e.contains("2 ranks"), "{e}");
 }
 
 /// Runs `case` to 4 ms and resumes it from its checkpoint to 8 ms, in

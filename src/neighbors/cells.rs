@@ -49,6 +49,23 @@ impl CellList {
     /// sorted set some of whose particles were dropped.
     pub fn retain(&mut self, keep: &[bool]) {
         crate::particles::retain(&mut self.cell_of, keep);
+        self.count();
+    }
+
+    /// The list of a set already in cell order, particle k in cell
+    /// `cell_of[k]` (which need not be that of its position now).
+    pub fn of_sorted(grid: &Grid, cell_of: Vec<u32>) -> Self {
+        let mut list = CellList {
+            cell_start: vec![0; grid.n_cells() + 1],
+            cell_of,
+            cursor: Vec::new(),
+        };
+        list.count();
+        list
+    }
+
+    /// `cell_start` from `cell_of`.
+    fn count(&mut self) {
         self.cell_start.fill(0);
         for &c in &self.cell_of {
             self.cell_start[c as usize + 1] += 1;

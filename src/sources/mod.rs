@@ -315,6 +315,22 @@ impl Emitter {
         }
     }
 
+    /// Whether a batch is due in [time, time + dt): [`Emitter::emit`] would
+    /// offer one.
+    pub fn due(&self, time: Real, dt: Real) -> bool {
+        let t = self.start_time + self.batch as Real * self.tau;
+        t < time + dt && !self.end_time.is_some_and(|e| t >= e)
+    }
+
+    /// How far from its nozzle's exit a particle seeded in a step `dt` can
+    /// lie: the disc's radius and the distance the fastest one travels.
+    pub fn seed_reach(&self, dt: Real) -> Real {
+        let disc = (self.pattern.iter())
+            .map(|p| p[0].hypot(p[1]))
+            .fold(0.0, Real::max);
+        disc + self.speed_limit() * dt
+    }
+
     /// This saved emitter's progress under the spread of `built`, the
     /// emitter the case in force builds (the law is not saved).
     pub fn with_spread_of(self, built: &Emitter) -> Self {

@@ -29,34 +29,42 @@ impl World {
 
     /// Adds the particles the sources seed during the step just integrated,
     /// making room for them in a liquid (`room`); they start at the phase's
-    /// rest density.
+    /// rest density. Over several ranks every rank seeds the same particles
+    /// among the particles near the exits, gathered
+    /// ([`World::emit_over_ranks`]).
     fn emit_sources(&mut self, time: f64, dt: Real) {
-        let continuity = self.setup.continuity;
-        let mut batch = std::mem::take(&mut self.work.emitted);
-        let leaks = self.setup.vessel.leak_test(self.setup.leak_depth);
-        for (a, e) in &mut self.state.emitters {
-            let mut room = Room {
-                grid: &self.setup.grid,
-                cells: &self.work.cells,
-                fluid: &mut self.state.fluid,
-                gas: *a,
-                partners: &self.setup.interactions.dem[*a],
-                reach: self.setup.contact.as_ref().map_or(0.0, |c| c.reach),
-                search: self.case.kernel.h,
-                clear: 0.5 * self.case.phases[*a].spacing,
-                leaks: &leaks,
-            };
-            let start = room.fluid[*a].len();
-            batch.clear();
-            e.emit(time, dt, &mut batch, |seeds| room.place(seeds));
-            let f = &mut self.state.fluid[*a];
-            f.fit_derived(continuity);
-            for rho in &mut f.density[start..] {
-                *rho = self.setup.props[*a].rest_density;
-            }
-            self.state.seeded[*a] += (f.len() - start) as u64;
+        if self.partition.is_some() {
+            self.emit_over_ranks(time, dt);
+            return;
         }
+        let mut batch = std::mem::take(&mut self.work.emitted);
+        let starts: Vec<usize> = self.state.fluid.iter().map(|f| f.len()).collect();
+        let (setup, case) = (&self.setup, &self.case);
+        let (s, work) = (&mut self.state, &self.work);
+        seed(
+            setup,
+            case,
+            &mut s.emitters,
+            &mut s.fluid,
+            &work.cells,
+            (time, dt),
+            &mut batch,
+        );
         self.work.emitted = batch;
+        for (a, start) in starts.into_iter().enumerate() {
+            self.state.seeded[a] += (self.state.fluid[a].len() - start) as u64;
+            self.fit_seeded(a, start);
+        }
+    }
+
+    /// Phase `a`'s particles from `start` on, just seeded: their derived
+    /// arrays, at the phase's rest density.
+    pub(super) fn fit_seeded(&mut self, a: usize, start: usize) {
+        let f = &mut self.state.fluid[a];
+        f.fit_derived(self.setup.continuity);
+        for rho in &mut f.density[start..] {
+            *rho = self.setup.props[a].rest_density;
+        }
     }
 
     /// Raises the inertia of every lance particle on the last stretch before
@@ -196,5 +204,35 @@ impl World {
             s.deleted[a] += gone as u64;
             s.leaked[a] += through_wall as u64;
         }
+    }
+}
+
+/// Runs every emitter of `emitters` over the step `(time, dt)` among the
+/// particles `fluid` with their cell lists of the step's start `cells`,
+/// appending what it seeds to its phase; `batch` is scratch.
+pub(super) fn seed(
+    setup: &super::Setup,
+    case: &crate::case::Case,
+    emitters: &mut [(usize, crate::sources::Emitter)],
+    fluid: &mut [crate::particles::PhaseParticles],
+    cells: &[crate::neighbors::CellList],
+    (time, dt): (f64, Real),
+    batch: &mut Vec<([Real; 3], [Real; 3])>,
+) {
+    let leaks = setup.vessel.leak_test(setup.leak_depth);
+    for (a, e) in emitters {
+        let mut room = Room {
+            grid: &setup.grid,
+            cells,
+            fluid,
+            gas: *a,
+            partners: &setup.interactions.dem[*a],
+            reach: setup.contact.as_ref().map_or(0.0, |c| c.reach),
+            search: case.kernel.h,
+            clear: 0.5 * case.phases[*a].spacing,
+            leaks: &leaks,
+        };
+        batch.clear();
+        e.emit(time, dt, batch, |seeds| room.place(seeds));
     }
 }

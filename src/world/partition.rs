@@ -224,7 +224,6 @@ impl World {
     fn undistributable(&self) -> Option<&'static str> {
         let s = &self.setup;
         [
-            (!self.state.emitters.is_empty(), "lances and tuyeres"),
             (s.interactions.drag.iter().any(|d| !d.is_empty()), "drag"),
             (
                 self.state.fluid.iter().any(|f| f.tracer.is_some()),
@@ -617,6 +616,138 @@ impl World {
                 (pos[k as usize], vel[k as usize]) = (x, v);
             }
         }
+    }
+
+    /// The sources' particles of the step over several ranks. Every rank
+    /// holds every emitter and seeds as one process would, among the
+    /// particles near the exits gathered from every rank in one process's
+    /// order, with their cells of the step's start: the same decisions, the
+    /// same particles. Each rank then keeps the liquid moved out of the way
+    /// that it owns, and the new particles in its own layers (after every
+    /// particle it has, as in one process: their previous cell is past
+    /// every cell).
+    pub(super) fn emit_over_ranks(&mut self, time: f64, dt: Real) {
+        let emitters = &self.state.emitters;
+        if !emitters.iter().any(|(_, e)| e.due(time, dt)) {
+            return;
+        }
+        let p = self.partition.as_ref().expect("partitioned");
+        let me = p.rank();
+        let (grid, domain) = (&self.setup.grid, &self.case.domain);
+        let mut involved = vec![false; self.state.fluid.len()];
+        for (a, _) in emitters {
+            involved[*a] = true;
+            for &b in &self.setup.interactions.dem[*a] {
+                involved[b] = true;
+            }
+        }
+        // Everything a seed's room can touch: within h of a seed, or of
+        // the liquid it moves (within the DEM reach of the seed).
+        let h = self.case.kernel.h;
+        let exits: Vec<([Real; 3], Real)> = (emitters.iter())
+            .flat_map(|(_, e)| {
+                let r = e.seed_reach(dt) + 2.0 * h;
+                e.nozzles().iter().map(move |nz| (nz.exit, r))
+            })
+            .collect();
+        let near = |q: [Real; 3]| {
+            exits.iter().any(|&(x, r)| {
+                let d: Real = (0..3)
+                    .map(|k| {
+                        let mut d = q[k] - x[k];
+                        if domain.is_periodic(k) {
+                            let len = domain.max[k] - domain.min[k];
+                            d -= len * (d / len).round();
+                        }
+                        d * d
+                    })
+                    .sum();
+                d < r * r
+            })
+        };
+        type Near = Vec<(u32, u32, [Real; 3])>;
+        let mine: Vec<Near> = (self.state.fluid.iter().zip(&self.work.cells))
+            .zip(&involved)
+            .map(|((f, cells), &on)| match on {
+                false => Vec::new(),
+                true => (0..cells.cell_of.len())
+                    .filter(|&i| near(f.pos.get(i)))
+                    .map(|i| (i as u32, cells.cell_of[i], f.pos.get(i)))
+                    .collect(),
+            })
+            .collect();
+        let all: Vec<Vec<Near>> = (p.all_gather(encode(&mine)).iter())
+            .map(|b| decode(b))
+            .collect();
+        // Per phase, the gathered particles in one process's order, and
+        // whose each is.
+        let phases = self.state.fluid.len();
+        let mut held = vec![PhaseParticles::default(); phases];
+        let mut cells = Vec::with_capacity(phases);
+        let mut whose = Vec::with_capacity(phases);
+        for (a, f) in held.iter_mut().enumerate() {
+            let mut list: Vec<(usize, u32, u32, [Real; 3])> = (all.iter().enumerate())
+                .flat_map(|(r, near)| near[a].iter().map(move |&(i, c, x)| (r, i, c, x)))
+                .collect();
+            list.sort_by_key(|e| e.2);
+            for &(_, _, _, x) in &list {
+                f.push(x, [0.0; 3]);
+            }
+            cells.push(CellList::of_sorted(
+                grid,
+                list.iter().map(|e| e.2).collect(),
+            ));
+            whose.push(list.iter().map(|e| (e.0, e.1)).collect::<Vec<_>>());
+        }
+        let mut batch = std::mem::take(&mut self.work.emitted);
+        let (setup, case, s) = (&self.setup, &self.case, &mut self.state);
+        super::domain::seed(
+            setup,
+            case,
+            &mut s.emitters,
+            &mut held,
+            &cells,
+            (time, dt),
+            &mut batch,
+        );
+        self.work.emitted = batch;
+        let owner = |x: [Real; 3]| p.owner[grid.coords(x)[AXIS]];
+        let mut starts = Vec::with_capacity(phases);
+        for (a, (f, whose)) in held.iter().zip(&whose).enumerate() {
+            let own = &mut self.state.fluid[a];
+            for (k, &(r, i)) in whose.iter().enumerate() {
+                if r == me {
+                    own.pos.set(i as usize, f.pos.get(k));
+                }
+            }
+            starts.push(own.len());
+            for k in whose.len()..f.len() {
+                let x = f.pos.get(k);
+                if owner(x) == me {
+                    own.push(x, f.vel.get(k));
+                }
+            }
+            self.state.seeded[a] += (f.len() - whose.len()) as u64;
+        }
+        for (a, start) in starts.into_iter().enumerate() {
+            let added = self.state.fluid[a].len() - start;
+            let p = self.partition.as_mut().expect("partitioned");
+            p.prev_cell[a].extend(std::iter::repeat_n(u32::MAX, added));
+            self.fit_seeded(a, start);
+        }
+    }
+
+    /// The still level of phase `a` (`crate::measures::still_level`) over
+    /// every rank's particles.
+    pub(super) fn still_level_over_ranks(&self, a: usize) -> Option<Real> {
+        let z = &self.state.fluid[a].pos.z;
+        let z = match &self.partition {
+            None => z.clone(),
+            Some(p) => (p.all_gather(encode(z)).iter())
+                .flat_map(|b| decode::<Vec<Real>>(b))
+                .collect(),
+        };
+        crate::measures::still_level_of(z, self.case.phases[a].spacing)
     }
 
     /// Every rank's `released` (its gas particles' in storage order), in

@@ -93,8 +93,8 @@ impl World {
         if let (Some(t), Some(a)) = (s.level_time, s.bath_phase)
             && s.time >= t
         {
-            s.bath_level = crate::measures::still_level(&s.fluid[a], self.case.phases[a].spacing);
             s.level_time = None;
+            self.state.bath_level = self.still_level_over_ranks(a);
         }
         self.check(dt, limits)
     }
