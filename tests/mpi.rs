@@ -25,11 +25,20 @@ fn mpirun(ranks: usize, args: &[&str], dir: &Path) -> Output {
         .expect("mpirun runs (Open MPI's openmpi-bin)")
 }
 
+fn as_strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(|s| s.as_str()).collect()
+}
+
 /// A test's own folder holding the dam-break example's case file.
 fn dam_break_folder(name: &str) -> std::path::PathBuf {
+    example_folder(name, "dam-break")
+}
+
+/// A test's own folder holding `example`'s case file.
+fn example_folder(name: &str, example: &str) -> std::path::PathBuf {
     let dir = common::tempdir(name);
     assert!(
-        common::sphdem(&["init", "dam-break", "."], &dir)
+        common::sphdem(&["init", example, "."], &dir)
             .status
             .success()
     );
@@ -92,6 +101,45 @@ fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
         let files = same_files(&dir.join("one"), &dir.join(&out))
             .unwrap_or_else(|e| panic!("{ranks} ranks x {threads} threads: {e}"));
         assert!(files > 5, "{files} files compared");
+    }
+}
+
+#[test]
+fn the_water_model_converter_over_mpi_ranks_writes_one_process_files() {
+    // Its lance on the axis, where the cuts of 2 and 4 ranks lie, lowered so that
+    // the jet digs its cavity within the run: seeding, DEM contacts and
+    // buoyancy across the cuts, and the cavity measured from the gathered
+    // particles (diagnostics.csv).
+    let dir = example_folder("mpi-converter-water", "converter-water");
+    let run = |out: &str| -> Vec<String> {
+        [
+            "run",
+            "converter-water.toml",
+            "--out",
+            out,
+            "--threads",
+            "1",
+            "--max-steps",
+            "150",
+            "--set",
+            "lance.0.height=0.08",
+            "--set",
+            "simulation.output_interval=0.005",
+            "--quiet",
+            "--no-preview",
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let one = common::sphdem(&as_strs(&run("one")), &dir);
+    assert!(one.status.success(), "{}", common::stderr(&one));
+    for ranks in [2, 3, 4] {
+        let out = format!("mpi{ranks}");
+        let o = mpirun(ranks, &as_strs(&run(&out)), &dir);
+        assert!(o.status.success(), "{ranks} ranks: {}", common::stderr(&o));
+        let files = same_files(&dir.join("one"), &dir.join(&out))
+            .unwrap_or_else(|e| panic!("{ranks} ranks: {e}"));
+        assert!(files > 10, "{files} files compared");
     }
 }
 

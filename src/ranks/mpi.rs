@@ -55,12 +55,17 @@ impl Ranks for MpiRanks {
             .collect();
         let mut received = vec![0 as Count; self.size];
         world.all_to_all_into(&counts[..], &mut received[..]);
-        let flat = send.concat();
-        let mut buffer = vec![0u8; received.iter().map(|&c| c as usize).sum()];
+        // Buffers of a byte more than they carry: an empty Vec's pointer is
+        // 1, which Open MPI takes for MPI_IN_PLACE.
+        let mut flat = send.concat();
+        let out_len = flat.len();
+        flat.push(0);
+        let in_len = received.iter().map(|&c| c as usize).sum::<usize>();
+        let mut buffer = vec![0u8; in_len + 1];
         let (out_at, in_at) = (offsets(&counts), offsets(&received));
         {
-            let outgoing = Partition::new(&flat[..], &counts[..], &out_at[..]);
-            let mut incoming = PartitionMut::new(&mut buffer[..], &received[..], &in_at[..]);
+            let outgoing = Partition::new(&flat[..out_len], &counts[..], &out_at[..]);
+            let mut incoming = PartitionMut::new(&mut buffer[..in_len], &received[..], &in_at[..]);
             world.all_to_all_varcount_into(&outgoing, &mut incoming);
         }
         split(&buffer, &in_at, &received)
@@ -72,10 +77,14 @@ impl Ranks for MpiRanks {
         let mut counts = vec![0 as Count; self.size];
         world.all_gather_into(&mine, &mut counts[..]);
         let at = offsets(&counts);
-        let mut buffer = vec![0u8; counts.iter().map(|&c| c as usize).sum()];
+        // As in `exchange`: no buffer at address 1 (MPI_IN_PLACE).
+        let in_len = counts.iter().map(|&c| c as usize).sum::<usize>();
+        let mut buffer = vec![0u8; in_len + 1];
+        let mut bytes = bytes;
+        bytes.push(0);
         {
-            let mut incoming = PartitionMut::new(&mut buffer[..], &counts[..], &at[..]);
-            world.all_gather_varcount_into(&bytes[..], &mut incoming);
+            let mut incoming = PartitionMut::new(&mut buffer[..in_len], &counts[..], &at[..]);
+            world.all_gather_varcount_into(&bytes[..mine as usize], &mut incoming);
         }
         split(&buffer, &at, &counts)
     }
