@@ -62,12 +62,45 @@ pub fn write_particles_as(sim: &Simulation, out: &Path, formats: &[Format]) -> s
     Ok(())
 }
 
+/// Over several ranks: this rank's piece of each phase's VTU snapshot,
+/// `vtu/<phase>_<step>/piece_<rank>.vtu`, its own particles; rank 0 also
+/// writes `vtu/<phase>_<step>.pvtu`, which names every rank's.
+pub fn write_vtu_piece(
+    sim: &Simulation,
+    out: &Path,
+    (rank, ranks): (usize, usize),
+) -> std::io::Result<()> {
+    let (case, o) = (&sim.case, &sim.case.output);
+    if !o.has(Format::Vtu) {
+        return Ok(());
+    }
+    for (p, f) in case.phases.iter().zip(&sim.state.fluid) {
+        if !o.writes(&p.name) {
+            continue;
+        }
+        let stem = format!("{}_{:06}", p.name, sim.state.step);
+        let dir = out.join("vtu").join(&stem);
+        std::fs::create_dir_all(&dir)?;
+        io::write_phase_vtu(&dir.join(format!("piece_{rank}.vtu")), f, &o.fields)?;
+        if rank == 0 {
+            let pieces: Vec<String> = (0..ranks)
+                .map(|r| format!("{stem}/piece_{r}.vtu"))
+                .collect();
+            let path = out.join("vtu").join(format!("{stem}.pvtu"));
+            io::write_phase_pvtu(&path, f, &o.fields, &pieces)?;
+        }
+    }
+    Ok(())
+}
+
 /// Adds the snapshot just written to `series` (time, step) and rewrites each
-/// phase's `vtu/<phase>.pvd`: it only ever lists files already complete.
+/// phase's `vtu/<phase>.pvd`: it only ever lists files already complete,
+/// `.vtu` or, over several ranks, `.pvtu` (`extension`).
 pub fn write_series(
     sim: &Simulation,
     out: &Path,
     series: &mut Vec<(f64, u64)>,
+    extension: &str,
 ) -> std::io::Result<()> {
     let o = &sim.case.output;
     if !o.has(Format::Vtu) {
@@ -77,7 +110,7 @@ pub fn write_series(
     for p in sim.case.phases.iter().filter(|p| o.writes(&p.name)) {
         let datasets: Vec<(f64, String)> = series
             .iter()
-            .map(|&(t, step)| (t, format!("{}_{step:06}.vtu", p.name)))
+            .map(|&(t, step)| (t, format!("{}_{step:06}.{extension}", p.name)))
             .collect();
         io::write_pvd(&out.join("vtu").join(format!("{}.pvd", p.name)), &datasets)?;
     }

@@ -45,27 +45,6 @@ fn example_folder(name: &str, example: &str) -> std::path::PathBuf {
     dir
 }
 
-/// Every file under `a` and `b` but the checkpoint (which a run over
-/// several ranks does not write yet), compared byte for byte.
-fn same_files(a: &Path, b: &Path) -> Result<usize, String> {
-    let mut files = 0;
-    for entry in std::fs::read_dir(a).unwrap() {
-        let path = entry.unwrap().path();
-        let name = path.file_name().unwrap();
-        let other = b.join(name);
-        if path.is_dir() {
-            files += same_files(&path, &other)?;
-        } else if name != "checkpoint.bin" {
-            let (x, y) = (std::fs::read(&path).unwrap(), std::fs::read(&other));
-            if y.as_ref().ok() != Some(&x) {
-                return Err(format!("{} differs or is missing", other.display()));
-            }
-            files += 1;
-        }
-    }
-    Ok(files)
-}
-
 #[test]
 fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
     let dir = dam_break_folder("mpi-dam-break");
@@ -98,7 +77,7 @@ fn a_dam_break_over_one_to_four_mpi_ranks_writes_one_process_files() {
             &dir,
         );
         assert!(o.status.success(), "{ranks} ranks: {}", common::stderr(&o));
-        let files = same_files(&dir.join("one"), &dir.join(&out))
+        let files = common::same_run_files(&dir.join("one"), &dir.join(&out))
             .unwrap_or_else(|e| panic!("{ranks} ranks x {threads} threads: {e}"));
         assert!(files > 5, "{files} files compared");
     }
@@ -137,7 +116,7 @@ fn the_water_model_converter_over_mpi_ranks_writes_one_process_files() {
         let out = format!("mpi{ranks}");
         let o = mpirun(ranks, &as_strs(&run(&out)), &dir);
         assert!(o.status.success(), "{ranks} ranks: {}", common::stderr(&o));
-        let files = same_files(&dir.join("one"), &dir.join(&out))
+        let files = common::same_run_files(&dir.join("one"), &dir.join(&out))
             .unwrap_or_else(|e| panic!("{ranks} ranks: {e}"));
         assert!(files > 10, "{files} files compared");
     }

@@ -43,12 +43,21 @@ fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64,
 
 /// Runs `case` on 1 to 4 ranks; returns the times the slabs were cut again.
 fn matches_one_process(case: &Case, steps: usize) -> u64 {
+    matches_one_process_moving(case, steps, true)
+}
+
+/// [`matches_one_process`], asserting that particles changed rank on the
+/// way when `migrating`.
+fn matches_one_process_moving(case: &Case, steps: usize, migrating: bool) -> u64 {
     let one = run(case, 1, steps);
     let mut rebalanced = 0;
     for ranks in 2..=4 {
         let many = run(case, ranks, steps);
         rebalanced += many.4;
-        assert!(many.3 > 0, "{ranks} ranks: no particle changed rank");
+        assert!(
+            many.3 > 0 || !migrating,
+            "{ranks} ranks: no particle changed rank"
+        );
         assert_eq!(many.1, one.1, "{ranks} ranks: time");
         assert_eq!(many.2, one.2, "{ranks} ranks: deletions");
         assert!(
@@ -308,20 +317,20 @@ fn the_water_model_converter_over_ranks_matches_one_process_bit_for_bit() {
     matches_one_process(&case, 150);
 }
 
-#[test]
-fn a_tuyere_seeding_inside_a_bath_over_ranks_matches_one_process_bit_for_bit() {
-    // The ladle's tuyere on the axis (the cuts of 2 and 4 ranks), its gas
-    // meeting the water by DEM rather than dispersed, blowing from the
-    // start and faster: every batch makes room among the water of several
-    // ranks, moving it out of the seeds' reach.
+/// The ladle with its tuyere blowing from the start and faster, every
+/// batch making room among the water of several ranks (its exit on the
+/// axis, where the cuts of 2 and 4 ranks lie), the gas dispersed in the
+/// water (its drag) or meeting it by DEM.
+fn ladle(dispersed: bool) -> Case {
     let text = sphdem::examples::find("ladle-water").expect("example exists");
-    let text = text
-        .replace(
+    let mut text = (text.replace("hydrostatic_split = true", "hydrostatic_split = false"))
+        .replace("[settling]\nuntil = 0.5\ndamping_time = 0.05\n", "");
+    if !dispersed {
+        text = text.replace(
             "[[interaction]]\nphases = [\"water\", \"gas\"]\nmodel = \"dispersed\"\n",
             "",
-        )
-        .replace("hydrostatic_split = true", "hydrostatic_split = false")
-        .replace("[settling]\nuntil = 0.5\ndamping_time = 0.05\n", "");
+        );
+    }
     let sets = [
         "tuyere.0.start_time=0.0",
         "tuyere.0.diameter=0.06",
@@ -331,8 +340,34 @@ fn a_tuyere_seeding_inside_a_bath_over_ranks_matches_one_process_bit_for_bit() {
     let overrides: Vec<_> = (sets.iter())
         .map(|s| sphdem::case::Override::parse(s).unwrap())
         .collect();
-    let case = sphdem::case::parse("ladle-water", &text, &overrides).unwrap();
-    matches_one_process(&case, 400);
+    sphdem::case::parse("ladle-water", &text, &overrides).unwrap()
+}
+
+#[test]
+fn a_tuyere_seeding_inside_a_bath_over_ranks_matches_one_process_bit_for_bit() {
+    matches_one_process(&ladle(false), 400);
+}
+
+#[test]
+fn dispersed_bubbles_over_ranks_match_one_process_bit_for_bit() {
+    // Their drag, and its reaction on the water gathered over the
+    // bubbles' copies (a bubbly plume rising on the axis, across the cuts
+    // of 2 and 4 ranks: the water barely moves from one rank to another).
+    matches_one_process_moving(&ladle(true), 400, false);
+}
+
+#[test]
+fn a_tracer_mixing_across_the_cuts_matches_one_process_bit_for_bit() {
+    // The dam-break's column traced in its upper half, thrown across the
+    // cuts: the eddy diffusivity of the copies from their owners.
+    let text = sphdem::examples::find("dam-break")
+        .expect("example exists")
+        .to_string()
+        + "[[tracer]]\nphase = \"water\"\nmin = [0.0, 0.0, 0.06]\nmax = [0.05715, 0.02286, 0.1143]\n";
+    let throw = sphdem::case::Override::parse("block.0.velocity=[1.0, 0.0, 0.0]").unwrap();
+    let case = sphdem::case::parse("dam-break", &text, &[throw]).unwrap();
+    assert!(case.tracers.len() == 1);
+    matches_one_process(&case, 150);
 }
 
 #[test]
@@ -341,7 +376,10 @@ fn what_cannot_run_over_ranks_yet_is_refused_by_name() {
     let mut sim = Simulation::new(case);
     let rank = threads::ranks(2).remove(0);
     let e = sim.distribute(Box::new(rank)).unwrap_err();
-    assert!(e.contains("drag") && e.contains("2 ranks"), "{e}");
+    assert!(
+        e.contains("the hydrostatic split") && e.contains("2 ranks"),
+        "{e}"
+    );
 }
 
 /// Runs `case` to 4 ms and resumes it from its checkpoint to 8 ms, in
@@ -390,21 +428,6 @@ fn a_run_over_ranks_resumes_from_its_checkpoints_as_one_process_does() {
         three.join("checkpoint.rank2.bin").exists(),
         "each rank its part"
     );
-    let mut compared = 0;
-    for dir in ["", "csv", "vtu"] {
-        for e in std::fs::read_dir(one.join(dir)).unwrap() {
-            let path = e.unwrap().path();
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            if path.is_dir() || name.starts_with("checkpoint") {
-                continue;
-            }
-            let other = three.join(dir).join(&name);
-            assert!(
-                std::fs::read(&path).unwrap() == std::fs::read(&other).unwrap(),
-                "{dir}/{name} differs"
-            );
-            compared += 1;
-        }
-    }
+    let compared = common::same_run_files(&one, &three).unwrap_or_else(|e| panic!("{e}"));
     assert!(compared > 6, "{compared} files");
 }

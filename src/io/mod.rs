@@ -10,7 +10,7 @@ pub use csv::{
     ParticleRow, csv_header, read_particle_csv, write_boundary_csv, write_phase_csv, write_rows_csv,
 };
 pub use vtk::write_phase_vtk;
-pub use vtu::{write_boundary_vtu, write_phase_vtu, write_pvd};
+pub use vtu::{write_boundary_vtu, write_phase_pvtu, write_phase_vtu, write_pvd};
 
 use serde::{Deserialize, Serialize};
 use std::fs::File;

@@ -114,7 +114,13 @@ fn write_vtu(path: &Path, points: &Vec3s, point_data: &[(&str, Data)]) -> io::Re
 
 /// One phase as VTU: the selected fields as point data.
 pub fn write_phase_vtu(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io::Result<()> {
-    let arrays: Vec<(&str, Data)> = Field::ALL
+    write_vtu(path, &p.pos, &point_data(p, fields))
+}
+
+/// The point data arrays of `fields` that `p` carries, in [`Field::ALL`]'s
+/// order.
+fn point_data<'a>(p: &'a PhaseParticles, fields: &[Field]) -> Vec<(&'static str, Data<'a>)> {
+    Field::ALL
         .into_iter()
         .filter(|f| fields.contains(f))
         .filter_map(|f| {
@@ -128,8 +134,48 @@ pub fn write_phase_vtu(path: &Path, p: &PhaseParticles, fields: &[Field]) -> io:
             };
             Some((f.name(), data))
         })
-        .collect();
-    write_vtu(path, &p.pos, &arrays)
+        .collect()
+}
+
+/// The parallel VTU of one phase's snapshot written as pieces, one a rank
+/// (`pieces`, file names relative to its folder), each of the point data
+/// `like` carries (any rank's particles: the arrays do not depend on how
+/// many).
+pub fn write_phase_pvtu(
+    path: &Path,
+    like: &PhaseParticles,
+    fields: &[Field],
+    pieces: &[String],
+) -> io::Result<()> {
+    write_atomic(path, |w| {
+        w.write_all(
+            b"<?xml version=\"1.0\"?>\n\
+              <VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n\
+              \x20 <PUnstructuredGrid GhostLevel=\"0\">\n\
+              \x20   <PPointData>\n",
+        )?;
+        for (name, data) in point_data(like, fields) {
+            let comps = match data.components() {
+                1 => String::new(),
+                c => format!(" NumberOfComponents=\"{c}\""),
+            };
+            writeln!(
+                w,
+                "      <PDataArray type=\"{}\" Name=\"{name}\"{comps}/>",
+                data.vtk_type()
+            )?;
+        }
+        w.write_all(
+            b"    </PPointData>\n\
+              \x20   <PPoints>\n\
+              \x20     <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n\
+              \x20   </PPoints>\n",
+        )?;
+        for piece in pieces {
+            writeln!(w, "    <Piece Source=\"{piece}\"/>")?;
+        }
+        w.write_all(b"  </PUnstructuredGrid>\n</VTKFile>\n")
+    })
 }
 
 /// The wall particles as VTU: positions only.

@@ -34,6 +34,10 @@ pub fn drag_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (out, (force, coverage)))| {
+            // A copy's force and coverage come from its owner.
+            if src.is_copy(a, i) {
+                return;
+            }
             let q = me.pos.get(i);
             let cell = src.cells[a].coords(src.grid, i);
             let (mut cover, mut flow) = (0.0, [0.0; 3]);
@@ -81,6 +85,9 @@ pub fn reaction_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(j, out)| {
+            if src.is_copy(b, j) {
+                return;
+            }
             let cell = src.cells[b].coords(src.grid, j);
             src.gather(
                 cell,

@@ -25,6 +25,10 @@ pub fn diffusivity_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, out)| {
+            // A copy's comes from its owner.
+            if src.is_copy(a, i) {
+                return;
+            }
             let cell = src.cells[a].coords(src.grid, i);
             let v = f.vel.get(i);
             let (mut raw, mut moment) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
@@ -59,6 +63,9 @@ pub fn diffusion_pass<M: PairTerms>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, out)| {
+            if src.is_copy(a, i) {
+                return;
+            }
             let cell = src.cells[a].coords(src.grid, i);
             let me = (f.density[i], diffusivity[i], tracer[i]);
             let mut sum = 0.0;

@@ -98,15 +98,24 @@ pub(super) fn remove_snapshots_after(dir: &Path, step: u64) -> Result<(), RunErr
         };
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
-            let Some((stem, _)) = name.rsplit_once('.') else {
-                continue;
+            // A run over several ranks writes each VTU snapshot's pieces
+            // in a folder of the snapshot's name.
+            let folder = e.path().is_dir();
+            let stem = match name.rsplit_once('.') {
+                Some((stem, _)) => stem,
+                None if folder => name.as_str(),
+                None => continue,
             };
             let later = stem
                 .rsplit_once('_')
                 .and_then(|(_, n)| n.parse::<u64>().ok())
                 .is_some_and(|n| n > step);
             if later {
-                std::fs::remove_file(e.path())
+                let removed = match folder {
+                    true => std::fs::remove_dir_all(e.path()),
+                    false => std::fs::remove_file(e.path()),
+                };
+                removed
                     .map_err(|err| RunError::Output(format!("{}: {err}", e.path().display())))?;
             }
         }

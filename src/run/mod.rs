@@ -20,7 +20,10 @@ pub use report::{
 
 use crate::case::{Case, Override};
 use crate::io;
-use crate::output::{write_boundary, write_particles, write_series};
+use crate::io::Format;
+use crate::output::{
+    write_boundary, write_particles, write_particles_as, write_series, write_vtu_piece,
+};
 use crate::ranks::{Ranks, Solo};
 use crate::simulation::Simulation;
 use crate::world::{Instability, TrafficReport};
@@ -122,9 +125,24 @@ pub struct Summary {
     pub traffic: Option<Vec<TrafficReport>>,
 }
 
-fn snapshot(sim: &Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
-    write_particles(sim, out)?;
-    write_series(sim, out, &mut p.series)?;
+/// One snapshot of `sim`'s particles, all of them; over several ranks
+/// (`pieces`) the VTU files are the ranks' pieces, already written.
+fn snapshot(
+    sim: &Simulation,
+    out: &Path,
+    p: &mut RunProgress,
+    pieces: bool,
+) -> std::io::Result<()> {
+    match pieces {
+        false => write_particles(sim, out)?,
+        true => {
+            let formats: Vec<Format> = (sim.case.output.format.iter().copied())
+                .filter(|&f| f != Format::Vtu)
+                .collect();
+            write_particles_as(sim, out, &formats)?
+        }
+    }
+    write_series(sim, out, &mut p.series, if pieces { "pvtu" } else { "vtu" })?;
     if let Some(text) = cavity_profile_csv(sim) {
         let dir = out.join(PROFILE_DIR);
         std::fs::create_dir_all(&dir)?;
@@ -208,16 +226,25 @@ fn prepare_folder(
     Ok(())
 }
 
-/// A snapshot of the whole run: over several ranks, the particles gathered
-/// to rank 0, which writes them; the others only count it.
+/// A snapshot of the whole run: over several ranks, each rank writes its
+/// piece of the VTU files, and the particles gathered to rank 0 the rest;
+/// the others only count it.
 fn snapshot_whole(sim: &mut Simulation, out: &Path, p: &mut RunProgress) -> std::io::Result<()> {
-    if sim.partition.is_none() {
-        return snapshot(sim, out, p);
+    let Some(part) = &sim.partition else {
+        return snapshot(sim, out, p, false);
+    };
+    let (rank, ranks) = (part.rank(), part.size());
+    let piece = write_vtu_piece(sim, out, (rank, ranks));
+    // Every rank learns whether any failed, so none waits alone.
+    if sim.any_over_ranks(piece.is_err()) {
+        return Err(piece.err().unwrap_or_else(|| {
+            std::io::Error::other("another rank could not write its VTU piece")
+        }));
     }
     match sim.gather_fluid() {
         Some(whole) => {
             let local = sim.hold_whole(whole);
-            let written = snapshot(sim, out, p);
+            let written = snapshot(sim, out, p, true);
             sim.release_whole(local);
             written
         }

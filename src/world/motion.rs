@@ -239,7 +239,8 @@ impl World {
         let cd = self.setup.numerics.bubble_drag_coefficient;
         for a in 0..self.state.fluid.len() {
             let liquids = self.setup.interactions.drag[a].clone();
-            if liquids.is_empty() || self.state.fluid[a].is_empty() {
+            // Over several ranks, a rank without bubbles still exchanges.
+            if liquids.is_empty() || !self.any_over_ranks(!self.state.fluid[a].is_empty()) {
                 continue;
             }
             let rho_l = liquids
@@ -268,6 +269,9 @@ impl World {
                 &mut scratch.coverage,
             );
             self.state.fluid[a].acc = acc;
+            // The liquid's reaction reads the bubbles' copies too.
+            self.refresh_copies(a, &mut scratch.force);
+            self.refresh_copies(a, &mut scratch.coverage);
             for b in liquids {
                 let mut acc = std::mem::take(&mut self.state.fluid[b].acc);
                 reaction_pass(
@@ -330,6 +334,7 @@ impl World {
             scratch.rate.clear();
             scratch.rate.resize(tracer.len(), 0.0);
             diffusivity_pass(model, &self.sets(), a, &law, &mut scratch.diffusivity);
+            self.refresh_copies(a, &mut scratch.diffusivity);
             diffusion_pass(
                 model,
                 &self.sets(),

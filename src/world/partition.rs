@@ -17,12 +17,17 @@
 //! Supported so far: both schemes (the thesis scheme's density and forces
 //! then in two passes, the halo refreshed between), fixed walls and a
 //! turning drum (every rank holds and turns every wall), any number of
-//! liquid and gas phases meeting by SPH or DEM contacts, a settling stage.
-//! The contact list is built with the halo brought back; at every contact
-//! sub-step each rank moves its own participants and its copies take their
-//! owners' new states. Sources, buoyancy, drag, the tracer and the
-//! hydrostatic split are refused by [`World::distribute`] until each has
-//! its exchange.
+//! liquid and gas phases meeting by SPH or DEM contacts, buoyancy, drag,
+//! the tracer, lances and tuyeres, a settling stage. The contact list is built with the halo
+//! brought back; at every contact sub-step each rank moves its own
+//! participants and its copies take their owners' new states. Buoyancy
+//! runs before the halo goes; the momentum shed added mass leaves is
+//! gathered from every rank in one process's order. Every rank holds every
+//! emitter and seeds among the particles near the exits gathered from
+//! every rank, so all take the same decisions. A dispersed bubble's drag
+//! and the tracer's diffusivity reach the copies that the liquid's
+//! reaction and the tracer's diffusion read. The hydrostatic split is
+//! refused by [`World::distribute`] until it has its exchange.
 
 use super::World;
 use crate::Real;
@@ -220,22 +225,10 @@ fn indices(keep: impl Iterator<Item = bool>) -> Vec<u32> {
 }
 
 impl World {
-    /// What this world cannot yet run over several ranks, if anything.
+    /// What this world cannot yet run over several ranks, if anything: the
+    /// hydrostatic split's map of the bath's top spans the cuts.
     fn undistributable(&self) -> Option<&'static str> {
-        let s = &self.setup;
-        [
-            (s.interactions.drag.iter().any(|d| !d.is_empty()), "drag"),
-            (
-                self.state.fluid.iter().any(|f| f.tracer.is_some()),
-                "the tracer",
-            ),
-            (
-                self.case.simulation.hydrostatic_split,
-                "the hydrostatic split",
-            ),
-        ]
-        .into_iter()
-        .find_map(|(refused, what)| refused.then_some(what))
+        (self.case.simulation.hydrostatic_split).then_some("the hydrostatic split")
     }
 
     /// Whether this world can run over `ranks` ranks; if not, what it
@@ -471,32 +464,65 @@ impl World {
     /// The owner's and the copies' orders agree within each cell, so the
     /// values go in order.
     pub fn refresh_halo(&mut self) {
-        let Some(p) = &self.partition else { return };
-        let (me, size) = (p.rank(), p.ranks.size());
+        if self.partition.is_none() {
+            return;
+        }
         for a in 0..self.state.fluid.len() {
-            let layers: Vec<usize> = (self.work.cells[a].cell_of.iter())
-                .map(|&c| self.layer_of_cell(c))
-                .collect();
             let f = &self.state.fluid[a];
-            let send = (0..size)
-                .map(|r| {
-                    if r == me {
-                        return Vec::new();
-                    }
-                    let idx =
-                        indices((layers.iter()).map(|&l| p.owner[l] == me && p.halo_of[r][l]));
-                    encode(&f.select(&idx, Carry::Pressure))
-                })
-                .collect();
-            let received = p.exchange(send);
+            let received = self.halo_exchange(a, |idx| encode(&f.select(idx, Carry::Pressure)));
             let f = &mut self.state.fluid[a];
-            for (s, bytes) in received.iter().enumerate() {
-                if s != me {
-                    let slots = indices(layers.iter().map(|&l| p.owner[l] == s));
-                    f.overwrite(&slots, &decode(bytes));
-                }
+            for (slots, bytes) in received {
+                f.overwrite(&slots, &decode(&bytes));
             }
         }
+    }
+
+    /// [`Self::refresh_halo`] for one per-particle array of phase `a` that
+    /// a pass computed and the next reads of its neighbours.
+    pub(super) fn refresh_copies<T>(&self, a: usize, values: &mut [T])
+    where
+        T: Copy + serde::Serialize + serde::de::DeserializeOwned,
+    {
+        if self.partition.is_none() {
+            return;
+        }
+        let received = self.halo_exchange(a, |idx| {
+            encode(&idx.iter().map(|&i| values[i as usize]).collect::<Vec<T>>())
+        });
+        for (slots, bytes) in received {
+            for (&i, v) in slots.iter().zip(decode::<Vec<T>>(&bytes)) {
+                values[i as usize] = v;
+            }
+        }
+    }
+
+    /// Phase `a`'s halo exchange after the search: to each other rank,
+    /// `pack` of the indices of the particles it holds copies of; from
+    /// each, the indices of its copies here and its message (the owner's
+    /// and the copies' orders agree within each cell).
+    fn halo_exchange(
+        &self,
+        a: usize,
+        pack: impl Fn(&[u32]) -> Vec<u8>,
+    ) -> Vec<(Vec<u32>, Vec<u8>)> {
+        let p = self.partition.as_ref().expect("partitioned");
+        let (me, size) = (p.rank(), p.ranks.size());
+        let layers: Vec<usize> = (self.work.cells[a].cell_of.iter())
+            .map(|&c| self.layer_of_cell(c))
+            .collect();
+        let send = (0..size)
+            .map(|r| match r == me {
+                true => Vec::new(),
+                false => pack(&indices(
+                    (layers.iter()).map(|&l| p.owner[l] == me && p.halo_of[r][l]),
+                )),
+            })
+            .collect();
+        let received = p.exchange(send);
+        (received.into_iter().enumerate())
+            .filter(|&(s, _)| s != me)
+            .map(|(s, bytes)| (indices(layers.iter().map(|&l| p.owner[l] == s)), bytes))
+            .collect()
     }
 
     /// Before the DEM contact list: the halo again, as the last search left

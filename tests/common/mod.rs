@@ -127,3 +127,40 @@ length = 0.03
 end_caps = false
 angular_velocity = 6.283185307179586
 "#;
+
+/// Every file of the run folder `one` (one process) against the run folder
+/// `many` (several ranks), but the checkpoints: byte for byte, except that
+/// a VTU snapshot over several ranks is a `.pvtu` of pieces holding the
+/// same particles with the same bits, which its `.pvd` names (one rank
+/// writes one process's files). Returns the files compared.
+pub fn same_run_files(one: &Path, many: &Path) -> Result<usize, String> {
+    let mut files = 0;
+    for entry in std::fs::read_dir(one).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let other = many.join(&name);
+        let in_vtu = one.file_name().is_some_and(|d| d == "vtu");
+        if path.is_dir() {
+            files += same_run_files(&path, &other)?;
+        } else if name.starts_with("checkpoint") {
+            continue;
+        } else if in_vtu && name.ends_with(".vtu") && !other.exists() {
+            vtu::pieces_hold(&other.with_extension("pvtu"), &path)?;
+            files += 1;
+        } else {
+            let (x, y) = (std::fs::read(&path).unwrap(), std::fs::read(&other));
+            let y = match (in_vtu && name.ends_with(".pvd"), y) {
+                (true, Ok(y)) => Ok(String::from_utf8(y)
+                    .unwrap()
+                    .replace(".pvtu", ".vtu")
+                    .into_bytes()),
+                (_, y) => y,
+            };
+            if y.as_ref().ok() != Some(&x) {
+                return Err(format!("{} differs or is missing", other.display()));
+            }
+            files += 1;
+        }
+    }
+    Ok(files)
+}

@@ -170,3 +170,81 @@ pub fn read_pvd(path: &Path) -> Vec<(f64, String)> {
         })
         .collect()
 }
+
+/// Each particle of `v` as one record: its bytes of every point-data array
+/// and of its point, in the file's order of arrays.
+pub fn particle_records(v: &Vtu) -> Vec<Vec<u8>> {
+    let arrays: Vec<&Array> = (v.arrays.iter()).filter(|a| a.section != "Cells").collect();
+    (0..v.n_points)
+        .map(|k| {
+            arrays
+                .iter()
+                .flat_map(|a| {
+                    let width = a.bytes.len() / v.n_points;
+                    a.bytes[k * width..(k + 1) * width].iter().copied()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A parallel VTU: the (type, name, components) of its point-data arrays,
+/// and its pieces' paths.
+pub fn read_pvtu(path: &Path) -> (Vec<(String, String, usize)>, Vec<std::path::PathBuf>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\""));
+    assert!(
+        text.trim_end()
+            .ends_with("</PUnstructuredGrid>\n</VTKFile>")
+    );
+    let data = &text[text.find("<PPointData>").unwrap()..text.find("</PPointData>").unwrap()];
+    let arrays = (elements(data, "PDataArray").into_iter())
+        .map(|tag| {
+            (
+                attr(tag, "type").unwrap().to_string(),
+                attr(tag, "Name").unwrap().to_string(),
+                attr(tag, "NumberOfComponents").map_or(1, |c| c.parse().unwrap()),
+            )
+        })
+        .collect();
+    let dir = path.parent().unwrap();
+    let pieces = (elements(&text, "Piece").into_iter())
+        .map(|tag| dir.join(attr(tag, "Source").unwrap()))
+        .collect();
+    (arrays, pieces)
+}
+
+/// Whether the pieces of the parallel VTU `pvtu` hold exactly the particles
+/// of the VTU `whole`, each with the same bits, and declare its arrays.
+pub fn pieces_hold(pvtu: &Path, whole: &Path) -> Result<(), String> {
+    let one = read_vtu(whole);
+    let (declared, pieces) = read_pvtu(pvtu);
+    let arrays: Vec<(String, String, usize)> = (one.arrays.iter())
+        .filter(|a| a.section == "PointData")
+        .map(|a| (a.ty.clone(), a.name.clone(), a.components))
+        .collect();
+    if declared != arrays {
+        return Err(format!("{}: declares {declared:?}", pvtu.display()));
+    }
+    let mut many: Vec<Vec<u8>> = Vec::new();
+    for piece in &pieces {
+        let v = read_vtu(piece);
+        if v.names("PointData") != one.names("PointData") {
+            return Err(format!("{}: other arrays", piece.display()));
+        }
+        many.extend(particle_records(&v));
+    }
+    let mut one = particle_records(&one);
+    one.sort();
+    many.sort();
+    match one == many {
+        true => Ok(()),
+        false => Err(format!(
+            "{}: {} particles in its pieces differ from {}'s {}",
+            pvtu.display(),
+            many.len(),
+            whole.display(),
+            one.len()
+        )),
+    }
+}
