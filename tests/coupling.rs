@@ -717,3 +717,22 @@ open_top = true
 {extra}"#
     )
 }
+
+#[test]
+fn the_thesis_star_of_touching_nozzles_delivers_every_batch() {
+    // Six 0.1 m exit discs on a 0.1 m circle: neighbouring discs touch, so
+    // seeds of two nozzles lie closer than half a spacing every batch. A
+    // batch waiting for room from its neighbour's seeds waited forever:
+    // the star seeded nothing. 54 particles a batch (9 a disc), one batch
+    // every spacing / speed = 5 ms from 2 ms: six by 30 ms.
+    let case = common::example(
+        "converter-steel-coarse",
+        &["settling.until=0.002", "lance.0.start_time=0.002"],
+    );
+    let mut sim = Simulation::new(case);
+    let oxygen = sim.case.phase_index("oxygen").unwrap();
+    while sim.state.time < 0.03 {
+        sim.step().unwrap();
+    }
+    assert_eq!(sim.state.seeded[oxygen], 6 * 54, "at {} s", sim.state.time);
+}

@@ -262,8 +262,8 @@ impl Emitter {
 
     /// Appends the (position, velocity) of the particles seeded in
     /// [time, time + dt), positioned at time + dt, one batch at a time: each
-    /// is offered to `place` (its particles, the last ones of `out`) and
-    /// kept when it returns true. A batch it declines (no room at the exit
+    /// is offered to `place` (its particles, the last ones of `out`, and the
+    /// nozzle of each) and kept when it returns true. A batch it declines (no room at the exit
     /// yet, a tuyere under a bath) is taken back and waits, with every batch
     /// after it, for a later step, when it leaves the exit at that step's
     /// start: delayed, never lost, so the delivered mass follows the rate.
@@ -272,9 +272,10 @@ impl Emitter {
         time: Real,
         dt: Real,
         out: &mut Vec<([Real; 3], [Real; 3])>,
-        mut place: impl FnMut(&[([Real; 3], [Real; 3])]) -> bool,
+        mut place: impl FnMut(&[([Real; 3], [Real; 3])], &[usize]) -> bool,
     ) {
         let now = time + dt;
+        let mut nozzle_of = Vec::new();
         let n = self.nozzles.len() as u64;
         let points = self.pattern.len() as u64;
         loop {
@@ -285,6 +286,7 @@ impl Emitter {
             // A batch due before this step waited for room: it leaves now.
             let age = now - t.max(time);
             let first = out.len();
+            nozzle_of.clear();
             let before = cumulative(self.batch, self.per_batch);
             let after = cumulative(self.batch + 1, self.per_batch);
             for (j, nz) in (0u64..).zip(&self.nozzles) {
@@ -305,9 +307,10 @@ impl Emitter {
                         add(add(scale(nz.e1, a), scale(nz.e2, b)), scale(v, age)),
                     );
                     out.push((x, v));
+                    nozzle_of.push(j as usize);
                 }
             }
-            if !place(&out[first..]) {
+            if !place(&out[first..], &nozzle_of) {
                 out.truncate(first);
                 return;
             }

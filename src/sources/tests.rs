@@ -26,7 +26,7 @@ fn run(e: &mut Emitter, dt: Real, until: Real) -> Vec<(Real, [Real; 3], [Real; 3
             break;
         }
         let step = dt.min(until - t);
-        e.emit(t, step, &mut out, |_| true);
+        e.emit(t, step, &mut out, |_, _| true);
         all.extend(out.drain(..).map(|(x, v)| (t + step, x, v)));
     }
     all
@@ -87,7 +87,7 @@ fn star_exits_are_equally_spaced_on_the_circle_at_tip_z() {
     let mut e = e;
     let tau = 0.01 / 7.0;
     let mut out = Vec::new();
-    e.emit(0.0, 0.5 * tau, &mut out, |_| true);
+    e.emit(0.0, 0.5 * tau, &mut out, |_, _| true);
     assert_eq!(out.len(), 6);
     for (k, (x, v)) in out.iter().enumerate() {
         let back = sub(*x, scale(*v, 0.5 * tau));
@@ -308,8 +308,8 @@ fn same_seed_same_particles_bit_for_bit() {
         .unwrap()
         .with_spread_of(&built);
     let (mut x, mut y) = (Vec::new(), Vec::new());
-    e.emit(0.01, 1e-3, &mut x, |_| true);
-    copy.emit(0.01, 1e-3, &mut y, |_| true);
+    e.emit(0.01, 1e-3, &mut x, |_, _| true);
+    copy.emit(0.01, 1e-3, &mut y, |_, _| true);
     assert!(!x.is_empty());
     assert_eq!(x, y);
 }

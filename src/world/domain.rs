@@ -233,6 +233,6 @@ pub(super) fn seed(
             leaks: &leaks,
         };
         batch.clear();
-        e.emit(time, dt, batch, |seeds| room.place(seeds));
+        e.emit(time, dt, batch, |seeds, nozzles| room.place(seeds, nozzles));
     }
 }

@@ -36,14 +36,17 @@ pub(super) struct Room<'a> {
 }
 
 impl Room<'_> {
-    /// Places the batch `seeds` (position, velocity) and appends it to the
-    /// gas phase: true when done. False, with nothing moved, when a seed
-    /// lies within `clear` of gas of its phase, or a liquid particle moved
-    /// out of a seed's reach would land in a wall or deepen its contact
-    /// with other gas.
-    pub fn place(&mut self, seeds: &[([Real; 3], [Real; 3])]) -> bool {
+    /// Places the batch `seeds` (position, velocity; `nozzles` the nozzle
+    /// of each) and appends it to the gas phase: true when done. False,
+    /// with nothing moved, when a seed lies within `clear` of gas of its
+    /// phase already there or of its own nozzle's batch, or a liquid
+    /// particle moved out of a seed's reach would land in a wall or deepen
+    /// its contact with other gas. Seeds of two nozzles whose exit discs
+    /// touch (the thesis' star: 0.1 m discs 0.1 m apart) may lie closer:
+    /// every batch would wait forever; they part under the gas pressure.
+    pub fn place(&mut self, seeds: &[([Real; 3], [Real; 3])], nozzles: &[usize]) -> bool {
         let mut undo = Vec::new();
-        if self.make(seeds, &mut undo) {
+        if self.make(seeds, nozzles, &mut undo) {
             for &(p, v) in seeds {
                 self.fluid[self.gas].push(p, v);
             }
@@ -58,12 +61,16 @@ impl Room<'_> {
     fn make(
         &mut self,
         seeds: &[([Real; 3], [Real; 3])],
+        nozzles: &[usize],
         undo: &mut Vec<(usize, usize, [Real; 3])>,
     ) -> bool {
         let (grid, reach) = (self.grid, self.reach);
         for (k, &(p, v)) in seeds.iter().enumerate() {
-            let others = &seeds[..k];
-            if self.gas_within(p, self.clear, others).next().is_some() {
+            let own: Vec<_> = (seeds[..k].iter().zip(nozzles))
+                .filter(|&(_, &n)| n == nozzles[k])
+                .map(|(s, _)| *s)
+                .collect();
+            if self.gas_within(p, self.clear, &own).next().is_some() {
                 return false;
             }
             for &b in self.partners {
