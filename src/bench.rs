@@ -92,7 +92,7 @@ pub fn run(
     sim.set_need_colour(false);
     let neighbours = sim.mean_neighbours();
     let ranks_n = ranks.size();
-    sim.distribute(ranks)?;
+    sim.distribute(ranks);
     // One warm-up step: page faults and buffer growth are not the steady state.
     sim.step().ok();
     sim.timers = Default::default();

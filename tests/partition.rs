@@ -21,7 +21,7 @@ fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64,
             let case = case.clone();
             std::thread::spawn(move || {
                 let mut sim = Simulation::new(case);
-                sim.distribute(Box::new(rank)).unwrap();
+                sim.distribute(Box::new(rank));
                 for _ in 0..steps {
                     sim.step().unwrap();
                 }
@@ -267,7 +267,7 @@ proptest! {
                     for (i, vy) in sim.state.fluid[0].vel.y.iter_mut().enumerate() {
                         *vy = i as f64;
                     }
-                    sim.distribute(Box::new(rank)).unwrap();
+                    sim.distribute(Box::new(rank));
                     let f = &mut sim.state.fluid[0];
                     for i in 0..f.len() {
                         let tag = f.vel.y[i] as u64;
@@ -371,15 +371,21 @@ fn a_tracer_mixing_across_the_cuts_matches_one_process_bit_for_bit() {
 }
 
 #[test]
-fn what_cannot_run_over_ranks_yet_is_refused_by_name() {
-    let case = common::example("ladle-water", &[]);
-    let mut sim = Simulation::new(case);
-    let rank = threads::ranks(2).remove(0);
-    let e = sim.distribute(Box::new(rank)).unwrap_err();
-    assert!(
-        e.contains("the hydrostatic split") && e.contains("2 ranks"),
-        "{e}"
+fn the_hydrostatic_split_over_ranks_matches_one_process_bit_for_bit() {
+    // The ladle as shipped (split, dispersed), blowing from the start: the
+    // bath's top mapped on every rank from every rank's particles.
+    let case = common::example(
+        "ladle-water",
+        &[
+            "settling.until=0.001",
+            "tuyere.0.start_time=0.001",
+            "tuyere.0.diameter=0.06",
+            "tuyere.0.speed=5.0",
+            "tuyere.0.mass_rate=1.0e-2",
+        ],
     );
+    assert!(case.simulation.hydrostatic_split);
+    matches_one_process_moving(&case, 300, false);
 }
 
 /// Runs `case` to 4 ms and resumes it from its checkpoint to 8 ms, in

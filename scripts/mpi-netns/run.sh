@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # sphdem over two network namespaces (Open MPI over TCP between a veth pair, no shared memory),
-# against the same on shared memory and one process; each output compared byte for byte.
+# against the same on shared memory and one process; each output compared byte for byte
+# (the VTU snapshots over ranks are pieces: the CSV ones and diagnostics.csv are compared).
 # Usage (root, iproute2, after cargo build --release --features mpi):
 #   bash scripts/mpi-netns/setup.sh && bash scripts/mpi-netns/run.sh 1000
 # Ranks bound to cores by each "host" would share core 0: --bind-to none.
@@ -21,4 +22,4 @@ ip netns exec sphdem-a mpirun --allow-run-as-root -np 2 --bind-to none \
   $B "${common[@]}" --out tcp 2>&1 | grep -E "done|over"
 mpirun --allow-run-as-root -np 2 $B "${common[@]}" --out shm 2>&1 | grep -E "done|over"
 $B run dam-break.toml --threads 2 --max-steps "$steps" --no-preview --force --out one2 2>&1 | grep done
-for d in tcp shm one2; do diff -r -x 'checkpoint*' one $d > /dev/null && echo "$d: byte-identical to one process" || echo "$d: DIFFERS"; done
+for d in tcp shm one2; do diff -r -x 'checkpoint*' -x vtu one $d > /dev/null && echo "$d: byte-identical to one process" || echo "$d: DIFFERS"; done

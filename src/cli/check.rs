@@ -148,13 +148,6 @@ fn print_decompositions(sim: &Simulation, ranks: &[usize]) {
     println!(
         "  decomposition (slabs of whole layers of cells across an axis, balanced by particle count; a run cuts across x):"
     );
-    // Whether this case can run over ranks yet (a count of 2 asks).
-    match sim.distributable(2) {
-        Ok(()) => {
-            println!("    runs over several ranks: yes (`mpirun -np N sphdem run`, the mpi build)")
-        }
-        Err(e) => println!("    runs over several ranks: not yet: {e}"),
-    }
     for (axis, name) in ["x", "y", "z"].iter().enumerate() {
         let counts = layer_counts(grid, &sim.state.fluid, axis);
         let total: u64 = counts.iter().sum();

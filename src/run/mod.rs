@@ -169,7 +169,6 @@ pub fn run(case: Case, opts: &RunOptions) -> Result<Summary, RunError> {
 pub fn run_over(case: Case, opts: &RunOptions, ranks: Box<dyn Ranks>) -> Result<Summary, RunError> {
     let mut sim = Simulation::try_new(case).map_err(RunError::Case)?;
     run_length(&sim, rayon::current_num_threads()).map_err(RunError::Case)?;
-    sim.distributable(ranks.size()).map_err(RunError::Case)?;
     let root = ranks.rank() == 0;
     let out = &opts.out;
     let settings = resolved_settings(&sim);
@@ -186,7 +185,7 @@ pub fn run_over(case: Case, opts: &RunOptions, ranks: Box<dyn Ranks>) -> Result<
             "rank 0 could not prepare the output folder".into(),
         ));
     }
-    sim.distribute(ranks).map_err(RunError::Case)?;
+    sim.distribute(ranks);
     let progress = RunProgress {
         diagnostics: DiagnosticsCsv::new(&sim),
         series: Vec::new(),

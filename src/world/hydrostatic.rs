@@ -4,6 +4,7 @@
 
 use super::World;
 use crate::Real;
+use crate::particles::Vec3s;
 use crate::physics::hydrostatic::SurfaceMap;
 use rayon::prelude::*;
 
@@ -21,17 +22,30 @@ impl World {
     /// Each split liquid's pressure less its background b, so that the
     /// pair terms see the dynamic pressure p' = p - b alone.
     pub fn split_hydrostatic(&mut self) {
+        // Over several ranks every rank maps the whole bath's top from
+        // every rank's particles, in one process's order.
+        let whole: Vec<Option<Vec3s>> = (0..self.state.fluid.len())
+            .map(|a| match self.setup.props[a].hydrostatic {
+                Some(_) => self.positions_over_ranks(a),
+                None => None,
+            })
+            .collect();
         let d = &self.case.domain;
         let (lo, hi, h) = (d.min, d.max, self.case.kernel.h);
         let periodic = [d.is_periodic(0), d.is_periodic(1)];
         let scratch = &mut self.work.hydrostatic;
         scratch.resize_with(self.state.fluid.len(), Default::default);
         let phases = self.state.fluid.iter_mut().zip(&self.setup.props);
-        for (((f, props), s), cfg) in phases.zip(scratch.iter_mut()).zip(&self.case.phases) {
+        let each = phases
+            .zip(scratch.iter_mut())
+            .zip(&self.case.phases)
+            .zip(&whole);
+        for ((((f, props), s), cfg), whole) in each {
             let Some(rho_g) = props.hydrostatic else {
                 continue;
             };
-            s.map.build(&f.pos, cfg.spacing, [lo, hi], h, periodic);
+            let all = whole.as_ref().unwrap_or(&f.pos);
+            s.map.build(all, cfg.spacing, [lo, hi], h, periodic);
             s.pressure.clone_from(&f.pressure);
             s.pressure_term.clone_from(&f.pressure_term);
             s.gradient.resize(f.len(), [0.0; 3]);

@@ -18,7 +18,7 @@
 //! then in two passes, the halo refreshed between), fixed walls and a
 //! turning drum (every rank holds and turns every wall), any number of
 //! liquid and gas phases meeting by SPH or DEM contacts, buoyancy, drag,
-//! the tracer, lances and tuyeres, a settling stage. The contact list is built with the halo
+//! the tracer, the hydrostatic split, lances and tuyeres, a settling stage. The contact list is built with the halo
 //! brought back; at every contact sub-step each rank moves its own
 //! participants and its copies take their owners' new states. Buoyancy
 //! runs before the halo goes; the momentum shed added mass leaves is
@@ -26,8 +26,10 @@
 //! emitter and seeds among the particles near the exits gathered from
 //! every rank, so all take the same decisions. A dispersed bubble's drag
 //! and the tracer's diffusivity reach the copies that the liquid's
-//! reaction and the tracer's diffusion read. The hydrostatic split is
-//! refused by [`World::distribute`] until it has its exchange.
+//! reaction and the tracer's diffusion read. The hydrostatic split maps
+//! the bath's top on every rank from every rank's positions, gathered in
+//! one process's order (the whole phase's positions each step: fine for
+//! the small bottom-stirred models it serves, not at scale).
 
 use super::World;
 use crate::Real;
@@ -225,23 +227,6 @@ fn indices(keep: impl Iterator<Item = bool>) -> Vec<u32> {
 }
 
 impl World {
-    /// What this world cannot yet run over several ranks, if anything: the
-    /// hydrostatic split's map of the bath's top spans the cuts.
-    fn undistributable(&self) -> Option<&'static str> {
-        (self.case.simulation.hydrostatic_split).then_some("the hydrostatic split")
-    }
-
-    /// Whether this world can run over `ranks` ranks; if not, what it
-    /// holds that cannot yet.
-    pub fn distributable(&self, ranks: usize) -> Result<(), String> {
-        match self.undistributable() {
-            Some(what) if ranks > 1 => Err(format!(
-                "a run over {ranks} ranks does not yet support {what} (issue 18): run it on one process"
-            )),
-            _ => Ok(()),
-        }
-    }
-
     /// This rank's part, for its checkpoint (None on one process).
     pub fn save_partition(&self) -> Option<SavedPartition> {
         let p = self.partition.as_ref()?;
@@ -260,7 +245,6 @@ impl World {
         part: &SavedPartition,
         state: super::SavedState,
     ) -> Result<(), String> {
-        self.distributable(ranks.size())?;
         if (part.ranks, part.rank) != (ranks.size() as u64, ranks.rank() as u64) {
             return Err(format!(
                 "the checkpoint is rank {} of {}, this process rank {} of {}: resume over as many ranks as the run had",
@@ -310,10 +294,9 @@ impl World {
     /// the particles of its slab. Every rank keeps every wall particle
     /// (fixed, a surface's worth): a slab cut again finds its walls there.
     /// One rank leaves the world as it is.
-    pub fn distribute(&mut self, ranks: Box<dyn Ranks>) -> Result<(), String> {
-        self.distributable(ranks.size())?;
+    pub fn distribute(&mut self, ranks: Box<dyn Ranks>) {
         if ranks.size() == 1 {
-            return Ok(());
+            return;
         }
         let grid = &self.setup.grid;
         let counts = layer_counts(grid, &self.state.fluid, AXIS);
@@ -329,7 +312,6 @@ impl World {
             .fluid
             .iter_mut()
             .for_each(PhaseParticles::shrink_to_fit);
-        Ok(())
     }
 
     /// The layer across the cut of cell `c`.
@@ -761,6 +743,28 @@ impl World {
             p.prev_cell[a].extend(std::iter::repeat_n(u32::MAX, added));
             self.fit_seeded(a, start);
         }
+    }
+
+    /// Every rank's particles of phase `a` (not the copies), their
+    /// positions in one process's order: by cell at the last search, each
+    /// cell's from its one owner. None on one process.
+    pub(super) fn positions_over_ranks(&self, a: usize) -> Option<crate::particles::Vec3s> {
+        let p = self.partition.as_ref()?;
+        let (f, cells) = (&self.state.fluid[a], &self.work.cells[a]);
+        let copies = self.work.halo.get(a);
+        let mine: Vec<(u32, [Real; 3])> = (0..f.len())
+            .filter(|&i| !copies.is_some_and(|c| c[i]))
+            .map(|i| (cells.cell_of[i], f.pos.get(i)))
+            .collect();
+        let mut all: Vec<(u32, [Real; 3])> = (p.all_gather(encode(&mine)).iter())
+            .flat_map(|b| decode::<Vec<(u32, [Real; 3])>>(b))
+            .collect();
+        all.sort_by_key(|e| e.0);
+        let mut pos = crate::particles::Vec3s::default();
+        for (_, x) in all {
+            pos.push(x);
+        }
+        Some(pos)
     }
 
     /// The still level of phase `a` (`crate::measures::still_level`) over
