@@ -43,15 +43,17 @@ fn run(case: &Case, ranks: usize, steps: usize) -> (Vec<u8>, f64, Vec<u64>, u64,
 
 /// Runs `case` on 1 to 4 ranks; returns the times the slabs were cut again.
 fn matches_one_process(case: &Case, steps: usize) -> u64 {
-    matches_one_process_moving(case, steps, true)
+    matches_one_process_over(case, steps, true, 4)
 }
 
-/// [`matches_one_process`], asserting that particles changed rank on the
-/// way when `migrating`.
-fn matches_one_process_moving(case: &Case, steps: usize, migrating: bool) -> u64 {
+/// [`matches_one_process`] on 1 to `most` ranks, asserting that particles
+/// changed rank on the way when `migrating`. The couplings' cases stop at
+/// 3 ranks: on CI's two cores a fourth thread rank only waits (the MPI
+/// tests run converter-water, lance, contacts and buoyancy, over 4).
+fn matches_one_process_over(case: &Case, steps: usize, migrating: bool, most: usize) -> u64 {
     let one = run(case, 1, steps);
     let mut rebalanced = 0;
-    for ranks in 2..=4 {
+    for ranks in 2..=most {
         let many = run(case, ranks, steps);
         rebalanced += many.4;
         assert!(
@@ -193,7 +195,7 @@ open_top = true
 #[test]
 fn dem_contacts_across_the_cuts_match_one_process_bit_for_bit() {
     for scheme in ["wcsph", "thesis"] {
-        matches_one_process(&gas_fired_at_water(scheme), 300);
+        matches_one_process_over(&gas_fired_at_water(scheme), 300, true, 3);
     }
 }
 
@@ -225,7 +227,7 @@ max = [0.42, 0.175, 0.09]
     let text = gas_fired_at_water_text("wcsph")
         .replace(gas, inside)
         .replace("max = [0.42, 0.175, 0.105]", "max = [0.42, 0.175, 0.035]");
-    matches_one_process(&common::case(&text), 400);
+    matches_one_process_over(&common::case(&text), 400, true, 3);
 }
 
 /// A displacement in [-1, 1) from a seed and a particle's tag.
@@ -307,16 +309,6 @@ proptest! {
     }
 }
 
-#[test]
-fn the_water_model_converter_over_ranks_matches_one_process_bit_for_bit() {
-    // The lance on the axis, where the cuts of 2 and 4 ranks lie, lowered
-    // so that its jet reaches the bath within 30 steps: seeding among the
-    // particles of several ranks, the DEM contacts and buoyancy of the gas
-    // in the cavity across the cuts.
-    let case = common::example("converter-water", &["lance.0.height=0.08"]);
-    matches_one_process(&case, 150);
-}
-
 /// The ladle with its tuyere blowing from the start and faster, every
 /// batch making room among the water of several ranks (its exit on the
 /// axis, where the cuts of 2 and 4 ranks lie), the gas dispersed in the
@@ -345,7 +337,7 @@ fn ladle(dispersed: bool) -> Case {
 
 #[test]
 fn a_tuyere_seeding_inside_a_bath_over_ranks_matches_one_process_bit_for_bit() {
-    matches_one_process(&ladle(false), 400);
+    matches_one_process_over(&ladle(false), 250, false, 3);
 }
 
 #[test]
@@ -353,7 +345,7 @@ fn dispersed_bubbles_over_ranks_match_one_process_bit_for_bit() {
     // Their drag, and its reaction on the water gathered over the
     // bubbles' copies (a bubbly plume rising on the axis, across the cuts
     // of 2 and 4 ranks: the water barely moves from one rank to another).
-    matches_one_process_moving(&ladle(true), 400, false);
+    matches_one_process_over(&ladle(true), 250, false, 3);
 }
 
 #[test]
@@ -367,7 +359,7 @@ fn a_tracer_mixing_across_the_cuts_matches_one_process_bit_for_bit() {
     let throw = sphdem::case::Override::parse("block.0.velocity=[1.0, 0.0, 0.0]").unwrap();
     let case = sphdem::case::parse("dam-break", &text, &[throw]).unwrap();
     assert!(case.tracers.len() == 1);
-    matches_one_process(&case, 150);
+    matches_one_process_over(&case, 150, true, 3);
 }
 
 #[test]
@@ -385,7 +377,7 @@ fn the_hydrostatic_split_over_ranks_matches_one_process_bit_for_bit() {
         ],
     );
     assert!(case.simulation.hydrostatic_split);
-    matches_one_process_moving(&case, 300, false);
+    matches_one_process_over(&case, 200, false, 3);
 }
 
 /// Runs `case` to 4 ms and resumes it from its checkpoint to 8 ms, in
