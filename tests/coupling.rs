@@ -610,48 +610,6 @@ fn a_tuyere_under_a_bath_makes_room_for_its_gas() {
     assert_eq!(sim.state.fluid[0].len(), water);
 }
 
-/// Bottom stirring (issue 15 item 3): the `ladle-water` example's tuyere,
-/// its air dispersed in the water, delivers its mass rate within 5 % over
-/// its first second (24 of 24.7), the bubbles rise (0.33 m/s on average at
-/// the end, over half a lone bubble's terminal speed) and the gas that
-/// reaches the surface leaves the bath (8 by then). Met by the DEM contact
-/// instead, the gas pushed the water aside particle by particle, clumped
-/// and stalled by the exit: 81 % delivered, none at the surface (61 % at
-/// 10 mm, the gas on the floor). About 2.5 min.
-#[test]
-fn the_ladle_tuyere_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
-    let text = sphdem::examples::find("ladle-water").unwrap();
-    let case = sphdem::case::parse(
-        "ladle-water.toml",
-        text,
-        &[sphdem::case::Override::parse("simulation.end_time=1.5").unwrap()],
-    )
-    .unwrap();
-    let mut sim = Simulation::new(case);
-    while sim.state.time < 1.5 {
-        sim.step().unwrap();
-    }
-    let rate = sim.state.emitters[0].1.particle_rate();
-    let (seeded, left) = (sim.state.seeded[1], sim.state.deleted[1]);
-    let g = &sim.state.fluid[1];
-    let rise = (0..g.len()).map(|i| g.vel.z[i]).sum::<f64>() / g.len() as f64;
-    // A bubble of the gas particle's volume (d = 18.6 mm) rises at
-    // 0.71 sqrt(g d) = 0.30 m/s (Davies & Taylor 1950), faster in the plume.
-    let d = (6.0 * 0.015_f64.powi(3) / std::f64::consts::PI).cbrt();
-    let terminal = 0.71 * (9.81 * d).sqrt();
-    println!(
-        "seeded {seeded} of {:.1} due; gas left {left}; the gas present rises at {rise:.3} m/s ({terminal:.3} terminal)",
-        rate * 1.0
-    );
-    assert_eq!(sim.state.deleted[0], 0, "no water leaves");
-    assert!(
-        (seeded as f64 / rate - 1.0).abs() < 0.05,
-        "the rate delivered"
-    );
-    assert!(left > 0, "gas leaves at the surface");
-    assert!(rise > 0.5 * terminal, "the gas rises: {rise} m/s");
-}
-
 /// A degassing gas (`degas`) leaves once it lies above the still level with
 /// no liquid over it: a layer resting on a bath goes at the first step,
 /// counted as an expected loss; without the key it stays.

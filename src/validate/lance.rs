@@ -10,7 +10,7 @@
 
 use super::cases::{NamedCases, RunFailure};
 use super::cavity::{BATH_DEPTH, RHO_WATER, SPACING, tank_case};
-use super::report::{CaseReport, Check, Status, check};
+use super::report::{CaseReport, check};
 use super::{Set, tol};
 use crate::case;
 use crate::measures;
@@ -196,14 +196,7 @@ pub fn report(set: Set) -> CaseReport {
         ),
     );
     if set == Set::Quick {
-        r.checks.push(Check {
-            metric: "lance cavities".into(),
-            reference: "-".into(),
-            result: "not run".into(),
-            tolerance: "full set only".into(),
-            status: Status::Info,
-        });
-        return r;
+        return r.not_run("lance cavities");
     }
     let mut blows = Vec::new();
     for &(n, inc, u) in &LANCES {

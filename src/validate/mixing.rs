@@ -310,14 +310,7 @@ pub fn report(set: Set) -> CaseReport {
         ),
     );
     if set == Set::Quick {
-        r.checks.push(Check {
-            metric: "mixing time".into(),
-            reference: "-".into(),
-            result: "not run".into(),
-            tolerance: "full set only".into(),
-            status: Status::Info,
-        });
-        return r;
+        return r.not_run("mixing time");
     }
     let mut runs = Vec::new();
     for &p in &LAYOUTS {

@@ -12,6 +12,7 @@ pub mod ladder;
 pub mod lance;
 pub mod mixing;
 mod report;
+pub mod stirring;
 mod suite;
 /// Tolerances, shared with the tests.
 pub mod tol;
@@ -98,6 +99,12 @@ pub const CASES: &[CaseDef] = &[
         about: "four inclined nozzles against Banks-Chandrasekhara per jet (full set only)",
         run: lance::report,
         cases: lance::cases,
+    },
+    CaseDef {
+        name: "bottom-stirring",
+        about: "a tuyere inside a bath: delivery, the plume's rise, degassing (full set only)",
+        run: stirring::report,
+        cases: stirring::cases,
     },
     CaseDef {
         name: "mixing",

@@ -92,6 +92,19 @@ impl CaseReport {
         self
     }
 
+    /// A full-set case in the quick set: one row for information, `what`
+    /// not run.
+    pub(super) fn not_run(mut self, what: &str) -> Self {
+        self.checks.push(Check {
+            metric: what.into(),
+            reference: "-".into(),
+            result: "not run".into(),
+            tolerance: "full set only".into(),
+            status: Status::Info,
+        });
+        self
+    }
+
     pub fn passed(&self) -> bool {
         self.checks.iter().all(|c| c.status != Status::Fail)
     }

@@ -27,6 +27,9 @@ pub const FREE_JET_PROFILE: f64 = 0.15;
 /// Real lance: each jet's depth may lie this fraction outside its own
 /// Banks-Chandrasekhara band (issue 14: jets of a lance scatter more).
 pub const LANCE_BAND: f64 = 0.35;
+/// A tuyere's delivery against its configured mass rate over a second of
+/// blowing (issue 15 item 3).
+pub const TUYERE_DELIVERY: f64 = 0.05;
 /// Mixing time: the band of the 95 % mixing time, the factor a mixing
 /// time may lie off the water-model correlation (issue 15), and the range
 /// of its exponent of the gas flow.
