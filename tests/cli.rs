@@ -1357,6 +1357,36 @@ fn check_advises_on_the_hydrostatic_split() {
     assert_eq!(warns(&thesis), 1);
 }
 
+/// `check` warns of a lance two of whose nozzles seed at one point (two
+/// vertical 0.1 m discs 0.07 m apart: two gas spacings, so their lattices
+/// share points), not of the thesis' star, whose touching discs seed 4 mm
+/// apart at the closest, nor of the same pair a little further apart.
+#[test]
+fn check_warns_of_nozzles_that_seed_at_one_point() {
+    let dir = tempdir("overlap");
+    let steel = format!(
+        "{}/examples/converter-steel.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let warned = |sets: &[&str]| {
+        let mut args = vec!["check", steel.as_str()];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = sphdem(&args, &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        out.lines()
+            .filter(|l| l.contains("warning: lance.0: two nozzles put seeds"))
+            .count()
+    };
+    assert_eq!(warned(&[]), 0, "the thesis' star");
+    let pair = ["lance.0.nozzles=2", "lance.0.nozzle_circle_radius=0.035"];
+    assert_eq!(warned(&pair), 1);
+    let apart = ["lance.0.nozzles=2", "lance.0.nozzle_circle_radius=0.04"];
+    assert_eq!(warned(&apart), 0);
+}
+
 /// `check --ranks` plans the slabs over each axis: one rank holds every
 /// particle and needs no halo; a count of 0 is refused, naming the flag.
 #[test]

@@ -117,8 +117,9 @@ pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
 /// under it whose gas meets a liquid by the DEM contact (its bubbles of one
 /// particle stall by the exit).
 pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
+    let overlapping = overlapping_exits(sim);
     let Some(level) = sim.state.bath_level else {
-        return Vec::new();
+        return overlapping;
     };
     let above = (sim.case.tuyeres.iter().enumerate())
         .filter(|(_, t)| t.position[2] > level)
@@ -160,7 +161,33 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
         })
         .chain(above)
         .chain(caged)
+        .chain(overlapping)
         .collect()
+}
+
+/// A warning for each lance two of whose nozzles put seed points within a
+/// hundredth of a spacing of each other: their exit discs overlap so that
+/// two seeds start practically at one point, where their mutual pressure
+/// cannot part them (its gradient vanishes with the distance). Nozzles whose
+/// seeds lie closer than a spacing but apart (the thesis' star of touching
+/// 0.1 m discs: 4.4 mm) part under the gas pressure.
+fn overlapping_exits(sim: &Simulation) -> Vec<String> {
+    let mut out = Vec::new();
+    for (k, lance) in sim.case.lances.iter().enumerate() {
+        let Some((a, emitter)) = sim.state.emitters.get(k) else {
+            continue;
+        };
+        let spacing = sim.case.phases[*a].spacing;
+        let closest = emitter.closest_seeds_of_two_nozzles();
+        if closest < 0.01 * spacing {
+            out.push(format!(
+                "lance.{k}: two nozzles put seeds {closest:.2e} m apart (the exit discs of nozzle_diameter {} m overlap on a nozzle_circle_radius of {} m): \
+                 seeds that start at one point never part; widen the circle or narrow the nozzles",
+                lance.nozzle_diameter, lance.nozzle_circle_radius
+            ));
+        }
+    }
+    out
 }
 
 /// Each lance nozzle's landing and band, written when a run starts.

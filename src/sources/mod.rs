@@ -10,7 +10,7 @@ mod jet;
 
 use crate::Real;
 use crate::case::{Invalid, LanceCfg, Spread, TuyereCfg};
-use crate::math::{add, cross, dot, scale};
+use crate::math::{add, cross, dot, scale, sub};
 use crate::physics::entrainment::FreeJet;
 pub use jet::{JetBand, K_BAND, banks_chandrasekhara_depth, momentum_number};
 use rand_pcg::Pcg64;
@@ -418,6 +418,29 @@ impl Emitter {
     /// The exits, lance nozzle k at angle 2 pi k / n.
     pub fn nozzles(&self) -> &[Nozzle] {
         &self.nozzles
+    }
+
+    /// The least distance between seed points of two different nozzles (the
+    /// disc patterns on their exits), infinite with one nozzle.
+    pub fn closest_seeds_of_two_nozzles(&self) -> Real {
+        let points = |nz: &Nozzle| -> Vec<[Real; 3]> {
+            (self.pattern.iter())
+                .map(|&[a, b]| add(nz.exit, add(scale(nz.e1, a), scale(nz.e2, b))))
+                .collect()
+        };
+        let all: Vec<Vec<[Real; 3]>> = self.nozzles.iter().map(points).collect();
+        let mut closest = Real::INFINITY;
+        for (k, mine) in all.iter().enumerate() {
+            for theirs in &all[k + 1..] {
+                for p in mine {
+                    for q in theirs {
+                        let d = sub(*p, *q);
+                        closest = closest.min(dot(d, d).sqrt());
+                    }
+                }
+            }
+        }
+        closest
     }
 }
 
