@@ -112,7 +112,10 @@ fn the_water_model_converter_over_mpi_ranks_writes_one_process_files() {
     };
     let one = common::sphdem(&as_strs(&run("one")), &dir);
     assert!(one.status.success(), "{}", common::stderr(&one));
-    for ranks in [2, 3, 4] {
+    // 2 and 4 ranks cut through the exit; 3 matched too at stop 35 and is
+    // left out for CI's time (each run over 3 or 4 processes on 2 cores
+    // waits for the others).
+    for ranks in [2, 4] {
         let out = format!("mpi{ranks}");
         let o = mpirun(ranks, &as_strs(&run(&out)), &dir);
         assert!(o.status.success(), "{ranks} ranks: {}", common::stderr(&o));

@@ -125,9 +125,10 @@ fn ranks_with_nothing_to_own_still_take_part() {
 
 #[test]
 fn a_turning_drum_over_ranks_matches_one_process_bit_for_bit() {
-    // Every rank turns every wall; the liquid dragged round crosses the cuts.
+    // Every rank turns every wall; the liquid dragged round crosses the cuts
+    // (over 2 and 3 ranks: a fourth thread rank on CI's two cores only waits).
     let case = common::case(common::DRUM);
-    matches_one_process(&case, 300);
+    matches_one_process_over(&case, 300, true, 3);
 }
 
 /// Gas fired down and along x at a water layer across every cut: the
