@@ -1336,8 +1336,8 @@ fn check_advises_on_the_hydrostatic_split() {
             .filter(|l| l.contains("warning:") && l.contains("hydrostatic_split"))
             .count()
     };
-    // The one warning every walled split bath gets: sloshing gains energy.
-    assert_eq!(warns(&["check", &ladle]), 1);
+    // A bath stirred from below with the split: nothing to warn of.
+    assert_eq!(warns(&["check", &ladle]), 0);
     let off = [
         "check",
         &ladle,
@@ -1352,7 +1352,7 @@ fn check_advises_on_the_hydrostatic_split() {
         "--set",
         "simulation.hydrostatic_split=true",
     ];
-    assert_eq!(warns(&lance), 2);
+    assert_eq!(warns(&lance), 1);
     let thesis = ["check", &ladle, "--set", "simulation.scheme=\"thesis\""];
     assert_eq!(warns(&thesis), 1);
 }

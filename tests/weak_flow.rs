@@ -160,9 +160,12 @@ fn a_sloshing_tank_loses_energy() {
     assert!(ratio < 1.0, "{ratio}");
 }
 
-/// The same tank under the hydrostatic split.
+/// The same tank under the hydrostatic split: 0.45 of its start (stop 36).
+/// With the surface map read from the top layer's heights it gained
+/// energy, 13.2 times its start by 4 s: that map did not move as the flow
+/// in and out of a column makes the surface move, and the horizontal part
+/// of -grad b did the work (docs/validation.md, "Mixing time").
 #[test]
-#[ignore = "known miss: under the hydrostatic split the sloshing tank gains energy, 13.2 times its start by 4 s (0.26 without the split; docs/validation.md, mixing time: the split and side walls)"]
 fn a_sloshing_tank_under_the_split_loses_energy() {
     let ratio = sloshing_energy_ratio(true);
     println!("largest kinetic energy over 1-4 s / at the start, split: {ratio:.3}");

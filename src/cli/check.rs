@@ -313,13 +313,6 @@ fn hydrostatic_warnings(case: &Case, props: &[PhaseProps]) -> Vec<String> {
                 .into(),
         );
     }
-    let walled = !(case.domain.is_periodic(0) && case.domain.is_periodic(1));
-    if split && walled {
-        out.push(
-            "simulation.hydrostatic_split between side walls: a sloshing tank gains energy under it (13 times its start in 4 s, tests/weak_flow.rs), so a long run can erupt: watch the bath's kinetic energy in diagnostics.csv"
-                .into(),
-        );
-    }
     let stirred = !case.tuyeres.is_empty() && case.lances.is_empty();
     if stirred && s.scheme == Scheme::Wcsph && s.gravity[2] < 0.0 && !s.hydrostatic_split {
         out.push(

@@ -18,18 +18,32 @@
 //! non-hydrostatic parts). The walls mirror p' without the hydrostatic
 //! head, which b carries.
 //!
-//! z_s is read per column of cells (edge about h, the kernel support): the
-//! top of the liquid's contiguous stack of occupied cells from the lowest
-//! (a drop above an empty cell is not part of the bath: its b is 0), the
-//! mean height of the stack's particles within a spacing of its highest
-//! (the highest alone steps with the lattice under a sloping surface),
-//! averaged over the 3 x 3 columns around, and
-//! interpolated bilinearly between column centres, so b is continuous in
-//! space. Where z_s is off (a cavity narrower than three columns, a wave),
-//! p' carries the difference, as it carries every dynamic pressure.
+//! z_s is read per column of cells (edge about h, the kernel support) from
+//! the liquid's volume in the column, not from its top particles: the
+//! rest volume of each particle of the column's contiguous stack of
+//! occupied cells from the lowest (a drop above an empty cell is not part
+//! of the bath: its b is 0), shared among the four nearest column centres
+//! by bilinear (tent) weights, and z_s the height below which the vessel's
+//! inside, weighted alike, holds that volume. So z_s moves exactly as the
+//! liquid flowing in and out of the column makes it (the kinematic
+//! condition), and the horizontal part of -grad b, -rho g grad z_s, does no
+//! work that the potential energy of the map's surface does not give back.
+//! A map from the top layer's heights did: between side walls a sloshing
+//! tank under the split gained energy (13 times its start in 4 s, stop
+//! 33), all of it the work of that horizontal force in the bulk (stop 36:
+//! +53 J in the bulk against +2 J next to the walls and +6 J in the
+//! surface layer). Under a bubble plume the column's liquid, not its
+//! swollen surface, sets b: the weight of the liquid above, which is what
+//! the pressure below is. z_s is interpolated bilinearly between column
+//! centres, so b is continuous in space. Where z_s is off (a cavity
+//! narrower than a few columns, a wave), p' carries the difference, as it
+//! carries every dynamic pressure. Particles count at their rest volume:
+//! the bath's compression (rho g H / (rho c^2), 1-3 %) lowers z_s by a
+//! fraction of a spacing everywhere alike.
 
 use crate::Real;
 use crate::particles::Vec3s;
+use rayon::prelude::*;
 
 /// The surface height map of one liquid phase, rebuilt each evaluation
 /// (workspace, no state).
@@ -45,19 +59,34 @@ pub struct SurfaceMap {
     words: usize,
     /// Per column, the top cell of the contiguous stack (`NONE` if empty).
     top_cell: Vec<usize>,
-    /// Per column, the highest particle in the stack, then the mean height
-    /// of its top layer; and that height's 3 x 3 mean (NaN where the column
-    /// holds no liquid).
-    top: Vec<Real>,
-    layer: Vec<(Real, Real)>,
-    smooth: Vec<Real>,
+    /// Per column, the liquid volume its stack holds (tent-weighted), and
+    /// the height z_s of that volume (NaN where the column holds no liquid).
+    volume: Vec<Real>,
+    height: Vec<Real>,
+    /// What the vessel's inside holds below each level, per column; built
+    /// once for the map's grid.
+    capacity: Capacity,
+}
+
+/// Per column, the vessel's inside below each of `levels + 1` heights
+/// `z0 + k dz`, weighted by the columns' tent weights as the particles are.
+#[derive(Debug, Default, Clone)]
+struct Capacity {
+    /// The grid and spacing it was built for.
+    key: Vec<Real>,
+    z0: Real,
+    dz: Real,
+    levels: usize,
+    /// Column-major: column c's volumes at `c * (levels + 1)..`.
+    below: Vec<Real>,
 }
 
 const NONE: usize = usize::MAX;
 
 impl SurfaceMap {
     /// The map of the particles `pos` of spacing `dx` in the domain
-    /// `lo`..`hi` (z up), cells at least `h` across; `periodic` along x and y.
+    /// `lo`..`hi` (z up), cells at least `h` across; `periodic` along x and
+    /// y; `inside` tells the vessel's inside (where liquid can be).
     pub fn build(
         &mut self,
         pos: &Vec3s,
@@ -65,12 +94,14 @@ impl SurfaceMap {
         [lo, hi]: [[Real; 3]; 2],
         h: Real,
         periodic: [bool; 2],
+        inside: &(dyn Fn([Real; 3]) -> bool + Sync),
     ) {
         let n = [0, 1, 2].map(|a| (((hi[a] - lo[a]) / h).floor() as usize).max(1));
         self.lo = lo;
         self.n = n;
         self.cell = [0, 1, 2].map(|a| (hi[a] - lo[a]) / n[a] as Real);
         self.periodic = periodic;
+        self.capacity.fit(self.grid(), [lo, hi], dx, inside);
         let columns = n[0] * n[1];
         self.words = n[2].div_ceil(64);
         self.occupied.clear();
@@ -92,51 +123,32 @@ impl SurfaceMap {
                 self.top_cell[c] = t;
             }
         }
-        self.top.clear();
-        self.top.resize(columns, Real::NAN);
+        self.volume.clear();
+        self.volume.resize(columns, 0.0);
+        let v = dx * dx * dx;
         for i in 0..pos.len() {
-            let (c, iz) = self.locate(pos.get(i));
+            let x = pos.get(i);
+            let (c, iz) = self.locate(x);
             if iz <= self.top_cell[c] {
-                let z = &mut self.top[c];
-                if z.is_nan() || pos.z[i] > *z {
-                    *z = pos.z[i];
+                for (cc, w) in self.grid().shares(x, [dx, dx]) {
+                    self.volume[cc] += w * v;
                 }
             }
         }
-        self.layer.clear();
-        self.layer.resize(columns, (0.0, 0.0));
-        for i in 0..pos.len() {
-            let (c, iz) = self.locate(pos.get(i));
-            if iz <= self.top_cell[c] && pos.z[i] > self.top[c] - dx {
-                self.layer[c].0 += pos.z[i];
-                self.layer[c].1 += 1.0;
-            }
-        }
-        for (t, &(sum, count)) in self.top.iter_mut().zip(&self.layer) {
-            if count > 0.0 {
-                *t = sum / count;
-            }
-        }
-        self.smooth.clear();
-        self.smooth.resize(columns, Real::NAN);
-        for ix in 0..n[0] {
-            for iy in 0..n[1] {
-                if self.top[ix * n[1] + iy].is_nan() {
-                    continue;
-                }
-                let (mut sum, mut count) = (0.0, 0.0);
-                for dx in -1..=1 {
-                    for dy in -1..=1 {
-                        if let Some(c) = self.column(ix as i64 + dx, iy as i64 + dy)
-                            && !self.top[c].is_nan()
-                        {
-                            sum += self.top[c];
-                            count += 1.0;
-                        }
-                    }
-                }
-                self.smooth[ix * n[1] + iy] = sum / count;
-            }
+        self.height.clear();
+        self.height
+            .extend((0..columns).map(|c| match self.top_cell[c] {
+                NONE => Real::NAN,
+                _ => self.capacity.height(c, self.volume[c]),
+            }));
+    }
+
+    fn grid(&self) -> Columns {
+        Columns {
+            lo: self.lo,
+            n: [self.n[0], self.n[1]],
+            cell: [self.cell[0], self.cell[1]],
+            periodic: self.periodic,
         }
     }
 
@@ -154,8 +166,8 @@ impl SurfaceMap {
         // A corner off the domain or without liquid takes the particle's
         // own column: the map stays flat there instead of sloping to nothing.
         let at = |ix: i64, iy: i64| match self.column(ix, iy) {
-            Some(c) if !self.smooth[c].is_nan() => self.smooth[c],
-            _ => self.smooth[own],
+            Some(c) if !self.height[c].is_nan() => self.height[c],
+            _ => self.height[own],
         };
         let (x0, y0) = (x0 as i64, y0 as i64);
         let (z00, z10, z01, z11) = (
@@ -187,6 +199,22 @@ impl SurfaceMap {
 
     /// The column (ix, iy), wrapped along a periodic axis; None off the domain.
     fn column(&self, ix: i64, iy: i64) -> Option<usize> {
+        self.grid().column(ix, iy)
+    }
+}
+
+/// The map's columns in x and y.
+#[derive(Clone, Copy)]
+struct Columns {
+    lo: [Real; 3],
+    n: [usize; 2],
+    cell: [Real; 2],
+    periodic: [bool; 2],
+}
+
+impl Columns {
+    /// The column (ix, iy), wrapped along a periodic axis; None off the domain.
+    fn column(&self, ix: i64, iy: i64) -> Option<usize> {
         let wrap = |k: i64, a: usize| {
             let m = self.n[a] as i64;
             if self.periodic[a] {
@@ -196,6 +224,124 @@ impl SurfaceMap {
             }
         };
         Some(wrap(ix, 0)? * self.n[1] + wrap(iy, 1)?)
+    }
+
+    /// How the columns share a rectangle of edges `width` (a particle's
+    /// footprint) centred on `x`: for each, the mean over the square of its
+    /// bilinear tent (1 at its centre, 0 at its neighbours'), at most 3 x 3
+    /// columns for a width under a column's. Beyond the last centre of a
+    /// walled axis the weight folds back into the edge column, so the
+    /// shares sum to 1, and squares that tile a region share out exactly
+    /// its area, whatever the lattice's offset from the columns.
+    fn shares(&self, x: [Real; 3], width: [Real; 2]) -> impl Iterator<Item = (usize, Real)> {
+        let axis = |a: usize| {
+            // The tent's integral from -inf to u (u in columns from a centre).
+            let integral = |u: Real| match u {
+                u if u <= -1.0 => 0.0,
+                u if u <= 0.0 => 0.5 * (u + 1.0) * (u + 1.0),
+                u if u <= 1.0 => 1.0 - 0.5 * (1.0 - u) * (1.0 - u),
+                _ => 1.0,
+            };
+            let f = (x[a] - self.lo[a]) / self.cell[a] - 0.5;
+            let half = 0.5 * width[a] / self.cell[a];
+            let first = (f - half).floor() as i64;
+            let mut out = [(0i64, 0.0); 3];
+            for (slot, j) in out.iter_mut().zip(first..) {
+                let u = f - j as Real;
+                let w = (integral(u + half) - integral(u - half)) / (2.0 * half);
+                let j = if self.periodic[a] {
+                    j
+                } else {
+                    j.clamp(0, self.n[a] as i64 - 1)
+                };
+                *slot = (j, w);
+            }
+            out
+        };
+        let (ax, ay) = (axis(0), axis(1));
+        ax.into_iter().flat_map(move |(i, wx)| {
+            ay.into_iter().filter_map(move |(j, wy)| {
+                let c = self
+                    .column(i, j)
+                    .expect("an index clamped into the domain or wrapped");
+                (wx * wy > 0.0).then_some((c, wx * wy))
+            })
+        })
+    }
+}
+
+impl Capacity {
+    /// Samples per column edge, levels per particle spacing.
+    const SAMPLES: usize = 8;
+    const LEVELS_PER_SPACING: Real = 4.0;
+
+    /// Builds the table for `grid` over `lo`..`hi` unless it has it already.
+    fn fit(
+        &mut self,
+        grid: Columns,
+        [lo, hi]: [[Real; 3]; 2],
+        dx: Real,
+        inside: &(dyn Fn([Real; 3]) -> bool + Sync),
+    ) {
+        let key = [lo.as_slice(), hi.as_slice(), &grid.cell, &[dx]].concat();
+        let key: Vec<Real> = key
+            .into_iter()
+            .chain(grid.periodic.map(|p| Real::from(u8::from(p))))
+            .collect();
+        if self.key == key {
+            return;
+        }
+        let levels = (((hi[2] - lo[2]) / dx * Self::LEVELS_PER_SPACING).ceil() as usize).max(1);
+        let dz = (hi[2] - lo[2]) / levels as Real;
+        let columns = grid.n[0] * grid.n[1];
+        let (sx, sy) = (grid.n[0] * Self::SAMPLES, grid.n[1] * Self::SAMPLES);
+        let (ax, ay) = (
+            grid.cell[0] / Self::SAMPLES as Real,
+            grid.cell[1] / Self::SAMPLES as Real,
+        );
+        // Each level's area per column, from sample points at cell centres
+        // of a finer grid, shared out as a particle there would be.
+        let slabs: Vec<Vec<Real>> = (0..levels)
+            .into_par_iter()
+            .map(|k| {
+                let z = lo[2] + (k as Real + 0.5) * dz;
+                let mut area = vec![0.0; columns];
+                for i in 0..sx {
+                    for j in 0..sy {
+                        let x = lo[0] + (i as Real + 0.5) * ax;
+                        let y = lo[1] + (j as Real + 0.5) * ay;
+                        if inside([x, y, z]) {
+                            for (c, w) in grid.shares([x, y, z], [ax, ay]) {
+                                area[c] += w * ax * ay;
+                            }
+                        }
+                    }
+                }
+                area
+            })
+            .collect();
+        self.below = vec![0.0; columns * (levels + 1)];
+        for (c, column) in self.below.chunks_mut(levels + 1).enumerate() {
+            for (k, slab) in slabs.iter().enumerate() {
+                column[k + 1] = column[k] + slab[c] * dz;
+            }
+        }
+        (self.key, self.z0, self.dz, self.levels) = (key, lo[2], dz, levels);
+    }
+
+    /// The height below which column `c`'s inside holds `volume`.
+    fn height(&self, c: usize, volume: Real) -> Real {
+        let column = &self.below[c * (self.levels + 1)..(c + 1) * (self.levels + 1)];
+        // The first level holding more than the volume.
+        let k = column.partition_point(|&v| v <= volume);
+        if k == 0 {
+            return self.z0;
+        }
+        if k > self.levels {
+            return self.z0 + self.levels as Real * self.dz;
+        }
+        let (v0, v1) = (column[k - 1], column[k]);
+        self.z0 + ((k - 1) as Real + (volume - v0) / (v1 - v0)) * self.dz
     }
 }
 
@@ -220,16 +366,25 @@ mod tests {
         pos
     }
 
-    /// Under a flat surface b is rho g (z_top - z) and its gradient points
-    /// straight down, at every point of a periodic box and of a closed one.
+    /// Under a flat surface b is rho g (z_s - z), z_s the lattice's upper
+    /// face (its top layer plus half a spacing: the volume it holds), and
+    /// its gradient points straight down, at every point of a periodic box
+    /// and of a closed one, though 8 particles lie across 3 columns.
     #[test]
     fn a_flat_bath_has_the_hydrostatic_background() {
         let dx = 0.02;
         let pos = bath(dx, 0.16, 0.16, |_, _| 0.3);
-        let top = 0.29;
+        let top = 0.30;
         for periodic in [[true, true], [false, false]] {
             let mut map = SurfaceMap::default();
-            map.build(&pos, dx, [[0.0; 3], [0.16, 0.16, 0.4]], 0.05, periodic);
+            map.build(
+                &pos,
+                dx,
+                [[0.0; 3], [0.16, 0.16, 0.4]],
+                0.05,
+                periodic,
+                &|_| true,
+            );
             for i in 0..pos.len() {
                 let x = pos.get(i);
                 let (b, g) = map.background(x, 1000.0);
@@ -257,7 +412,14 @@ mod tests {
         let drop = [0.2, 0.05, 0.35];
         pos.push(drop);
         let mut map = SurfaceMap::default();
-        map.build(&pos, dx, [[0.0; 3], [0.4, 0.1, 0.5]], 0.025, [false, true]);
+        map.build(
+            &pos,
+            dx,
+            [[0.0; 3], [0.4, 0.1, 0.5]],
+            0.025,
+            [false, true],
+            &|_| true,
+        );
         assert_eq!(map.background(drop, 1.0), (0.0, [0.0; 3]));
         let xs: Vec<Real> = (0..=200).map(|k| 0.1 + 0.001 * k as Real).collect();
         let mean_slope = xs

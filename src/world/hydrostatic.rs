@@ -33,6 +33,9 @@ impl World {
         let d = &self.case.domain;
         let (lo, hi, h) = (d.min, d.max, self.case.kernel.h);
         let periodic = [d.is_periodic(0), d.is_periodic(1)];
+        // The vessel's inside: where no wall stands.
+        let walls = self.setup.vessel.leak_test(0.0);
+        let inside = |p: [Real; 3]| !walls(p);
         let scratch = &mut self.work.hydrostatic;
         scratch.resize_with(self.state.fluid.len(), Default::default);
         let phases = self.state.fluid.iter_mut().zip(&self.setup.props);
@@ -45,7 +48,8 @@ impl World {
                 continue;
             };
             let all = whole.as_ref().unwrap_or(&f.pos);
-            s.map.build(all, cfg.spacing, [lo, hi], h, periodic);
+            s.map
+                .build(all, cfg.spacing, [lo, hi], h, periodic, &inside);
             s.pressure.clone_from(&f.pressure);
             s.pressure_term.clone_from(&f.pressure_term);
             s.gradient.resize(f.len(), [0.0; 3]);
