@@ -199,13 +199,15 @@ fn a_real_lances_jets_dig_their_own_cavities_where_their_axes_land() {
 /// Bottom stirring (case 11, full set only; issue 15 item 3): the
 /// `ladle-water` example's tuyere, its air dispersed in the water, delivers
 /// its mass rate within 5 % over its first second (24 of 24.7), the bubbles
-/// rise (0.52 m/s on average at the end, over half a lone bubble's terminal
+/// rise (0.43 m/s on average at the end, over half a lone bubble's terminal
 /// speed of 0.30 m/s) and the gas that reaches the surface leaves the bath
-/// (11 by then); no water leaves (stop 36; 0.33 m/s and 8 at stop 30). Met by the DEM contact instead, the gas pushed the water
+/// (8 by then); no water leaves (stop 36, the split's map from volumes;
+/// 0.52 m/s and 11 with the map of the top layer's heights, 0.33 m/s and 8
+/// at stop 30). Met by the DEM contact instead, the gas pushed the water
 /// aside particle by particle, clumped and stalled by the exit: 81 %
 /// delivered, none at the surface.
 #[test]
-#[ignore = "full set only (about 2.5 min on 2 cores; met at stop 36: 24 of 24.7 delivered, rising at 0.52 m/s, 11 gas particles left at the surface)"]
+#[ignore = "full set only (about 2.5 min on 2 cores; met at stop 36: 24 of 24.7 delivered, rising at 0.43 m/s, 8 gas particles left at the surface)"]
 fn a_tuyere_inside_a_bath_delivers_its_rate_and_the_gas_leaves_at_the_surface() {
     full_case_meets_every_check("bottom-stirring");
 }
