@@ -22,9 +22,9 @@
 //! the liquid's volume in the column, not from its top particles: the
 //! rest volume of each particle of the column's contiguous stack of
 //! occupied cells from the lowest (a drop above an empty cell is not part
-//! of the bath: its b is 0), shared among the four nearest column centres
-//! by bilinear (tent) weights, and z_s the height below which the vessel's
-//! inside, weighted alike, holds that volume. So z_s moves exactly as the
+//! of the bath: its b is 0), its square footprint shared among the nearest
+//! column centres by the mean of their bilinear tents over it, and z_s the
+//! height below which the vessel's inside, shared alike, holds that volume. So z_s moves exactly as the
 //! liquid flowing in and out of the column makes it (the kinematic
 //! condition), and the horizontal part of -grad b, -rho g grad z_s, does no
 //! work that the potential energy of the map's surface does not give back.
@@ -68,12 +68,14 @@ pub struct SurfaceMap {
     capacity: Capacity,
 }
 
+type CapacityKey = ([Real; 3], [Real; 3], [Real; 2], Real, [bool; 2]);
+
 /// Per column, the vessel's inside below each of `levels + 1` heights
 /// `z0 + k dz`, weighted by the columns' tent weights as the particles are.
 #[derive(Debug, Default, Clone)]
 struct Capacity {
-    /// The grid and spacing it was built for.
-    key: Vec<Real>,
+    /// The domain, columns, spacing and periodic axes it was built for.
+    key: Option<CapacityKey>,
     z0: Real,
     dz: Real,
     levels: usize,
@@ -283,11 +285,7 @@ impl Capacity {
         dx: Real,
         inside: &(dyn Fn([Real; 3]) -> bool + Sync),
     ) {
-        let key = [lo.as_slice(), hi.as_slice(), &grid.cell, &[dx]].concat();
-        let key: Vec<Real> = key
-            .into_iter()
-            .chain(grid.periodic.map(|p| Real::from(u8::from(p))))
-            .collect();
+        let key = Some((lo, hi, grid.cell, dx, grid.periodic));
         if self.key == key {
             return;
         }
