@@ -115,7 +115,8 @@ pub fn nozzle_table(jets: &[NozzleJet]) -> Vec<String> {
 /// A warning for each nozzle whose jet misses the bath, for each tuyere
 /// above it (bottom stirring that stirs nothing), and for each tuyere
 /// under it whose gas meets a liquid by the DEM contact (its bubbles of one
-/// particle stall by the exit).
+/// particle stall by the exit), and for each lance whose nozzles seed at
+/// one point.
 pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
     let overlapping = overlapping_exits(sim);
     let Some(level) = sim.state.bath_level else {
@@ -170,7 +171,7 @@ pub fn nozzle_warnings(sim: &Simulation, jets: &[NozzleJet]) -> Vec<String> {
 /// two seeds start practically at one point, where their mutual pressure
 /// cannot part them (its gradient vanishes with the distance). Nozzles whose
 /// seeds lie closer than a spacing but apart (the thesis' star of touching
-/// 0.1 m discs: 4.4 mm) part under the gas pressure.
+/// 0.1 m discs: about 4 mm, stop 35) part under the gas pressure.
 fn overlapping_exits(sim: &Simulation) -> Vec<String> {
     let mut out = Vec::new();
     for (k, lance) in sim.case.lances.iter().enumerate() {
@@ -178,10 +179,9 @@ fn overlapping_exits(sim: &Simulation) -> Vec<String> {
             continue;
         };
         let spacing = sim.case.phases[*a].spacing;
-        let closest = emitter.closest_seeds_of_two_nozzles();
-        if closest < 0.01 * spacing {
+        if emitter.nozzles_seed_together(0.01 * spacing) {
             out.push(format!(
-                "lance.{k}: two nozzles put seeds {closest:.2e} m apart (the exit discs of nozzle_diameter {} m overlap on a nozzle_circle_radius of {} m): \
+                "lance.{k}: two nozzles put seeds at one point (the exit discs of nozzle_diameter {} m overlap on a nozzle_circle_radius of {} m): \
                  seeds that start at one point never part; widen the circle or narrow the nozzles",
                 lance.nozzle_diameter, lance.nozzle_circle_radius
             ));

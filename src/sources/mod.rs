@@ -420,27 +420,30 @@ impl Emitter {
         &self.nozzles
     }
 
-    /// The least distance between seed points of two different nozzles (the
-    /// disc patterns on their exits), infinite with one nozzle.
-    pub fn closest_seeds_of_two_nozzles(&self) -> Real {
+    /// Whether two different nozzles put seed points (the disc patterns on
+    /// their exits) within `within` of each other.
+    pub fn nozzles_seed_together(&self, within: Real) -> bool {
+        let reach = (self.pattern.iter())
+            .map(|p| p[0].hypot(p[1]))
+            .fold(0.0, Real::max);
         let points = |nz: &Nozzle| -> Vec<[Real; 3]> {
             (self.pattern.iter())
                 .map(|&[a, b]| add(nz.exit, add(scale(nz.e1, a), scale(nz.e2, b))))
                 .collect()
         };
-        let all: Vec<Vec<[Real; 3]>> = self.nozzles.iter().map(points).collect();
-        let mut closest = Real::INFINITY;
-        for (k, mine) in all.iter().enumerate() {
-            for theirs in &all[k + 1..] {
-                for p in mine {
-                    for q in theirs {
-                        let d = sub(*p, *q);
-                        closest = closest.min(dot(d, d).sqrt());
-                    }
-                }
-            }
-        }
-        closest
+        let near = |p: [Real; 3], q: [Real; 3], r: Real| {
+            let d = sub(p, q);
+            dot(d, d) < r * r
+        };
+        (0..self.nozzles.len()).any(|k| {
+            let (mine, rest) = (&self.nozzles[k], &self.nozzles[k + 1..]);
+            rest.iter()
+                .filter(|theirs| near(mine.exit, theirs.exit, 2.0 * reach + within))
+                .any(|theirs| {
+                    let (p, q) = (points(mine), points(theirs));
+                    p.iter().any(|&a| q.iter().any(|&b| near(a, b, within)))
+                })
+        })
     }
 }
 
