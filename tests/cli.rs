@@ -1320,9 +1320,9 @@ fn a_closed_output_pipe_is_no_panic() {
 }
 
 /// `check` advises on `simulation.hydrostatic_split`: off in a bath
-/// stirred from below alone, on under a lance, on where it does nothing,
-/// on between side walls (where sloshing gains energy under it: the one
-/// warning the `ladle-water` example gets as it stands).
+/// stirred from below alone, on under a lance, on where it does nothing;
+/// the `ladle-water` example as it stands gets none (since stop 36 the
+/// split is stable between side walls, so that warning went).
 #[test]
 fn check_advises_on_the_hydrostatic_split() {
     let dir = tempdir("splitcheck");
