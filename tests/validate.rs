@@ -215,7 +215,7 @@ fn a_tuyere_inside_a_bath_delivers_its_rate_and_the_gas_leaves_at_the_surface() 
 /// Case 10: the mixing time of a bottom-stirred water model against Mandal
 /// et al. (2005), and its fall with the gas flow.
 #[test]
-#[ignore = "known miss, full set only (up to 2.5 hours). Dual plugs at 6e-5 m^3/s with the hydrostatic split: the plumes' water rises at 0.10-0.12 m/s (Sahai & Guthrie 1982, as cited: about 0.19 m/s; 0.007 m/s without the split), every probe is reached 2-9 s after the pulse, but 46.5 s after it the probes still read 0.72-1.28 of the mean (Mandal et al.: mixed in 26.6 s), and from 50 s the bath's energy grows until 10 % of its water leaves over the top by 58.8 s; at alpha = 0.02 from 18 s; the split's own instability between side walls, which an unforced tank shows too (tests/weak_flow.rs; docs/validation.md, Mixing time)"]
+#[ignore = "known miss, full set only (up to 2.5 hours). Dual plugs at 6e-5 m^3/s with the hydrostatic split (its map from volumes, stop 36): the bath no longer erupts (kinetic energy 0.05 J steady over 58.8 s, at most 0.063 J, no water lost; with the old map it erupted from 50 s) but mixes slowly: 53 s after the pulse the probes read 0.67-1.27 of the mean, the bath-wide spread 0.30 (Mandal et al.: mixed in 26.6 s); the plumes' water rose at 0.10-0.12 m/s with the old map (Sahai & Guthrie 1982, as cited: about 0.19 m/s): the dissipation, not the split, is what remains (docs/validation.md, Mixing time)"]
 fn a_stirred_bath_mixes_as_the_water_models_do() {
     full_case_meets_every_check("mixing");
 }
