@@ -70,6 +70,10 @@ pub struct SurfaceMap {
 
 type CapacityKey = ([Real; 3], [Real; 3], [Real; 2], Real, [bool; 2]);
 
+/// Makes the test of the vessel's inside (where liquid can be), called only
+/// when the map's capacity is built.
+pub type InsideTest<'a> = &'a dyn Fn() -> Box<dyn Fn([Real; 3]) -> bool + Sync + 'a>;
+
 /// Per column, the vessel's inside below each of `levels + 1` heights
 /// `z0 + k dz`, weighted by the columns' tent weights as the particles are.
 #[derive(Debug, Default, Clone)]
@@ -88,7 +92,7 @@ const NONE: usize = usize::MAX;
 impl SurfaceMap {
     /// The map of the particles `pos` of spacing `dx` in the domain
     /// `lo`..`hi` (z up), cells at least `h` across; `periodic` along x and
-    /// y; `inside` tells the vessel's inside (where liquid can be).
+    /// y; `inside` makes the test of the vessel's inside.
     pub fn build(
         &mut self,
         pos: &Vec3s,
@@ -96,7 +100,7 @@ impl SurfaceMap {
         [lo, hi]: [[Real; 3]; 2],
         h: Real,
         periodic: [bool; 2],
-        inside: &(dyn Fn([Real; 3]) -> bool + Sync),
+        inside: InsideTest,
     ) {
         let n = [0, 1, 2].map(|a| (((hi[a] - lo[a]) / h).floor() as usize).max(1));
         self.lo = lo;
@@ -127,12 +131,12 @@ impl SurfaceMap {
         }
         self.volume.clear();
         self.volume.resize(columns, 0.0);
-        let v = dx * dx * dx;
+        let (v, grid) = (dx * dx * dx, self.grid());
         for i in 0..pos.len() {
             let x = pos.get(i);
             let (c, iz) = self.locate(x);
             if iz <= self.top_cell[c] {
-                for (cc, w) in self.grid().shares(x, [dx, dx]) {
+                for (cc, w) in grid.shares(x, [dx, dx]) {
                     self.volume[cc] += w * v;
                 }
             }
@@ -278,17 +282,12 @@ impl Capacity {
     const LEVELS_PER_SPACING: Real = 4.0;
 
     /// Builds the table for `grid` over `lo`..`hi` unless it has it already.
-    fn fit(
-        &mut self,
-        grid: Columns,
-        [lo, hi]: [[Real; 3]; 2],
-        dx: Real,
-        inside: &(dyn Fn([Real; 3]) -> bool + Sync),
-    ) {
+    fn fit(&mut self, grid: Columns, [lo, hi]: [[Real; 3]; 2], dx: Real, inside: InsideTest) {
         let key = Some((lo, hi, grid.cell, dx, grid.periodic));
         if self.key == key {
             return;
         }
+        let inside = inside();
         let levels = (((hi[2] - lo[2]) / dx * Self::LEVELS_PER_SPACING).ceil() as usize).max(1);
         let dz = (hi[2] - lo[2]) / levels as Real;
         let columns = grid.n[0] * grid.n[1];
@@ -381,7 +380,7 @@ mod tests {
                 [[0.0; 3], [0.16, 0.16, 0.4]],
                 0.05,
                 periodic,
-                &|_| true,
+                &|| Box::new(|_| true),
             );
             for i in 0..pos.len() {
                 let x = pos.get(i);
@@ -416,7 +415,7 @@ mod tests {
             [[0.0; 3], [0.4, 0.1, 0.5]],
             0.025,
             [false, true],
-            &|_| true,
+            &|| Box::new(|_| true),
         );
         assert_eq!(map.background(drop, 1.0), (0.0, [0.0; 3]));
         let xs: Vec<Real> = (0..=200).map(|k| 0.1 + 0.001 * k as Real).collect();

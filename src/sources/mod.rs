@@ -435,14 +435,17 @@ impl Emitter {
             let d = sub(p, q);
             dot(d, d) < r * r
         };
+        let seeds: Vec<Vec<[Real; 3]>> = self.nozzles.iter().map(points).collect();
         (0..self.nozzles.len()).any(|k| {
-            let (mine, rest) = (&self.nozzles[k], &self.nozzles[k + 1..]);
-            rest.iter()
-                .filter(|theirs| near(mine.exit, theirs.exit, 2.0 * reach + within))
-                .any(|theirs| {
-                    let (p, q) = (points(mine), points(theirs));
-                    p.iter().any(|&a| q.iter().any(|&b| near(a, b, within)))
+            (k + 1..self.nozzles.len())
+                .filter(|&j| {
+                    near(
+                        self.nozzles[k].exit,
+                        self.nozzles[j].exit,
+                        2.0 * reach + within,
+                    )
                 })
+                .any(|j| (seeds[k].iter()).any(|&a| seeds[j].iter().any(|&b| near(a, b, within))))
         })
     }
 }

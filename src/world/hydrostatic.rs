@@ -33,9 +33,13 @@ impl World {
         let d = &self.case.domain;
         let (lo, hi, h) = (d.min, d.max, self.case.kernel.h);
         let periodic = [d.is_periodic(0), d.is_periodic(1)];
-        // The vessel's inside: where no wall stands.
-        let walls = self.setup.vessel.leak_test(0.0);
-        let inside = |p: [Real; 3]| !walls(p);
+        // The vessel's inside, where no wall stands: built only when a map
+        // first needs it.
+        let vessel = &self.setup.vessel;
+        let inside = || -> Box<dyn Fn([Real; 3]) -> bool + Sync + '_> {
+            let walls = vessel.leak_test(0.0);
+            Box::new(move |p| !walls(p))
+        };
         let scratch = &mut self.work.hydrostatic;
         scratch.resize_with(self.state.fluid.len(), Default::default);
         let phases = self.state.fluid.iter_mut().zip(&self.setup.props);
