@@ -14,7 +14,8 @@ pub(super) fn hydrostatic_cases(_: Set) -> Result<NamedCases, RunFailure> {
 /// (particles across, scheme) of the dam breaks of `set`.
 fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
     match set {
-        Set::Quick => &[(20, "wcsph")],
+        // Two resolutions, so the quick set (CI) judges the convergence too.
+        Set::Quick => &[(10, "wcsph"), (20, "wcsph")],
         Set::Full => &[(10, "wcsph"), (20, "wcsph"), (40, "wcsph"), (20, "thesis")],
     }
 }
@@ -222,7 +223,7 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
     }
     if set == Set::Quick {
         r.notes.push(
-            "The quick set runs one resolution; `sphdem validate` (full) adds 10 and 40 particles across and the thesis scheme.".into(),
+            "The quick set runs 10 and 20 particles across; `sphdem validate` (full) adds 40 across and the thesis scheme.".into(),
         );
     }
     r.notes.push(
