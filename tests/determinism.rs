@@ -61,6 +61,29 @@ fn results_do_not_depend_on_the_thread_count() {
     }
 }
 
+/// A cube of liquid pulled round by the curvature CSF (its surface pass).
+#[test]
+fn a_drop_under_surface_tension_does_not_depend_on_the_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let case = common::example("droplet", &["block.0.max=[0.05, 0.05, 0.05]"]);
+            let mut sim = Simulation::new(case);
+            for _ in 0..40 {
+                sim.step().unwrap();
+            }
+            sim
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a.state.fluid[0].pos, b.state.fluid[0].pos);
+    assert_eq!(a.state.fluid[0].acc, b.state.fluid[0].acc);
+    assert!(a.max_speed() > 1e-4, "the corners have begun to move");
+}
+
 /// Water under a gas jet: contact sub-steps, buoyancy and seeding in play.
 fn run_jet(threads: usize, scheme: &str) -> (Simulation, usize) {
     let text = common::jet_case(scheme, "end_time = 1.0\noutput_interval = 1.0\ndt = 1.5e-4");

@@ -124,6 +124,20 @@ fn ranks_with_nothing_to_own_still_take_part() {
 }
 
 #[test]
+fn a_drop_under_surface_tension_over_ranks_matches_one_process_bit_for_bit() {
+    // The curvature CSF's surface pass: outermost flags and curvatures the
+    // copies take from their owners between its two sweeps and after.
+    let case = common::example(
+        "droplet",
+        &[
+            "block.0.max=[0.05, 0.05, 0.05]",
+            "block.0.velocity=[1.0, 0.0, 0.0]",
+        ],
+    );
+    matches_one_process_over(&case, 100, false, 3);
+}
+
+#[test]
 fn a_turning_drum_over_ranks_matches_one_process_bit_for_bit() {
     // Every rank turns every wall; the liquid dragged round crosses the cuts
     // (over 2 and 3 ranks: a fourth thread rank on CI's two cores only waits).

@@ -69,12 +69,11 @@ fn droplet_cube_relaxes_to_a_sphere() {
     assert_case("droplet");
 }
 
-/// A prolate drop oscillates at Rayleigh's mode-2 period (within 10 %).
-/// Known miss (the report shows it): the period comes out about 28 % long,
-/// as the drop's Laplace pressure is about 60 % of 2 sigma / R
-/// (docs/validation.md). `cargo test --release -- --ignored` runs it.
+/// A prolate drop oscillates at Rayleigh's mode-2 period (within 10 %):
+/// 5.8 % long since the curvature is fitted through the outermost
+/// particles (28 % before; the target, 5 %, is narrowly missed:
+/// docs/validation.md).
 #[test]
-#[ignore = "known miss: mode-2 period 28 % above Rayleigh (the Laplace pressure is about 60 % of 2 sigma / R)"]
 fn drop_oscillates_at_the_rayleigh_period() {
     assert_case("drop-oscillation");
 }

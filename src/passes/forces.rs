@@ -11,7 +11,7 @@ use crate::Real;
 use crate::neighbors::{HitLanes, HitStore, Hits};
 use crate::physics::kernels::Poly6;
 use crate::physics::pair::{PairTerms, Side};
-use crate::physics::surface::{ColourField, Curvature, unit_normal};
+use crate::physics::surface::{ColourField, CurvatureMean, csf_acceleration, unit_normal};
 use crate::physics::wall::{self, mirrored_pressure, no_slip_velocity};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -25,8 +25,9 @@ pub struct ForceParams {
     pub colour: Poly6,
     /// Compute the colour field (surface flag) even without surface tension.
     pub need_colour: bool,
-    /// CSF with the curvature -div(n/|n|) from the normals of the rate pass
-    /// (wcsph), instead of the thesis' -lap(c)/|n|.
+    /// CSF with the curvature of the surface through the outermost
+    /// particles (the surface pass, `super::surface`) and the normals of
+    /// the rate pass (wcsph), instead of the thesis' -lap(c)/|n|.
     pub curvature_csf: bool,
     pub free_slip: bool,
     /// `Numerics::no_slip_ratio_cap`.
@@ -170,10 +171,13 @@ fn particle_force<M: PairTerms>(
     if fp.curvature_csf {
         if unit_i.is_some() {
             surf = 1;
+            // An outermost particle has its own; one a layer in, its
+            // outermost neighbours' mean.
+            let own = me.curvature.get(i).copied().filter(|k| k.is_finite());
             if sigma > 0.0
-                && let Some(f) = curvature.force(sigma, me.normal[i], rho_i)
+                && let Some(kappa) = own.or_else(|| curvature.mean())
             {
-                add(f);
+                add(csf_acceleration(sigma, kappa, me.normal[i], rho_i));
             }
         }
     } else if colour {
@@ -192,8 +196,9 @@ fn particle_force<M: PairTerms>(
 
 /// The pair terms of particle `i` (`si`) with its SPH sets, added to the
 /// lanes `acc`; the thesis' colour field of its own phase (when `colour`
-/// asks for it) and the curvature of the unit normals around it (when it
-/// has one, `unit_i`, and feels surface tension); the pair count.
+/// asks for it) and the mean curvature of its outermost neighbours (when
+/// it has a unit normal, `unit_i`, and feels surface tension); the pair
+/// count.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn sph_terms<M: PairTerms>(
@@ -208,15 +213,15 @@ fn sph_terms<M: PairTerms>(
     scratch: &mut Scratch,
     fill: &mut impl FnMut(usize, &mut Hits),
     acc: &mut [f64x4; 3],
-) -> (ColourField, Curvature, u64) {
+) -> (ColourField, CurvatureMean, u64) {
     let props = &src.phases[a];
-    let (sigma, thr) = (props.surface_tension, props.surface_threshold);
+    let sigma = props.surface_tension;
     let c_a = props.eos.sound_speed();
     let q = src.fluid[a].pos.get(i);
     let cell = src.cells[a].coords(src.grid, i);
     let mut pairs = 0u64;
     let mut colour_field = ColourField::default();
-    let mut curvature = Curvature::default();
+    let mut curvature = CurvatureMean::default();
     // Keeps r above zero in the lanes: the r = 0 terms are masked.
     let tiny = f64x4::splat(1e-24 * src.h2);
     for (k, &b) in src.sph(a).iter().enumerate() {
@@ -240,12 +245,12 @@ fn sph_terms<M: PairTerms>(
             let f = model.pair(si, &nb, c, lanes.d, lanes.r2, r);
             add_pairs(acc, f, &lanes);
         }
-        if own && fp.curvature_csf && sigma > 0.0 {
-            let Some(ni) = unit_i else { continue };
-            src.gather(cell, q, &other.pos, &src.cells[b], |j, d, r2| {
-                if let Some(nj) = unit_normal(other.normal[j], thr) {
-                    let gw = pb.mass * other.inv_density[j] * model.density_grad_factor(r2);
-                    curvature.add(gw, ni, nj, d, r2);
+        if own && fp.curvature_csf && sigma > 0.0 && unit_i.is_some() {
+            src.gather(cell, q, &other.pos, &src.cells[b], |j, _, r2| {
+                if let Some(&kappa) = other.curvature.get(j)
+                    && kappa.is_finite()
+                {
+                    curvature.add(model.density_w(r2), kappa);
                 }
             });
         }

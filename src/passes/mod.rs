@@ -10,6 +10,7 @@ pub mod density;
 pub mod drag;
 pub mod forces;
 pub mod rates;
+pub mod surface;
 pub mod tracer;
 
 use crate::Real;

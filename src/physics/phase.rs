@@ -22,3 +22,10 @@ pub struct PhaseProps {
     /// (`super::hydrostatic`); None where the pair terms carry all of it.
     pub hydrostatic: Option<Real>,
 }
+
+impl PhaseProps {
+    /// The lattice spacing the particles' mass stands for, (m / rho0)^(1/3).
+    pub fn spacing(&self) -> Real {
+        (self.mass / self.rest_density).cbrt()
+    }
+}

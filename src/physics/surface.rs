@@ -4,10 +4,13 @@
 //! * The thesis' form (its eq. 2.20), the thesis scheme: F = -sigma lap(c)
 //!   n / |n| with n = grad c, where |n| exceeds a threshold
 //!   ([`ColourField`], [`ColourField::thesis_force`]).
-//! * The curvature form, wcsph: F = sigma kappa n with kappa = -div(n / |n|),
-//!   from the normals the continuity pass gathers, normalised by the
-//!   kernel's first moment so a truncated kernel is not under-counted
-//!   ([`unit_normal`], [`Curvature`]).
+//! * The curvature form, wcsph: F = 2 sigma kappa n, kappa the mean
+//!   curvature of a paraboloid fitted through the outermost particles
+//!   ([`Cap`], [`SurfaceFit`], [`CurvatureMean`], [`csf_acceleration`]), n
+//!   the colour gradient the continuity pass gathers ([`unit_normal`]).
+//!   It replaced kappa = -div(n / |n|), whose estimate was 1.3-1.45 times
+//!   too large and so noisy at the surface that a drop of low viscosity
+//!   broke up (docs/validation.md).
 //!
 //! Both are forces per unit volume, divided by rho_i for the acceleration.
 
@@ -74,35 +77,187 @@ impl ColourField {
     }
 }
 
-/// The divergence of the unit normals around a surface particle:
-/// div = sum V_j (n_j - n_i) . grad W_ij over the neighbours that have a
-/// unit normal, and the kernel's first moment over the same neighbours.
-#[derive(Clone, Copy, Default)]
-pub struct Curvature {
-    div: Real,
-    moment: Real,
+/// Whether a surface particle is outermost: no particle of its phase lies
+/// more than half a spacing further out along its normal within 1.5
+/// spacings of it sideways (the cap outside it is empty). The outermost
+/// particles carry the surface whose curvature [`SurfaceFit`] measures; a
+/// particle a layer in has one of them above it.
+#[derive(Clone, Copy)]
+pub struct Cap {
+    inward: [Real; 3],
+    depth: Real,
+    lateral2: Real,
+    covered: bool,
 }
 
-impl Curvature {
-    /// Adds neighbour j: `gw` = V_j times the kernel's gradient factor, the
-    /// unit normals `ni` and `nj`, the offset `d` and `r2` = |d|^2.
-    #[inline(always)]
-    pub fn add(&mut self, gw: Real, ni: [Real; 3], nj: [Real; 3], d: [Real; 3], r2: Real) {
-        self.div += gw * ((nj[0] - ni[0]) * d[0] + (nj[1] - ni[1]) * d[1] + (nj[2] - ni[2]) * d[2]);
-        self.moment -= gw * r2 / 3.0;
+impl Cap {
+    /// For a particle of unit normal `inward` (pointing into the fluid) on
+    /// a lattice of `spacing`.
+    pub fn new(inward: [Real; 3], spacing: Real) -> Self {
+        Self {
+            inward,
+            depth: 0.5 * spacing,
+            lateral2: 2.25 * spacing * spacing,
+            covered: false,
+        }
     }
 
-    /// Brackbill's CSF as an acceleration: sigma kappa n / rho_i with
-    /// kappa = -div / moment, `n` the particle's (unnormalised) colour
-    /// normal; None without a moment (no neighbour with a normal).
+    /// Adds a neighbour at offset `d` = x_i - x_j, `r2` = |d|^2.
     #[inline(always)]
-    pub fn force(&self, sigma: Real, n: [Real; 3], rho_i: Real) -> Option<[Real; 3]> {
-        (self.moment > 0.0).then(|| {
-            let kappa = -self.div / self.moment;
-            let k = sigma * kappa / rho_i;
-            [k * n[0], k * n[1], k * n[2]]
-        })
+    pub fn add(&mut self, d: [Real; 3], r2: Real) {
+        // x_j - x_i along the outward normal is d . inward.
+        let out = dot(d, self.inward);
+        if out > self.depth && r2 - out * out < self.lateral2 {
+            self.covered = true;
+        }
     }
+
+    pub fn outermost(&self) -> bool {
+        !self.covered
+    }
+}
+
+/// The mean curvature of the surface through an outermost particle: the
+/// least-squares paraboloid z = A (u^2 + v^2) + B u + C v through the
+/// particle itself and its outermost neighbours, in the particle's tangent
+/// frame (u, v) with z along its inward normal, kernel-weighted; kappa = 4 A
+/// (a sphere of radius R: z = rho^2 / (2 R), kappa = 2 / R). Through the
+/// particle, not beside it: a particle standing out of its neighbours'
+/// surface reads their surface bent away from it, a larger kappa, and is
+/// pulled back, which holds the surface smooth at the particle scale. The
+/// slope terms take up the normal's error.
+#[derive(Clone, Copy)]
+pub struct SurfaceFit {
+    frame: [[Real; 3]; 3],
+    normal: [[Real; 3]; 3],
+    rhs: [Real; 3],
+    count: usize,
+}
+
+impl SurfaceFit {
+    /// The fit around a particle of unit normal `inward`.
+    pub fn new(inward: [Real; 3]) -> Self {
+        let seed = if inward[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let along = dot(seed, inward);
+        let e1 = unit([
+            seed[0] - along * inward[0],
+            seed[1] - along * inward[1],
+            seed[2] - along * inward[2],
+        ]);
+        let e2 = [
+            inward[1] * e1[2] - inward[2] * e1[1],
+            inward[2] * e1[0] - inward[0] * e1[2],
+            inward[0] * e1[1] - inward[1] * e1[0],
+        ];
+        Self {
+            frame: [e1, e2, inward],
+            normal: [[0.0; 3]; 3],
+            rhs: [0.0; 3],
+            count: 0,
+        }
+    }
+
+    /// Adds an outermost neighbour of weight `w` at offset `d` = x_i - x_j.
+    #[inline(always)]
+    pub fn add(&mut self, w: Real, d: [Real; 3]) {
+        let o = [-d[0], -d[1], -d[2]];
+        let [u, v, z] = self.frame.map(|e| dot(o, e));
+        let f = [u * u + v * v, u, v];
+        for r in 0..3 {
+            for c in 0..3 {
+                self.normal[r][c] += w * f[r] * f[c];
+            }
+            self.rhs[r] += w * f[r] * z;
+        }
+        self.count += 1;
+    }
+
+    /// The curvature of the fluid's surface, half a spacing outside the
+    /// outermost particles' centres (a sphere of radius R through the
+    /// centres bounds a drop of R + spacing / 2): kappa / (1 + kappa
+    /// spacing / 4), within +-1 / h: the force is spread over the kernel,
+    /// which resolves no surface bent tighter than its own diameter
+    /// (kappa = 2 / R, R = 2 h). Without the bound a cube's corners and a
+    /// drop's roughest particles read curvatures of order 1 / dx and are
+    /// flung off (docs/validation.md). None with fewer than four
+    /// neighbours (three unknowns) or a singular fit.
+    pub fn curvature(&self, spacing: Real, h: Real) -> Option<Real> {
+        if self.count < 4 {
+            return None;
+        }
+        let a = solve3(self.normal, self.rhs)?[0];
+        let kappa = 4.0 * a;
+        let scaled = 1.0 + kappa * spacing / 4.0;
+        (scaled > 0.0).then(|| (kappa / scaled).clamp(-1.0 / h, 1.0 / h))
+    }
+}
+
+/// The kernel-weighted mean of the outermost neighbours' curvatures, for a
+/// surface particle a layer in (it has none of its own).
+#[derive(Clone, Copy, Default)]
+pub struct CurvatureMean {
+    weight: Real,
+    sum: Real,
+}
+
+impl CurvatureMean {
+    #[inline(always)]
+    pub fn add(&mut self, w: Real, kappa: Real) {
+        self.weight += w;
+        self.sum += w * kappa;
+    }
+
+    pub fn mean(&self) -> Option<Real> {
+        (self.weight > 0.0).then(|| self.sum / self.weight)
+    }
+}
+
+/// Brackbill's CSF as an acceleration, 2 sigma kappa n / rho_i, `n` the
+/// colour gradient (pointing into the fluid). The factor 2: at a free
+/// surface the colour jump is smoothed over a kernel's width on both sides,
+/// but only the liquid's side has particles, and the gradient's integral
+/// over that side is 1/2 (0.489 on a cubic lattice at h = 2.6 dx).
+#[inline(always)]
+pub fn csf_acceleration(sigma: Real, kappa: Real, n: [Real; 3], rho_i: Real) -> [Real; 3] {
+    let k = 2.0 * sigma * kappa / rho_i;
+    [k * n[0], k * n[1], k * n[2]]
+}
+
+#[inline(always)]
+fn dot(a: [Real; 3], b: [Real; 3]) -> Real {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn unit(v: [Real; 3]) -> [Real; 3] {
+    let m = dot(v, v).sqrt();
+    [v[0] / m, v[1] / m, v[2] / m]
+}
+
+/// Cramer's rule; None where the system is singular.
+fn solve3(m: [[Real; 3]; 3], b: [Real; 3]) -> Option<[Real; 3]> {
+    let det = |m: [[Real; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(m);
+    let scale = m[0][0] * m[1][1] * m[2][2];
+    if d.is_nan() || d.abs() <= 1e-12 * scale.abs() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut mk = m;
+        for r in 0..3 {
+            mk[r][k] = b[r];
+        }
+        *xk = det(mk) / d;
+    }
+    Some(x)
 }
 
 #[cfg(test)]
@@ -110,49 +265,111 @@ mod tests {
     use super::*;
     use crate::physics::kernels::WendlandC2;
 
-    /// kappa R / 2 at distance `at` from the centre of a sphere of radius
-    /// `radius` sampled on a lattice of `dx` (h = 2.5 dx), with the exact
-    /// unit normals n = -x / |x| (whose divergence is -2 / r).
-    fn curvature_ratio(radius: Real, at: Real, dx: Real) -> Real {
-        let h = 2.5 * dx;
+    /// A relaxed drop of radius `radius` (spacing 1): three shells of
+    /// Fibonacci points, one a spacing apart, each a spacing from the next,
+    /// the outermost half a spacing inside the surface.
+    fn shells(radius: Real) -> Vec<[Real; 3]> {
+        let golden = std::f64::consts::PI * (3.0 - 5.0f64.sqrt());
+        let mut points = vec![];
+        for layer in 0..3 {
+            let r = radius - 0.5 - layer as Real;
+            let n = (4.0 * std::f64::consts::PI * r * r).round() as usize;
+            for k in 0..n {
+                let z = 1.0 - (2 * k + 1) as Real / n as Real;
+                let s = (1.0 - z * z).sqrt();
+                let phi = golden * k as Real;
+                points.push([r * s * phi.cos(), r * s * phi.sin(), r * z]);
+            }
+        }
+        points
+    }
+
+    fn offset(a: [Real; 3], b: [Real; 3]) -> [Real; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+
+    /// Which of `points` are outermost with the inward normals `normals`,
+    /// and the fitted curvature of those (h = 2.6 spacings, Wendland).
+    fn fitted(points: &[[Real; 3]], normals: &[[Real; 3]]) -> Vec<Option<Real>> {
+        let h = 2.6;
         let k = WendlandC2::new(h);
-        let ni = [-1.0, 0.0, 0.0];
-        let mut c = Curvature::default();
-        let n = (h / dx).ceil() as i64;
-        for i in -n..=n {
-            for j in -n..=n {
-                for l in -n..=n {
-                    let x = [at + i as Real * dx, j as Real * dx, l as Real * dx];
-                    let r = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
-                    let d = [at - x[0], -x[1], -x[2]];
-                    let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                    if r > radius || r2 >= h * h {
-                        continue;
-                    }
-                    let nj = [-x[0] / r, -x[1] / r, -x[2] / r];
-                    c.add(dx.powi(3) * k.grad_factor_r(r2.sqrt()), ni, nj, d, r2);
+        let near = |i: usize| {
+            (0..points.len())
+                .filter(move |&j| j != i)
+                .filter_map(move |j| {
+                    let d = offset(points[i], points[j]);
+                    let r2 = dot(d, d);
+                    (r2 < h * h).then_some((j, d, r2))
+                })
+        };
+        let outermost: Vec<bool> = (0..points.len())
+            .map(|i| {
+                let mut cap = Cap::new(normals[i], 1.0);
+                near(i).for_each(|(_, d, r2)| cap.add(d, r2));
+                cap.outermost()
+            })
+            .collect();
+        (0..points.len())
+            .map(|i| {
+                outermost[i].then(|| {
+                    let mut fit = SurfaceFit::new(normals[i]);
+                    near(i)
+                        .filter(|&(j, _, _)| outermost[j])
+                        .for_each(|(_, d, r2)| fit.add(k.w_r(r2.sqrt()), d));
+                    fit.curvature(1.0, h)
+                })?
+            })
+            .collect()
+    }
+
+    /// A relaxed drop of 10 spacings' radius (the issue's) with its exact
+    /// normals: every point of its outer shell is outermost, and the
+    /// fitted curvature is the sphere's, 2 / R, within 5 % at each of them.
+    #[test]
+    fn the_fit_through_a_drops_outermost_points_reads_two_over_its_radius() {
+        let radius = 10.0;
+        let points = shells(radius);
+        let normals: Vec<_> = points
+            .iter()
+            .map(|p| {
+                let r = dot(*p, *p).sqrt();
+                [-p[0] / r, -p[1] / r, -p[2] / r]
+            })
+            .collect();
+        let outer = (4.0 * std::f64::consts::PI * 9.5f64 * 9.5).round() as usize;
+        let kappas = fitted(&points, &normals);
+        assert!(kappas[..outer].iter().all(|k| k.is_some()));
+        assert!(kappas[outer..].iter().all(|k| k.is_none()));
+        for k in kappas.into_iter().flatten() {
+            let ratio = k * radius / 2.0;
+            assert!((ratio - 1.0).abs() < 0.05, "kappa R / 2 = {ratio}");
+        }
+    }
+
+    /// A flat lattice face: only its top layer is outermost, and it reads
+    /// no curvature; its centre particle lifted by a fifth of a spacing
+    /// reads a positive one (pulled back in) and its neighbours a negative.
+    #[test]
+    fn a_flat_face_is_flat_and_a_lifted_particle_is_pulled_back() {
+        let mut points = vec![];
+        for i in -4..=4 {
+            for j in -4..=4 {
+                for k in -3..=0 {
+                    points.push([i as Real, j as Real, k as Real]);
                 }
             }
         }
-        // sigma = rho = 1: the acceleration along the normal is kappa.
-        -c.force(1.0, ni, 1.0).unwrap()[0] * at / 2.0
-    }
-
-    /// Inside, with the whole kernel in the fluid, the estimate is the
-    /// curvature of the normal field, 2 / r.
-    #[test]
-    fn the_curvature_of_spherical_normals_is_two_over_the_radius() {
-        let ratio = curvature_ratio(0.1, 0.05, 0.002);
-        assert!((ratio - 1.0).abs() < 0.01, "kappa r / 2 = {ratio}");
-    }
-
-    /// At the surface of the sphere itself (half the kernel outside) the
-    /// normalised divergence misses: the interface issue's drop.
-    #[test]
-    #[ignore = "known miss: at a sphere's surface (R = 20 h) the curvature estimate is 0.69 of 2 / R"]
-    fn the_curvature_at_a_spheres_surface_is_two_over_its_radius() {
-        let ratio = curvature_ratio(0.1, 0.1, 0.002);
-        assert!((ratio - 1.0).abs() < 0.05, "kappa R / 2 = {ratio}");
+        let down = vec![[0.0, 0.0, -1.0]; points.len()];
+        let centre = points.iter().position(|p| *p == [0.0, 0.0, 0.0]).unwrap();
+        let beside = points.iter().position(|p| *p == [1.0, 0.0, 0.0]).unwrap();
+        let below = points.iter().position(|p| *p == [0.0, 0.0, -1.0]).unwrap();
+        let flat = fitted(&points, &down);
+        assert!(flat[centre].unwrap().abs() < 1e-9);
+        assert!(flat[below].is_none(), "a layer in is not outermost");
+        points[centre][2] = 0.2;
+        let lifted = fitted(&points, &down);
+        assert!(lifted[centre].unwrap() > 0.1, "{:?}", lifted[centre]);
+        assert!(lifted[beside].unwrap() < 0.0, "{:?}", lifted[beside]);
     }
 
     #[test]

@@ -160,6 +160,9 @@ impl TimeScheme for Wcsph {
         w.refresh_halo();
         w.split_hydrostatic();
         let t2 = Instant::now();
+        if self.force.curvature_csf {
+            w.surface_curvature(&self.pairs);
+        }
         let fp = ForceParams {
             need_colour: w.work.need_colour,
             ..self.force

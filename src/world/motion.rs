@@ -10,6 +10,7 @@ use crate::passes::buoyancy::{Lift, Release, buoyancy_pass, release_pass};
 use crate::passes::contacts::top_speed;
 use crate::passes::drag::{drag_pass, reaction_pass};
 use crate::passes::forces::{ForceParams, force_pass};
+use crate::passes::surface::{curvature_pass, outermost_pass};
 use crate::passes::tracer::{diffusion_pass, diffusivity_pass};
 use crate::physics::buoyancy::{Immersion, hand_over};
 use crate::physics::drag::BubbleDrag;
@@ -105,6 +106,28 @@ impl World {
             self.state.fluid[a].surface = surface;
         }
         pairs
+    }
+
+    /// The curvature CSF's surface pass (`crate::passes::surface`): each
+    /// phase with surface tension marks its outermost particles, then fits
+    /// the surface's curvature through them; the halo copies take their
+    /// owners' flags before the fit and their curvatures after it.
+    pub fn surface_curvature(&mut self, model: &impl PairTerms) {
+        for a in 0..self.state.fluid.len() {
+            if self.setup.props[a].surface_tension <= 0.0 {
+                continue;
+            }
+            let n = self.state.fluid[a].len();
+            let mut outermost = vec![false; n];
+            outermost_pass(&self.sets(), a, &mut outermost);
+            self.refresh_copies(a, &mut outermost);
+            let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature);
+            kappa.resize(n, Real::NAN);
+            curvature_pass(model, &self.sets(), a, &outermost, &mut kappa);
+
+            self.refresh_copies(a, &mut kappa);
+            self.state.fluid[a].curvature = kappa;
+        }
     }
 
     /// The neighbour search: each phase's cell list, its particle arrays

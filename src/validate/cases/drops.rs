@@ -102,7 +102,15 @@ pub struct DropOscillation {
 /// The drop of [`drop_oscillation`] and its equal-volume radius and
 /// Rayleigh period.
 pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), RunFailure> {
-    let (rho, sigma, r, eps) = (1000.0f64, 1.0f64, 0.05f64, 0.1f64);
+    let (_, _, rayleigh) = lattice_drop(0.0, 1.0)?;
+    lattice_drop(0.1, periods * rayleigh)
+}
+
+/// The drop of [`drop_case`] released as an ellipsoid of elongation `eps`
+/// (0: a sphere) for `end` seconds; its equal-volume radius and Rayleigh
+/// period.
+fn lattice_drop(eps: f64, end: f64) -> Result<(Case, f64, f64), RunFailure> {
+    let (rho, sigma, r) = (1000.0f64, 1.0f64, 0.05f64);
     let dx = r / 10.0;
     let ax = [
         r * (1.0 + eps),
@@ -127,7 +135,6 @@ pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), RunFailure> {
     // The lattice's volume, count dx^3, sets the radius the drop relaxes to.
     let radius = (count as f64 * dx.powi(3) * 3.0 / (4.0 * PI)).cbrt();
     let rayleigh_period = 2.0 * PI / (8.0 * sigma / (rho * radius.powi(3))).sqrt();
-    let end = periods * rayleigh_period;
     let dir = std::env::temp_dir().join(format!(
         "sphdem-validate-drop-{}-{:?}",
         std::process::id(),
@@ -203,5 +210,69 @@ pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, RunFailure> {
         period,
         history,
         crossings,
+    })
+}
+
+/// The drop of [`drop_case`] released at rest as a lattice sphere, run for
+/// a number of capillary times t_c = sqrt(rho R^3 / sigma).
+pub struct DropAtRest {
+    pub radius: f64,
+    pub capillary_time: f64,
+    /// 2 sigma / R.
+    pub laplace: f64,
+    /// (t / t_c, kinetic energy, mean pressure within R / 2 of the
+    /// centroid, particles beyond 1.5 R) every t_c / 4.
+    pub samples: Vec<(f64, f64, f64, usize)>,
+    pub particles: usize,
+    pub remaining: usize,
+}
+
+pub fn drop_at_rest(capillary_times: f64) -> Result<DropAtRest, RunFailure> {
+    let (rho, sigma) = (1000.0, 1.0);
+    let (_, radius, _) = lattice_drop(0.0, 1.0)?;
+    let capillary_time = (rho * radius.powi(3) / sigma).sqrt();
+    let (case, _, _) = lattice_drop(0.0, capillary_times * capillary_time)?;
+    let end = case.simulation.end_time;
+    let mut sim = Simulation::new(case);
+    let particles = sim.state.fluid[0].len();
+    let sample = |sim: &Simulation| {
+        let f = &sim.state.fluid[0];
+        let c = centroid(sim);
+        let (mut inside, mut sum, mut out) = (0usize, 0.0, 0usize);
+        for i in 0..f.len() {
+            let p = f.pos.get(i);
+            let r = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt();
+            if r < 0.5 * radius {
+                inside += 1;
+                sum += f.pressure[i];
+            }
+            if r > 1.5 * radius {
+                out += 1;
+            }
+        }
+        let energy = sim.kinetic_energy().iter().sum::<f64>();
+        (
+            sim.state.time / capillary_time,
+            energy,
+            sum / inside.max(1) as f64,
+            out,
+        )
+    };
+    let mut samples = vec![];
+    let mut next = 0.25 * capillary_time;
+    while sim.state.time < end {
+        step(&mut sim)?;
+        if sim.state.time >= next {
+            next += 0.25 * capillary_time;
+            samples.push(sample(&sim));
+        }
+    }
+    Ok(DropAtRest {
+        radius,
+        capillary_time,
+        laplace: 2.0 * sigma / radius,
+        samples,
+        particles,
+        remaining: sim.state.fluid[0].len(),
     })
 }

@@ -1,0 +1,75 @@
+//! The surface pass of the curvature CSF (wcsph): which surface particles
+//! are outermost, then the curvature of the surface through each of them
+//! (`crate::physics::surface`). The force pass reads it; a surface particle
+//! a layer in takes its outermost neighbours' mean.
+
+use super::ParticleSets;
+use crate::Real;
+use crate::physics::pair::PairTerms;
+use crate::physics::surface::{Cap, SurfaceFit, unit_normal};
+use rayon::prelude::*;
+
+/// Whether each particle of phase `a` is outermost (a unit normal and an
+/// empty cap outside it); halo copies are left to their owners.
+pub fn outermost_pass(src: &ParticleSets, a: usize, out: &mut [bool]) {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    let spacing = props.spacing();
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, flag)| {
+            if src.is_copy(a, i) {
+                return;
+            }
+            *flag = unit_normal(me.normal[i], props.surface_threshold).is_some_and(|inward| {
+                let mut cap = Cap::new(inward, spacing);
+                let cell = src.cells[a].coords(src.grid, i);
+                src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |_, d, r2| {
+                    cap.add(d, r2)
+                });
+                cap.outermost()
+            });
+        });
+}
+
+/// The surface curvature at each outermost particle of phase `a`
+/// (`outermost`, the copies' flags from their owners), from the fit
+/// through its outermost neighbours; NaN elsewhere or where the fit has
+/// too few of them.
+pub fn curvature_pass<M: PairTerms>(
+    model: &M,
+    src: &ParticleSets,
+    a: usize,
+    outermost: &[bool],
+    out: &mut [Real],
+) {
+    let me = &src.fluid[a];
+    let props = &src.phases[a];
+    let spacing = props.spacing();
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, kappa)| {
+            if src.is_copy(a, i) {
+                return;
+            }
+            *kappa = Real::NAN;
+            if !outermost[i] {
+                return;
+            }
+            let Some(inward) = unit_normal(me.normal[i], props.surface_threshold) else {
+                return;
+            };
+            let mut fit = SurfaceFit::new(inward);
+            let cell = src.cells[a].coords(src.grid, i);
+            src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |j, d, r2| {
+                if j != i && outermost[j] {
+                    fit.add(model.density_w(r2), d);
+                }
+            });
+            if let Some(k) = fit.curvature(spacing, src.h) {
+                *kappa = k;
+            }
+        });
+}
