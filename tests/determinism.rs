@@ -4,11 +4,16 @@ mod common;
 use sphdem::case::TracerCfg;
 use sphdem::simulation::Simulation;
 
-fn run(threads: usize, scheme: &str, split: bool) -> Simulation {
-    let pool = rayon::ThreadPoolBuilder::new()
+/// A pool of `threads` workers to run a case in.
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .unwrap();
+        .unwrap()
+}
+
+fn run(threads: usize, scheme: &str, split: bool) -> Simulation {
+    let pool = pool(threads);
     pool.install(|| {
         let mut case = common::example(
             "dam-break",
@@ -65,10 +70,7 @@ fn results_do_not_depend_on_the_thread_count() {
 #[test]
 fn a_drop_under_surface_tension_does_not_depend_on_the_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = pool(threads);
         pool.install(|| {
             let case = common::example("droplet", &["block.0.max=[0.05, 0.05, 0.05]"]);
             let mut sim = Simulation::new(case);
@@ -87,10 +89,7 @@ fn a_drop_under_surface_tension_does_not_depend_on_the_thread_count() {
 /// Water under a gas jet: contact sub-steps, buoyancy and seeding in play.
 fn run_jet(threads: usize, scheme: &str) -> (Simulation, usize) {
     let text = common::jet_case(scheme, "end_time = 1.0\noutput_interval = 1.0\ndt = 1.5e-4");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
+    let pool = pool(threads);
     pool.install(|| {
         let mut sim = Simulation::new(common::case(&text));
         let mut substeps = 0;
@@ -163,10 +162,7 @@ max = [0.1, 0.1, 0.2]
 open_top = true
 "#;
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = pool(threads);
         pool.install(|| {
             let mut sim = Simulation::new(common::case(text));
             for _ in 0..100 {

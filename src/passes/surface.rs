@@ -15,22 +15,16 @@ pub fn outermost_pass(src: &ParticleSets, a: usize, out: &mut [bool]) {
     let me = &src.fluid[a];
     let props = &src.phases[a];
     let spacing = props.spacing();
-    out.par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, flag)| {
-            if src.is_copy(a, i) {
-                return;
-            }
-            *flag = unit_normal(me.normal[i], props.surface_threshold).is_some_and(|inward| {
-                let mut cap = Cap::new(inward, spacing);
-                let cell = src.cells[a].coords(src.grid, i);
-                src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |_, d, r2| {
-                    cap.add(d, r2)
-                });
-                cap.outermost()
+    for_each_owned(src, a, out, |i, flag| {
+        *flag = unit_normal(me.normal[i], props.surface_threshold).is_some_and(|inward| {
+            let mut cap = Cap::new(inward, spacing);
+            let cell = src.cells[a].coords(src.grid, i);
+            src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |_, d, r2| {
+                cap.add(d, r2)
             });
+            cap.outermost()
         });
+    });
 }
 
 /// The surface curvature at each outermost particle of phase `a`
@@ -47,29 +41,41 @@ pub fn curvature_pass<M: PairTerms>(
     let me = &src.fluid[a];
     let props = &src.phases[a];
     let spacing = props.spacing();
+    for_each_owned(src, a, out, |i, kappa| {
+        *kappa = Real::NAN;
+        if !outermost[i] {
+            return;
+        }
+        let Some(inward) = unit_normal(me.normal[i], props.surface_threshold) else {
+            return;
+        };
+        let mut fit = SurfaceFit::new(inward);
+        let cell = src.cells[a].coords(src.grid, i);
+        src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |j, d, r2| {
+            if j != i && outermost[j] {
+                fit.add(model.density_w(r2), d);
+            }
+        });
+        if let Some(k) = fit.curvature(spacing, src.h) {
+            *kappa = k;
+        }
+    });
+}
+
+/// `f(i, out[i])` for each particle of phase `a` it owns, in parallel;
+/// the halo's copies are left to their owners.
+fn for_each_owned<T: Send>(
+    src: &ParticleSets,
+    a: usize,
+    out: &mut [T],
+    f: impl Fn(usize, &mut T) + Sync + Send,
+) {
     out.par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, kappa)| {
-            if src.is_copy(a, i) {
-                return;
-            }
-            *kappa = Real::NAN;
-            if !outermost[i] {
-                return;
-            }
-            let Some(inward) = unit_normal(me.normal[i], props.surface_threshold) else {
-                return;
-            };
-            let mut fit = SurfaceFit::new(inward);
-            let cell = src.cells[a].coords(src.grid, i);
-            src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |j, d, r2| {
-                if j != i && outermost[j] {
-                    fit.add(model.density_w(r2), d);
-                }
-            });
-            if let Some(k) = fit.curvature(spacing, src.h) {
-                *kappa = k;
+        .for_each(|(i, v)| {
+            if !src.is_copy(a, i) {
+                f(i, v)
             }
         });
 }
