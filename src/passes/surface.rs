@@ -10,14 +10,15 @@ use crate::physics::surface::{Cap, SurfaceFit, unit_normal};
 use rayon::prelude::*;
 
 /// Whether each particle of phase `a` is outermost (a unit normal and an
-/// empty cap outside it); halo copies are left to their owners.
-pub fn outermost_pass(src: &ParticleSets, a: usize, out: &mut [bool]) {
+/// empty cap outside it, `depth` and `width` in spacings); halo copies are
+/// left to their owners.
+pub fn outermost_pass(src: &ParticleSets, a: usize, depth: Real, width: Real, out: &mut [bool]) {
     let me = &src.fluid[a];
     let props = &src.phases[a];
-    let spacing = props.spacing();
+    let (depth, width) = (depth * props.spacing(), width * props.spacing());
     for_each_owned(src, a, out, |i, flag| {
         *flag = unit_normal(me.normal[i], props.surface_threshold).is_some_and(|inward| {
-            let mut cap = Cap::new(inward, spacing);
+            let mut cap = Cap::new(inward, depth, width);
             let cell = src.cells[a].coords(src.grid, i);
             src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |_, d, r2| {
                 cap.add(d, r2)
@@ -29,13 +30,14 @@ pub fn outermost_pass(src: &ParticleSets, a: usize, out: &mut [bool]) {
 
 /// The surface curvature at each outermost particle of phase `a`
 /// (`outermost`, the copies' flags from their owners), from the fit
-/// through its outermost neighbours; NaN elsewhere or where the fit has
-/// too few of them.
+/// through its outermost neighbours, within +-`bound`; NaN elsewhere or
+/// where the fit has too few of them.
 pub fn curvature_pass<M: PairTerms>(
     model: &M,
     src: &ParticleSets,
     a: usize,
     outermost: &[bool],
+    bound: Real,
     out: &mut [Real],
 ) {
     let me = &src.fluid[a];
@@ -56,7 +58,7 @@ pub fn curvature_pass<M: PairTerms>(
                 fit.add(model.density_w(r2), d);
             }
         });
-        if let Some(k) = fit.curvature(spacing, src.h) {
+        if let Some(k) = fit.curvature(spacing, bound) {
             *kappa = k;
         }
     });

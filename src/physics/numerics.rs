@@ -77,6 +77,19 @@ pub struct Numerics {
     /// normals of the whole surface band. Defaults 0.5 and 0.25.
     pub surface_threshold_thesis: Real,
     pub surface_threshold_wcsph: Real,
+    /// The curvature CSF (wcsph): a surface particle is outermost when no
+    /// particle of its phase lies more than `outermost_depth` spacings
+    /// further out along its normal within `outermost_width` spacings of it
+    /// sideways (the next layer of a lattice lies a spacing in, its
+    /// diagonal neighbour 1.41 spacings aside). Defaults 0.5 and 1.5.
+    pub outermost_depth: Real,
+    pub outermost_width: Real,
+    /// The curvature fitted through the outermost particles is bounded by
+    /// this over h: the force is spread over the kernel, which resolves no
+    /// surface bent tighter than its own diameter (kappa = 2 / R, R = 2 h).
+    /// Without it a cube's corners are flung off (docs/validation.md: at
+    /// 2 / h they still are). Default 1.
+    pub curvature_bound: Real,
     /// A particle faster than this many times the largest of the sound
     /// speeds and sqrt(2 |g| domain height) stops the run as unstable
     /// (unless `simulation.max_speed` says otherwise). Default 10.
@@ -107,6 +120,9 @@ impl Default for Numerics {
             viscous_guard: 0.01,
             surface_threshold_thesis: 0.5,
             surface_threshold_wcsph: 0.25,
+            outermost_depth: 0.5,
+            outermost_width: 1.5,
+            curvature_bound: 1.0,
             max_speed_factor: 10.0,
             loss_fraction: 0.1,
             loss_min: 100,

@@ -78,8 +78,9 @@ impl ColourField {
 }
 
 /// Whether a surface particle is outermost: no particle of its phase lies
-/// more than half a spacing further out along its normal within 1.5
-/// spacings of it sideways (the cap outside it is empty). The outermost
+/// more than a depth further out along its normal within a width of it
+/// sideways (the cap outside it is empty; `Numerics::outermost_depth` and
+/// `outermost_width`, in spacings). The outermost
 /// particles carry the surface whose curvature [`SurfaceFit`] measures; a
 /// particle a layer in has one of them above it.
 #[derive(Clone, Copy)]
@@ -91,13 +92,13 @@ pub struct Cap {
 }
 
 impl Cap {
-    /// For a particle of unit normal `inward` (pointing into the fluid) on
-    /// a lattice of `spacing`.
-    pub fn new(inward: [Real; 3], spacing: Real) -> Self {
+    /// For a particle of unit normal `inward` (pointing into the fluid):
+    /// the cap `depth` deep and `width` wide (lengths).
+    pub fn new(inward: [Real; 3], depth: Real, width: Real) -> Self {
         Self {
             inward,
-            depth: 0.5 * spacing,
-            lateral2: 2.25 * spacing * spacing,
+            depth,
+            lateral2: width * width,
             covered: false,
         }
     }
@@ -179,20 +180,18 @@ impl SurfaceFit {
     /// The curvature of the fluid's surface, half a spacing outside the
     /// outermost particles' centres (a sphere of radius R through the
     /// centres bounds a drop of R + spacing / 2): kappa / (1 + kappa
-    /// spacing / 4), within +-1 / h: the force is spread over the kernel,
-    /// which resolves no surface bent tighter than its own diameter
-    /// (kappa = 2 / R, R = 2 h). Without the bound a cube's corners and a
-    /// drop's roughest particles read curvatures of order 1 / dx and are
-    /// flung off (docs/validation.md). None with fewer than four
-    /// neighbours (three unknowns) or a singular fit.
-    pub fn curvature(&self, spacing: Real, h: Real) -> Option<Real> {
+    /// spacing / 4), within +-`bound` (`Numerics::curvature_bound` / h:
+    /// without it a cube's corners and a drop's roughest particles read
+    /// curvatures of order 1 / dx and are flung off). None with fewer than
+    /// four neighbours (three unknowns) or a singular fit.
+    pub fn curvature(&self, spacing: Real, bound: Real) -> Option<Real> {
         if self.count < 4 {
             return None;
         }
         let a = solve3(self.normal, self.rhs)?[0];
         let kappa = 4.0 * a;
         let scaled = 1.0 + kappa * spacing / 4.0;
-        (scaled > 0.0).then(|| (kappa / scaled).clamp(-1.0 / h, 1.0 / h))
+        (scaled > 0.0).then(|| (kappa / scaled).clamp(-bound, bound))
     }
 }
 
@@ -304,7 +303,7 @@ mod tests {
         };
         let outermost: Vec<bool> = (0..points.len())
             .map(|i| {
-                let mut cap = Cap::new(normals[i], 1.0);
+                let mut cap = Cap::new(normals[i], 0.5, 1.5);
                 near(i).for_each(|(_, d, r2)| cap.add(d, r2));
                 cap.outermost()
             })
@@ -316,7 +315,7 @@ mod tests {
                     near(i)
                         .filter(|&(j, _, _)| outermost[j])
                         .for_each(|(_, d, r2)| fit.add(k.w_r(r2.sqrt()), d));
-                    fit.curvature(1.0, h)
+                    fit.curvature(1.0, 1.0 / h)
                 })?
             })
             .collect()

@@ -119,11 +119,14 @@ impl World {
             }
             let n = self.state.fluid[a].len();
             let mut outermost = vec![false; n];
-            outermost_pass(&self.sets(), a, &mut outermost);
+            let nu = &self.setup.numerics;
+            let (depth, width) = (nu.outermost_depth, nu.outermost_width);
+            let bound = nu.curvature_bound / self.case.kernel.h;
+            outermost_pass(&self.sets(), a, depth, width, &mut outermost);
             self.refresh_copies(a, &mut outermost);
             let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature);
             kappa.resize(n, Real::NAN);
-            curvature_pass(model, &self.sets(), a, &outermost, &mut kappa);
+            curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa);
 
             self.refresh_copies(a, &mut kappa);
             self.state.fluid[a].curvature = kappa;

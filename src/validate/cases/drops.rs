@@ -102,14 +102,14 @@ pub struct DropOscillation {
 /// The drop of [`drop_oscillation`] and its equal-volume radius and
 /// Rayleigh period.
 pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), RunFailure> {
-    let (_, _, rayleigh) = lattice_drop(0.0, 1.0)?;
-    lattice_drop(0.1, periods * rayleigh)
+    let (_, _, rayleigh) = lattice_drop(0.0, 1.0, 3.0)?;
+    lattice_drop(0.1, periods * rayleigh, 3.0)
 }
 
 /// The drop of [`drop_case`] released as an ellipsoid of elongation `eps`
-/// (0: a sphere) for `end` seconds; its equal-volume radius and Rayleigh
-/// period.
-fn lattice_drop(eps: f64, end: f64) -> Result<(Case, f64, f64), RunFailure> {
+/// (0: a sphere) for `end` seconds at the Tait sound speed `sound_speed`;
+/// its equal-volume radius and Rayleigh period.
+fn lattice_drop(eps: f64, end: f64, sound_speed: f64) -> Result<(Case, f64, f64), RunFailure> {
     let (rho, sigma, r) = (1000.0f64, 1.0f64, 0.05f64);
     let dx = r / 10.0;
     let ax = [
@@ -157,7 +157,7 @@ max = [0.2, 0.2, 0.2]
 name = "liquid"
 rest_density = {rho}
 spacing = {dx}
-sound_speed = 3.0
+sound_speed = {sound_speed}
 viscosity = 0.1
 surface_tension = {sigma}
 [[initial]]
@@ -214,7 +214,8 @@ pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, RunFailure> {
 }
 
 /// The drop of [`drop_case`] released at rest as a lattice sphere, run for
-/// a number of capillary times t_c = sqrt(rho R^3 / sigma).
+/// a number of capillary times t_c = sqrt(rho R^3 / sigma) at a Tait sound
+/// speed.
 pub struct DropAtRest {
     pub radius: f64,
     pub capillary_time: f64,
@@ -227,11 +228,11 @@ pub struct DropAtRest {
     pub remaining: usize,
 }
 
-pub fn drop_at_rest(capillary_times: f64) -> Result<DropAtRest, RunFailure> {
+pub fn drop_at_rest(capillary_times: f64, sound_speed: f64) -> Result<DropAtRest, RunFailure> {
     let (rho, sigma) = (1000.0, 1.0);
-    let (_, radius, _) = lattice_drop(0.0, 1.0)?;
+    let (_, radius, _) = lattice_drop(0.0, 1.0, sound_speed)?;
     let capillary_time = (rho * radius.powi(3) / sigma).sqrt();
-    let (case, _, _) = lattice_drop(0.0, capillary_times * capillary_time)?;
+    let (case, _, _) = lattice_drop(0.0, capillary_times * capillary_time, sound_speed)?;
     let end = case.simulation.end_time;
     let mut sim = Simulation::new(case);
     let particles = sim.state.fluid[0].len();
