@@ -127,7 +127,6 @@ impl World {
             let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature);
             kappa.resize(n, Real::NAN);
             curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa);
-
             self.refresh_copies(a, &mut kappa);
             self.state.fluid[a].curvature = kappa;
         }
