@@ -384,6 +384,44 @@ fn init_lists_examples_and_check_reports_limits() {
     assert!(text.contains("warning: the run would take about"), "{text}");
 }
 
+/// `check` warns of a surface tension outside the range where the
+/// curvature CSF was measured to hold a drop (docs/validation.md, "Where
+/// the curvature CSF holds"), naming the number and the way in; inside it
+/// (the example as shipped: h = 3 dx, mu = 0.4 Pa s, c0 = 3 m/s) it says
+/// nothing of it.
+#[test]
+fn check_warns_of_a_surface_tension_outside_its_measured_range() {
+    let dir = tempdir("surface-range");
+    assert!(sphdem(&["init", "droplet", "."], &dir).status.success());
+    let check = |sets: &[&str]| {
+        let mut args = vec!["check", "droplet.toml"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = sphdem(&args, &dir);
+        assert!(o.status.success());
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let inside = check(&[]);
+    assert!(!inside.contains("measured to hold a drop"), "{inside}");
+    // h = 2.5 dx, mu / sqrt(1000 * 1 * 0.005) = 0.013, 1000 * 1.5^2 *
+    // 0.005 / 1 = 11.
+    let outside = check(&[
+        "kernel.h=0.0125",
+        "phase.0.viscosity=0.03",
+        "phase.0.sound_speed=1.5",
+    ]);
+    for want in [
+        "kernel.h = 2.50 spacings is below the 3",
+        "mu / sqrt(rho sigma dx) = 0.013, below the 0.028",
+        "a spacing of 1.148e-3 m or less, or a viscosity of 6.261e-2 Pa s or more",
+        "rho c0^2 dx / sigma = 11, below the 45",
+        "3.000 m/s or more",
+    ] {
+        assert!(outside.contains(want), "check warns `{want}`: {outside}");
+    }
+}
+
 #[test]
 fn an_exploding_run_stops_with_exit_3_and_a_diagnosis() {
     let dir = tempdir("unstable");

@@ -3,7 +3,8 @@
 //! sphere (thesis section 2.5), issue 16 item 2.
 //!
 //! The `droplet` example (a 0.1 m cube of 20^3 particles, sigma = 1 N/m,
-//! mu = 4 Pa s, Tait c0 = 3 m/s) run with `scheme = "thesis"`. Measured
+//! Tait c0 = 3 m/s) run with `scheme = "thesis"` at its parameters until
+//! stop 38, h = 2.5 dx and mu = 4 Pa s. Measured
 //! over 1.5 s: the cube rounds within 0.25 s (99th-percentile radius 1.20
 //! -> 0.985 of the equal-volume R) but never settles: the radius swings
 //! between 1.03 and 1.15 R to the end, the RMS speed grows from 0.01 to
@@ -24,7 +25,11 @@ const SIDE: f64 = 0.1;
 fn thesis_droplet() -> Simulation {
     Simulation::new(common::example(
         "droplet",
-        &["simulation.scheme=\"thesis\""],
+        &[
+            "simulation.scheme=\"thesis\"",
+            "kernel.h=0.0125",
+            "phase.0.viscosity=4.0",
+        ],
     ))
 }
 

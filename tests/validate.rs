@@ -69,10 +69,10 @@ fn droplet_cube_relaxes_to_a_sphere() {
     assert_case("droplet");
 }
 
-/// A prolate drop oscillates at Rayleigh's mode-2 period (within 10 %):
-/// 5.8 % long since the curvature is fitted through the outermost
-/// particles (28 % before; the target, 5 %, is narrowly missed:
-/// docs/validation.md).
+/// A prolate drop oscillates at Rayleigh's mode-2 period within 5 %:
+/// +2.2 % at h = 3 dx, inside the curvature CSF's measured range (stop
+/// 38; +5.8 % at h = 2.5 dx, +28 % with the divergence curvature before
+/// stop 37: docs/validation.md).
 #[test]
 fn drop_oscillates_at_the_rayleigh_period() {
     assert_case("drop-oscillation");

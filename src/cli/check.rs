@@ -275,6 +275,9 @@ fn print_warnings(
     for w in run::nozzle_warnings(sim, jets) {
         println!("  warning: {w}");
     }
+    for w in run::surface_tension_warnings(sim) {
+        println!("  warning: {w}");
+    }
     for w in hydrostatic_warnings(&sim.case, &sim.setup.props) {
         println!("  warning: {w}");
     }

@@ -215,6 +215,32 @@ impl CurvatureMean {
     }
 }
 
+/// Where the curvature CSF was measured to hold a drop released at rest
+/// for 20 capillary times (stop 38, docs/validation.md, "Where the
+/// curvature CSF holds"): the kernel's support over the spacing, the
+/// particle-scale Ohnesorge number mu / sqrt(rho sigma dx), and the
+/// capillary stiffness rho c0^2 dx / sigma, each at least this. At h = 3
+/// dx a drop of Ohnesorge 0.010 at 10 spacings (Oh_dx 0.032) settles to
+/// 3e-9 J at a stiffness of 180 or 45, and 0.028 is the issue's Ohnesorge
+/// 0.01 at 8 spacings; at 0.026 and a stiffness of 64 a drop's kinetic
+/// energy grew. At h = 2.6 dx the first drop sheds at 2.75 t_c, and at h =
+/// 2.5 dx even Oh_dx 0.045 sheds at 9.5 t_c.
+pub const HOLDS_SUPPORT: Real = 3.0;
+pub const HOLDS_PARTICLE_OHNESORGE: Real = 0.028;
+pub const HOLDS_STIFFNESS: Real = 45.0;
+
+/// mu / sqrt(rho sigma dx): viscous against capillary time at the
+/// particle scale, where the CSF's noise lives.
+pub fn particle_ohnesorge(viscosity: Real, rest_density: Real, sigma: Real, dx: Real) -> Real {
+    viscosity / (rest_density * sigma * dx).sqrt()
+}
+
+/// rho c0^2 dx / sigma: the equation of state's stiffness against the
+/// capillary pressure at the particle scale.
+pub fn capillary_stiffness(rest_density: Real, sound_speed: Real, sigma: Real, dx: Real) -> Real {
+    rest_density * sound_speed * sound_speed * dx / sigma
+}
+
 /// Brackbill's CSF as an acceleration, 2 sigma kappa n / rho_i, `n` the
 /// colour gradient (pointing into the fluid). The factor 2: at a free
 /// surface the colour jump is smoothed over a kernel's width on both sides,

@@ -16,6 +16,7 @@ pub use nozzles::{
 pub use progress::{DiagnosticsCsv, MixingReport, RunProgress};
 pub use report::{
     Length, MAX_STEPS, RATE_PER_THREAD, dt_warnings, resolved_settings, run_length, source_report,
+    surface_tension_warnings,
 };
 
 use crate::case::{Case, Override};
@@ -219,6 +220,7 @@ fn prepare_folder(
     for w in nozzle_warnings(sim, &jets)
         .into_iter()
         .chain(dt_warnings(sim))
+        .chain(surface_tension_warnings(sim))
     {
         eprintln!("warning: {w}");
     }

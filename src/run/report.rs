@@ -2,7 +2,7 @@
 //! source's momentum flow and Banks-Chandrasekhara band, warnings on a
 //! fixed dt, the run's estimated length.
 
-use crate::case::TimeStep;
+use crate::case::{Scheme, TimeStep};
 use crate::simulation::Simulation;
 use crate::sources;
 use std::fmt::Write as _;
@@ -85,6 +85,50 @@ pub fn dt_warnings(sim: &Simulation) -> Vec<String> {
             "expect the run to blow up: set simulation.dt to {:.2e} or \"auto\"",
             0.5 * stable
         ));
+    }
+    out
+}
+
+/// A wcsph phase with surface tension outside the range where the
+/// curvature CSF was measured to hold a drop (`physics::surface`'s
+/// `HOLDS_*`), one line per phase and reason.
+pub fn surface_tension_warnings(sim: &Simulation) -> Vec<String> {
+    use crate::physics::surface::{
+        HOLDS_PARTICLE_OHNESORGE, HOLDS_STIFFNESS, HOLDS_SUPPORT, capillary_stiffness,
+        particle_ohnesorge,
+    };
+    if sim.case.simulation.scheme != Scheme::Wcsph {
+        return Vec::new();
+    }
+    let h = sim.case.kernel.h;
+    let mut out = Vec::new();
+    for p in sim.setup.props.iter().filter(|p| p.surface_tension > 0.0) {
+        let (name, sigma, dx) = (&p.name, p.surface_tension, p.spacing());
+        let see = "docs/validation.md, \"Where the curvature CSF holds\"";
+        // A bound is met at equality (a case set right at it).
+        if h < HOLDS_SUPPORT * dx * (1.0 - 1e-9) {
+            out.push(format!(
+                "phase {name}: kernel.h = {:.2} spacings is below the {HOLDS_SUPPORT} where surface tension was measured to hold a drop (at 2.6 a drop of Ohnesorge 0.01 shed particles within 3 capillary times, at 3 it settles; {see})",
+                h / dx
+            ));
+        }
+        let oh = particle_ohnesorge(p.viscosity, p.rest_density, sigma, dx);
+        if oh < HOLDS_PARTICLE_OHNESORGE * (1.0 - 1e-9) {
+            out.push(format!(
+                "phase {name}: viscosity {:.3e} Pa s gives mu / sqrt(rho sigma dx) = {oh:.3}, below the {HOLDS_PARTICLE_OHNESORGE} down to which surface tension was measured to hold a drop: its surface may shed particles; a spacing of {:.3e} m or less, or a viscosity of {:.3e} Pa s or more, brings it inside ({see})",
+                p.viscosity,
+                (p.viscosity / HOLDS_PARTICLE_OHNESORGE).powi(2) / (p.rest_density * sigma),
+                HOLDS_PARTICLE_OHNESORGE * (p.rest_density * sigma * dx).sqrt()
+            ));
+        }
+        let c0 = p.eos.sound_speed();
+        let stiffness = capillary_stiffness(p.rest_density, c0, sigma, dx);
+        if stiffness < HOLDS_STIFFNESS * (1.0 - 1e-9) {
+            out.push(format!(
+                "phase {name}: sound speed {c0:.3} m/s gives rho c0^2 dx / sigma = {stiffness:.0}, below the {HOLDS_STIFFNESS} down to which surface tension was measured to hold a drop; {:.3} m/s or more brings it inside ({see})",
+                (HOLDS_STIFFNESS * sigma / (p.rest_density * dx)).sqrt()
+            ));
+        }
     }
     out
 }

@@ -40,7 +40,7 @@ fn drop_periods(set: Set) -> f64 {
 }
 
 pub(super) fn drop_cases(set: Set) -> Result<NamedCases, RunFailure> {
-    let (case, _, _) = cases::drop_case(drop_periods(set))?;
+    let (case, _) = cases::drop_case(drop_periods(set))?;
     Ok(vec![("drop-oscillation".into(), case)])
 }
 
@@ -238,7 +238,7 @@ pub(super) fn droplet(_: Set) -> CaseReport {
     let mut r = CaseReport::new(
         "droplet",
         "Droplet: cube to sphere",
-        "The `droplet` example: a 0.1 m cube of 20^3 particles, rho = 1000, sigma = 1 N/m, mu = 4 Pa s (strongly damped), c0 = 3 m/s, zero gravity, 1.5 s. Radius: the 99th percentile of the distances from the centroid, against the equal-volume R = L (3 / (4 pi))^(1/3) = 62.0 mm.",
+        "The `droplet` example: a 0.1 m cube of 20^3 particles, rho = 1000, sigma = 1 N/m, mu = 0.4 Pa s (Ohnesorge 0.05; 4 Pa s until stop 38), c0 = 3 m/s, h = 3 dx, zero gravity, 1.5 s. Radius: the 99th percentile of the distances from the centroid, against the equal-volume R = L (3 / (4 pi))^(1/3) = 62.0 mm.",
     );
     let d = match cases::droplet() {
         Ok(d) => d,
@@ -290,7 +290,7 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
         "drop-oscillation",
         "Oscillating drop (Rayleigh mode 2)",
         &format!(
-            "A drop of R = 50 mm (10 spacings per radius), rho = 1000, sigma = 1 N/m, mu = 0.1 Pa s (viscous decay 0.2 /s), c0 = 3 m/s, zero gravity, wcsph, released at rest as a prolate ellipsoid of equal volume with semi-axes R (1 + 0.1) and R / sqrt(1.1); {periods} Rayleigh periods. The period is measured from the zero crossings of <x^2> - (<y^2> + <z^2>) / 2 (successive crossings are half a period apart). Rayleigh: omega^2 = 8 sigma / (rho R^3)."
+            "A drop of R = 50 mm (10 spacings per radius), rho = 1000, sigma = 1 N/m, mu = 0.1 Pa s (viscous decay 0.2 /s), c0 = 3 m/s, h = 3 dx, zero gravity, wcsph, released at rest as a prolate ellipsoid of equal volume with semi-axes R (1 + 0.1) and R / sqrt(1.1); {periods} Rayleigh periods. The period is measured from the zero crossings of <x^2> - (<y^2> + <z^2>) / 2 (successive crossings are half a period apart). Rayleigh: omega^2 = 8 sigma / (rho R^3)."
         ),
     );
     let d = match cases::drop_oscillation(periods) {
@@ -306,14 +306,14 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
                 100.0 * (p / d.rayleigh_period - 1.0),
                 d.crossings.len()
             ),
-            "within 10 %",
+            "within 5 %",
             (p / d.rayleigh_period - 1.0).abs() < tol::RAYLEIGH_PERIOD,
         )),
         None => r.checks.push(check(
             "mode-2 period",
             &format!("{:.4} s (Rayleigh)", d.rayleigh_period),
             format!("no oscillation seen ({} crossings)", d.crossings.len()),
-            "within 10 %",
+            "within 5 %",
             false,
         )),
     }

@@ -3,7 +3,9 @@ pub const HYDROSTATIC_DENSITY: f64 = 0.01;
 pub const DAM_BREAK_FRONT: f64 = 0.10;
 pub const DROPLET_RADIUS: f64 = 0.10;
 pub const DROPLET_START: f64 = 1.15;
-pub const RAYLEIGH_PERIOD: f64 = 0.10;
+/// The mode-2 period against Rayleigh's: issue 16's 5 % (10 % until the
+/// validation drop entered the curvature CSF's measured range, stop 38).
+pub const RAYLEIGH_PERIOD: f64 = 0.05;
 pub const MOMENTUM: f64 = 1e-12;
 /// |e_sphdem - e_model| for the restitution against the finely
 /// integrated contact law.

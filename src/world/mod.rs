@@ -93,6 +93,8 @@ pub struct Workspace {
     tracer: TracerScratch,
     /// Per phase, the hydrostatic split's map and what it took out.
     hydrostatic: Vec<hydrostatic::HydrostaticScratch>,
+    /// The curvature CSF's outermost flags, per particle of one phase.
+    outermost: Vec<bool>,
     /// Over several ranks, per phase and particle of the last search:
     /// whether it is a halo copy (`ParticleSets::halo`).
     pub halo: Vec<Vec<bool>>,

@@ -118,7 +118,9 @@ impl World {
                 continue;
             }
             let n = self.state.fluid[a].len();
-            let mut outermost = vec![false; n];
+            let mut outermost = std::mem::take(&mut self.work.outermost);
+            outermost.clear();
+            outermost.resize(n, false);
             let nu = &self.setup.numerics;
             let (depth, width) = (nu.outermost_depth, nu.outermost_width);
             let bound = nu.curvature_bound / self.case.kernel.h;
@@ -129,6 +131,7 @@ impl World {
             curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa);
             self.refresh_copies(a, &mut kappa);
             self.state.fluid[a].curvature = kappa;
+            self.work.outermost = outermost;
         }
     }
 

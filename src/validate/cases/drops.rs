@@ -43,8 +43,8 @@ pub fn radius_p99(sim: &Simulation) -> f64 {
     r[(0.99 * (r.len() - 1) as f64) as usize]
 }
 
-/// The `droplet` example: a 0.1 m water cube (20^3 particles, sigma = 1 N/m,
-/// strongly viscous) in zero gravity relaxes to a sphere of the same volume.
+/// The `droplet` example: a 0.1 m cube (20^3 particles, sigma = 1 N/m, mu
+/// = 0.4 Pa s) in zero gravity relaxes to a sphere of the same volume.
 pub fn droplet_case() -> Case {
     example("droplet", &[])
 }
@@ -92,58 +92,86 @@ pub struct DropOscillation {
     pub crossings: Vec<f64>,
 }
 
-/// A drop (rho 1000, sigma 1 N/m, R = 0.05 m, 10 spacings per radius,
-/// mu = 0.1 Pa s: the viscous decay 5 nu / R^2 = 0.2 /s shifts the
-/// frequency by 0.03 %; at mu = 1e-3 the deformation grows without bound
-/// after the first half period, see docs/validation.md) released at rest as a prolate ellipsoid of equal
-/// volume (semi-axes R (1 + eps) and R / sqrt(1 + eps), eps = 0.1), zero
-/// gravity. The deformation s = <x^2> - (<y^2> + <z^2>) / 2 oscillates at the
-/// l = 2 frequency; half-periods from its successive zero crossings.
-/// The drop of [`drop_oscillation`] and its equal-volume radius and
-/// Rayleigh period.
-pub fn drop_case(periods: f64) -> Result<(Case, f64, f64), RunFailure> {
-    let (_, _, rayleigh) = lattice_drop(0.0, 1.0, 3.0)?;
-    lattice_drop(0.1, periods * rayleigh, 3.0)
+/// A drop on a cubic lattice in zero gravity with no walls: the validation
+/// drops and the surface-tension property test's.
+#[derive(Clone, Copy, Debug)]
+pub struct LatticeDrop {
+    /// The radius of the lattice sphere (the ellipsoid's equal-volume
+    /// sphere), in spacings.
+    pub spacings: f64,
+    /// The lattice spacing (m).
+    pub spacing: f64,
+    pub rest_density: f64,
+    pub surface_tension: f64,
+    pub viscosity: f64,
+    /// Tait sound speed (m/s).
+    pub sound_speed: f64,
+    /// The kernel's support radius over the spacing.
+    pub support: f64,
+    /// Released as a prolate ellipsoid of semi-axes R (1 + e) and
+    /// R / sqrt(1 + e) (0: a sphere).
+    pub elongation: f64,
 }
 
-/// The drop of [`drop_case`] released as an ellipsoid of elongation `eps`
-/// (0: a sphere) for `end` seconds at the Tait sound speed `sound_speed`;
-/// its equal-volume radius and Rayleigh period.
-fn lattice_drop(eps: f64, end: f64, sound_speed: f64) -> Result<(Case, f64, f64), RunFailure> {
-    let (rho, sigma, r) = (1000.0f64, 1.0f64, 0.05f64);
-    let dx = r / 10.0;
-    let ax = [
-        r * (1.0 + eps),
-        r / (1.0 + eps).sqrt(),
-        r / (1.0 + eps).sqrt(),
-    ];
-    let n = (ax[0] / dx).ceil() as i64 + 1;
-    let mut csv = String::from("x,y,z\n");
-    let mut count = 0;
-    for i in -n..=n {
-        for j in -n..=n {
-            for k in -n..=n {
-                let p = [i as f64 * dx, j as f64 * dx, k as f64 * dx];
-                let q: f64 = (0..3).map(|a| (p[a] / ax[a]).powi(2)).sum();
-                if q <= 1.0 {
-                    csv.push_str(&format!("{},{},{}\n", p[0], p[1], p[2]));
-                    count += 1;
+impl LatticeDrop {
+    /// The validation drop: rho 1000, sigma 1 N/m, R = 0.05 m at 10 spacings
+    /// per radius, mu = 0.1 Pa s (Ohnesorge 0.014), Tait c0 = 3 m/s, h =
+    /// 3 dx, released as a sphere: inside the range where the curvature
+    /// CSF holds (`physics::surface::HOLDS_*`; until stop 38 h = 2.5 dx,
+    /// outside it, where the period came out 5.8 % long).
+    pub const VALIDATION: LatticeDrop = LatticeDrop {
+        spacings: 10.0,
+        spacing: 0.005,
+        rest_density: 1000.0,
+        surface_tension: 1.0,
+        viscosity: 0.1,
+        sound_speed: 3.0,
+        support: 3.0,
+        elongation: 0.0,
+    };
+
+    /// t_c = sqrt(rho R^3 / sigma) of a drop of radius `radius`.
+    pub fn capillary_time(&self, radius: f64) -> f64 {
+        (self.rest_density * radius.powi(3) / self.surface_tension).sqrt()
+    }
+
+    /// Rayleigh's mode-2 period 2 pi / sqrt(8 sigma / (rho R^3)).
+    pub fn rayleigh_period(&self, radius: f64) -> f64 {
+        2.0 * PI / (8.0 * self.surface_tension / (self.rest_density * radius.powi(3))).sqrt()
+    }
+
+    /// The case, run for `end(R)` seconds, and R: the radius of the sphere
+    /// of the lattice's volume (count dx^3), which the drop relaxes to.
+    pub fn case(&self, end: impl Fn(f64) -> f64) -> Result<(Case, f64), RunFailure> {
+        let (dx, e) = (self.spacing, self.elongation);
+        let r = self.spacings * dx;
+        let ax = [r * (1.0 + e), r / (1.0 + e).sqrt(), r / (1.0 + e).sqrt()];
+        let n = (ax[0] / dx).ceil() as i64 + 1;
+        let mut csv = String::from("x,y,z\n");
+        let mut count = 0;
+        for i in -n..=n {
+            for j in -n..=n {
+                for k in -n..=n {
+                    let p = [i as f64 * dx, j as f64 * dx, k as f64 * dx];
+                    let q: f64 = (0..3).map(|a| (p[a] / ax[a]).powi(2)).sum();
+                    if q <= 1.0 {
+                        csv.push_str(&format!("{},{},{}\n", p[0], p[1], p[2]));
+                        count += 1;
+                    }
                 }
             }
         }
-    }
-    // The lattice's volume, count dx^3, sets the radius the drop relaxes to.
-    let radius = (count as f64 * dx.powi(3) * 3.0 / (4.0 * PI)).cbrt();
-    let rayleigh_period = 2.0 * PI / (8.0 * sigma / (rho * radius.powi(3))).sqrt();
-    let dir = std::env::temp_dir().join(format!(
-        "sphdem-validate-drop-{}-{:?}",
-        std::process::id(),
-        std::thread::current().id()
-    ));
-    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("drop.csv"), csv).map_err(|e| e.to_string())?;
-    let text = format!(
-        r#"
+        let radius = (count as f64 * dx.powi(3) * 3.0 / (4.0 * PI)).cbrt();
+        let dir = std::env::temp_dir().join(format!(
+            "sphdem-validate-drop-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        std::fs::write(dir.join("drop.csv"), csv).map_err(|e| e.to_string())?;
+        let half = 4.0 * r;
+        let text = format!(
+            r#"
 [simulation]
 end_time = {end}
 output_interval = {end}
@@ -151,29 +179,51 @@ gravity = [0.0, 0.0, 0.0]
 [kernel]
 h = {h}
 [domain]
-min = [-0.2, -0.2, -0.2]
-max = [0.2, 0.2, 0.2]
+min = [-{half}, -{half}, -{half}]
+max = [{half}, {half}, {half}]
 [[phase]]
 name = "liquid"
 rest_density = {rho}
 spacing = {dx}
-sound_speed = {sound_speed}
-viscosity = 0.1
+sound_speed = {c0}
+viscosity = {mu}
 surface_tension = {sigma}
 [[initial]]
 phase = "liquid"
 file = "drop.csv"
 "#,
-        h = 2.5 * dx
-    );
-    let case = parse(dir.join("drop.toml").to_str().unwrap(), &text, &[]);
-    std::fs::remove_dir_all(&dir).ok();
-    Ok((case, radius, rayleigh_period))
+            end = end(radius),
+            h = self.support * dx,
+            rho = self.rest_density,
+            c0 = self.sound_speed,
+            mu = self.viscosity,
+            sigma = self.surface_tension,
+        );
+        let case = parse(dir.join("drop.toml").to_str().unwrap(), &text, &[]);
+        std::fs::remove_dir_all(&dir).ok();
+        Ok((case, radius))
+    }
+}
+
+/// The validation drop (mu = 0.1 Pa s: the viscous decay 5 nu / R^2 = 0.2
+/// /s shifts the frequency by 0.03 %; at mu = 1e-3 the deformation grows
+/// without bound after the first half period, see docs/validation.md)
+/// released at rest as a prolate ellipsoid of equal volume, eps = 0.1,
+/// for `periods` Rayleigh periods. The deformation s = <x^2> - (<y^2> +
+/// <z^2>) / 2 oscillates at the l = 2 frequency; half-periods from its
+/// successive zero crossings. The case and its equal-volume radius.
+pub fn drop_case(periods: f64) -> Result<(Case, f64), RunFailure> {
+    let drop = LatticeDrop {
+        elongation: 0.1,
+        ..LatticeDrop::VALIDATION
+    };
+    drop.case(|r| periods * drop.rayleigh_period(r))
 }
 
 pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, RunFailure> {
-    let (case, radius, rayleigh_period) = drop_case(periods)?;
-    let end = periods * rayleigh_period;
+    let (case, radius) = drop_case(periods)?;
+    let rayleigh_period = LatticeDrop::VALIDATION.rayleigh_period(radius);
+    let end = case.simulation.end_time;
     let mut sim = Simulation::new(case);
     let particles = sim.state.fluid[0].len();
     let moments = |sim: &Simulation| {
@@ -213,9 +263,8 @@ pub fn drop_oscillation(periods: f64) -> Result<DropOscillation, RunFailure> {
     })
 }
 
-/// The drop of [`drop_case`] released at rest as a lattice sphere, run for
-/// a number of capillary times t_c = sqrt(rho R^3 / sigma) at a Tait sound
-/// speed.
+/// A [`LatticeDrop`] released at rest, run for a number of capillary times
+/// t_c = sqrt(rho R^3 / sigma).
 pub struct DropAtRest {
     pub radius: f64,
     pub capillary_time: f64,
@@ -228,11 +277,9 @@ pub struct DropAtRest {
     pub remaining: usize,
 }
 
-pub fn drop_at_rest(capillary_times: f64, sound_speed: f64) -> Result<DropAtRest, RunFailure> {
-    let (rho, sigma) = (1000.0, 1.0);
-    let (_, radius, _) = lattice_drop(0.0, 1.0, sound_speed)?;
-    let capillary_time = (rho * radius.powi(3) / sigma).sqrt();
-    let (case, _, _) = lattice_drop(0.0, capillary_times * capillary_time, sound_speed)?;
+pub fn drop_at_rest(drop: &LatticeDrop, capillary_times: f64) -> Result<DropAtRest, RunFailure> {
+    let (case, radius) = drop.case(|r| capillary_times * drop.capillary_time(r))?;
+    let capillary_time = drop.capillary_time(radius);
     let end = case.simulation.end_time;
     let mut sim = Simulation::new(case);
     let particles = sim.state.fluid[0].len();
@@ -271,7 +318,7 @@ pub fn drop_at_rest(capillary_times: f64, sound_speed: f64) -> Result<DropAtRest
     Ok(DropAtRest {
         radius,
         capillary_time,
-        laplace: 2.0 * sigma / radius,
+        laplace: 2.0 * drop.surface_tension / radius,
         samples,
         particles,
         remaining: sim.state.fluid[0].len(),

@@ -15,8 +15,8 @@ pub use dam_break::{
     DAM_A, DamBreak, GATE_DELAY, MARTIN_MOYCE, MARTIN_MOYCE_COMPARED, dam_break, dam_break_case,
 };
 pub use drops::{
-    DropAtRest, DropOscillation, Droplet, drop_at_rest, drop_case, drop_oscillation, droplet,
-    droplet_case, radius_p99,
+    DropAtRest, DropOscillation, Droplet, LatticeDrop, drop_at_rest, drop_case, drop_oscillation,
+    droplet, droplet_case, radius_p99,
 };
 pub use hydrostatic::{HYDROSTATIC_CASE, Hydrostatic, hydrostatic, hydrostatic_case};
 pub use pair::{
