@@ -297,6 +297,7 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
         Ok(d) => d,
         Err(e) => return r.unstable("drop", &e),
     };
+    let within = format!("within {:.0} %", 100.0 * tol::RAYLEIGH_PERIOD);
     match d.period {
         Some(p) => r.checks.push(check(
             "mode-2 period",
@@ -306,14 +307,14 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
                 100.0 * (p / d.rayleigh_period - 1.0),
                 d.crossings.len()
             ),
-            "within 5 %",
+            &within,
             (p / d.rayleigh_period - 1.0).abs() < tol::RAYLEIGH_PERIOD,
         )),
         None => r.checks.push(check(
             "mode-2 period",
             &format!("{:.4} s (Rayleigh)", d.rayleigh_period),
             format!("no oscillation seen ({} crossings)", d.crossings.len()),
-            "within 5 %",
+            &within,
             false,
         )),
     }
