@@ -91,9 +91,10 @@ pub struct PhaseParticles {
     pub pressure_term: Vec<Real>,
     /// Colour-field normal (wcsph), pointing into the fluid.
     pub normal: Vec<[Real; 3]>,
-    /// The surface's mean curvature at an outermost particle (wcsph with
-    /// surface tension; NaN elsewhere), for the force pass.
-    pub curvature: Vec<Real>,
+    /// The surface's mean curvature at an outermost particle times the area
+    /// of surface it stands for, kappa a (wcsph with surface tension; NaN
+    /// elsewhere), for the force pass.
+    pub curvature_area: Vec<Real>,
     /// 1 where the colour-field normal exceeds the surface threshold.
     pub surface: Vec<u8>,
     /// Inertial mass over the particle's own mass: 1, or more for a jet
@@ -165,7 +166,7 @@ impl PhaseParticles {
         let m = if continuity { n } else { 0 };
         self.drho.resize(m, 0.0);
         self.normal.resize(m, [0.0; 3]);
-        self.curvature.resize(m, Real::NAN);
+        self.curvature_area.resize(m, Real::NAN);
     }
     pub fn retain(&mut self, keep: &[bool]) {
         self.pos.retain(keep);
@@ -178,7 +179,7 @@ impl PhaseParticles {
         retain(&mut self.pressure_term, keep);
         retain(&mut self.surface, keep);
         retain(&mut self.normal, keep);
-        retain(&mut self.curvature, keep);
+        retain(&mut self.curvature_area, keep);
         retain(&mut self.inertia, keep);
         retain(&mut self.added_mass, keep);
         if let Some(t) = &mut self.tracer {
@@ -280,8 +281,8 @@ impl PhaseParticles {
             } else {
                 Vec::new()
             },
-            curvature: if pressure {
-                pick(&self.curvature, idx, n)
+            curvature_area: if pressure {
+                pick(&self.curvature_area, idx, n)
             } else {
                 Vec::new()
             },
@@ -305,7 +306,7 @@ impl PhaseParticles {
         }
         self.acc.shrink_to_fit();
         self.normal.shrink_to_fit();
-        self.curvature.shrink_to_fit();
+        self.curvature_area.shrink_to_fit();
         self.surface.shrink_to_fit();
         for v in [
             &mut self.density,
@@ -336,7 +337,7 @@ impl PhaseParticles {
         put(&mut self.inv_density, idx, &from.inv_density);
         put(&mut self.pressure_term, idx, &from.pressure_term);
         put(&mut self.normal, idx, &from.normal);
-        put(&mut self.curvature, idx, &from.curvature);
+        put(&mut self.curvature_area, idx, &from.curvature_area);
         put(&mut self.surface, idx, &from.surface);
         put(&mut self.inertia, idx, &from.inertia);
         put(&mut self.added_mass, idx, &from.added_mass);
@@ -358,7 +359,7 @@ impl PhaseParticles {
         self.inv_density.extend_from_slice(&other.inv_density);
         self.pressure_term.extend_from_slice(&other.pressure_term);
         self.normal.extend_from_slice(&other.normal);
-        self.curvature.extend_from_slice(&other.curvature);
+        self.curvature_area.extend_from_slice(&other.curvature_area);
         self.surface.extend_from_slice(&other.surface);
         self.inertia.extend_from_slice(&other.inertia);
         self.added_mass.extend_from_slice(&other.added_mass);

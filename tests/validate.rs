@@ -69,10 +69,11 @@ fn droplet_cube_relaxes_to_a_sphere() {
     assert_case("droplet");
 }
 
-/// A prolate drop oscillates at Rayleigh's mode-2 period within 5 %:
-/// +2.2 % at h = 3 dx, inside the curvature CSF's measured range (stop
-/// 38; +5.8 % at h = 2.5 dx, +28 % with the divergence curvature before
-/// stop 37: docs/validation.md).
+/// A prolate drop oscillates at Rayleigh's mode-2 period within 5 % and
+/// its swing decays at Lamb's viscous rate over a period within 0.05 (stop
+/// 39: the period +0.5 %, the swing x 0.833 against x 0.855; until
+/// stop 39 the period was +2.2 % and the swing grew x 1.27, the CSF
+/// pumping the mode: docs/validation.md, "The CSF's work").
 #[test]
 fn drop_oscillates_at_the_rayleigh_period() {
     assert_case("drop-oscillation");

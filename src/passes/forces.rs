@@ -11,7 +11,7 @@ use crate::Real;
 use crate::neighbors::{HitLanes, HitStore, Hits};
 use crate::physics::kernels::Poly6;
 use crate::physics::pair::{PairTerms, Side};
-use crate::physics::surface::{ColourField, CurvatureMean, csf_acceleration, unit_normal};
+use crate::physics::surface::{ColourField, csf_acceleration, unit_normal};
 use crate::physics::wall::{self, mirrored_pressure, no_slip_velocity};
 use rayon::prelude::*;
 use std::ops::Range;
@@ -144,9 +144,8 @@ fn particle_force<M: PairTerms>(
         None
     };
     let mut acc = [f64x4::ZERO; 3];
-    let (colour_field, curvature, sph_pairs) = sph_terms(
-        model, src, a, fp, i, &si, unit_i, colour, scratch, &mut fill, &mut acc,
-    );
+    let (colour_field, sph_pairs) =
+        sph_terms(model, src, a, fp, &si, colour, scratch, &mut fill, &mut acc);
     let (push, wall_pairs) = wall_terms(model, src, a, fp, &si, scratch, &mut fill, &mut acc);
     let mut acc_i = fp.gravity;
     if let Some(push) = push {
@@ -171,13 +170,12 @@ fn particle_force<M: PairTerms>(
     if fp.curvature_csf {
         if unit_i.is_some() {
             surf = 1;
-            // An outermost particle has its own; one a layer in, its
-            // outermost neighbours' mean.
-            let own = me.curvature.get(i).copied().filter(|k| k.is_finite());
+            // Only an outermost particle has kappa a, and feels the CSF.
             if sigma > 0.0
-                && let Some(kappa) = own.or_else(|| curvature.mean())
+                && let (Some(inward), Some(&kappa_area)) = (unit_i, me.curvature_area.get(i))
+                && kappa_area.is_finite()
             {
-                add(csf_acceleration(sigma, kappa, me.normal[i], rho_i));
+                add(csf_acceleration(sigma, kappa_area, inward, props.mass));
             }
         }
     } else if colour {
@@ -194,11 +192,9 @@ fn particle_force<M: PairTerms>(
     (acc_i, surf, sph_pairs + wall_pairs)
 }
 
-/// The pair terms of particle `i` (`si`) with its SPH sets, added to the
-/// lanes `acc`; the thesis' colour field of its own phase (when `colour`
-/// asks for it) and the mean curvature of its outermost neighbours (when
-/// it has a unit normal, `unit_i`, and feels surface tension); the pair
-/// count.
+/// The pair terms of particle `si` with its SPH sets, added to the lanes
+/// `acc`; the thesis' colour field of its own phase (when `colour` asks for
+/// it); the pair count.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn sph_terms<M: PairTerms>(
@@ -206,22 +202,15 @@ fn sph_terms<M: PairTerms>(
     src: &ParticleSets,
     a: usize,
     fp: &ForceParams,
-    i: usize,
     si: &Side,
-    unit_i: Option<[Real; 3]>,
     colour: bool,
     scratch: &mut Scratch,
     fill: &mut impl FnMut(usize, &mut Hits),
     acc: &mut [f64x4; 3],
-) -> (ColourField, CurvatureMean, u64) {
-    let props = &src.phases[a];
-    let sigma = props.surface_tension;
-    let c_a = props.eos.sound_speed();
-    let q = src.fluid[a].pos.get(i);
-    let cell = src.cells[a].coords(src.grid, i);
+) -> (ColourField, u64) {
+    let c_a = src.phases[a].eos.sound_speed();
     let mut pairs = 0u64;
     let mut colour_field = ColourField::default();
-    let mut curvature = CurvatureMean::default();
     // Keeps r above zero in the lanes: the r = 0 terms are masked.
     let tiny = f64x4::splat(1e-24 * src.h2);
     for (k, &b) in src.sph(a).iter().enumerate() {
@@ -245,17 +234,8 @@ fn sph_terms<M: PairTerms>(
             let f = model.pair(si, &nb, c, lanes.d, lanes.r2, r);
             add_pairs(acc, f, &lanes);
         }
-        if own && fp.curvature_csf && sigma > 0.0 && unit_i.is_some() {
-            src.gather(cell, q, &other.pos, &src.cells[b], |j, _, r2| {
-                if let Some(&kappa) = other.curvature.get(j)
-                    && kappa.is_finite()
-                {
-                    curvature.add(model.density_w(r2), kappa);
-                }
-            });
-        }
     }
-    (colour_field, curvature, pairs)
+    (colour_field, pairs)
 }
 
 /// The wall model for particle `si` of phase `a` (`crate::physics::wall`):

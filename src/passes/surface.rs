@@ -1,7 +1,7 @@
 //! The surface pass of the curvature CSF (wcsph): which surface particles
 //! are outermost, then the curvature of the surface through each of them
-//! (`crate::physics::surface`). The force pass reads it; a surface particle
-//! a layer in takes its outermost neighbours' mean.
+//! and the area each stands for (`crate::physics::surface`). The force
+//! pass reads it; only the outermost particles feel the CSF.
 
 use super::ParticleSets;
 use crate::Real;
@@ -28,10 +28,11 @@ pub fn outermost_pass(src: &ParticleSets, a: usize, depth: Real, width: Real, ou
     });
 }
 
-/// The surface curvature at each outermost particle of phase `a`
-/// (`outermost`, the copies' flags from their owners), from the fit
-/// through its outermost neighbours, within +-`bound`; NaN elsewhere or
-/// where the fit has too few of them.
+/// kappa a at each outermost particle of phase `a` (`outermost`, the
+/// copies' flags from their owners): the surface's curvature from the fit
+/// through its outermost neighbours, within +-`bound`, times the area it
+/// stands for (`SurfaceFit::curvature_area`); NaN elsewhere or where the
+/// fit has too few of them.
 pub fn curvature_pass<M: PairTerms>(
     model: &M,
     src: &ParticleSets,
@@ -51,14 +52,14 @@ pub fn curvature_pass<M: PairTerms>(
         let Some(inward) = unit_normal(me.normal[i], props.surface_threshold) else {
             return;
         };
-        let mut fit = SurfaceFit::new(inward);
+        let mut fit = SurfaceFit::new(inward, src.h);
         let cell = src.cells[a].coords(src.grid, i);
         src.gather(cell, me.pos.get(i), &me.pos, &src.cells[a], |j, d, r2| {
             if j != i && outermost[j] {
                 fit.add(model.density_w(r2), d);
             }
         });
-        if let Some(k) = fit.curvature(spacing, bound) {
+        if let Some(k) = fit.curvature_area(spacing, bound) {
             *kappa = k;
         }
     });

@@ -85,10 +85,10 @@ pub struct Numerics {
     pub outermost_depth: Real,
     pub outermost_width: Real,
     /// The curvature fitted through the outermost particles is bounded by
-    /// this over h: the force is spread over the kernel, which resolves no
-    /// surface bent tighter than its own diameter (kappa = 2 / R, R = 2 h).
-    /// Without it a cube's corners are flung off (docs/validation.md: at
-    /// 2 / h they still are). Default 1.
+    /// this over h (a sphere of radius h / 2). Without a bound a cube's
+    /// corners are flung off; at 1 / h (until stop 39) the bound held the
+    /// tips of a lattice sphere of 8 spacings too weakly, and they left as
+    /// jets (docs/validation.md, "The CSF's work"). Default 2.
     pub curvature_bound: Real,
     /// A particle faster than this many times the largest of the sound
     /// speeds and sqrt(2 |g| domain height) stops the run as unstable
@@ -122,7 +122,7 @@ impl Default for Numerics {
             surface_threshold_wcsph: 0.25,
             outermost_depth: 0.5,
             outermost_width: 1.5,
-            curvature_bound: 1.0,
+            curvature_bound: 2.0,
             max_speed_factor: 10.0,
             loss_fraction: 0.1,
             loss_min: 100,

@@ -4,10 +4,12 @@
 //! * The thesis' form (its eq. 2.20), the thesis scheme: F = -sigma lap(c)
 //!   n / |n| with n = grad c, where |n| exceeds a threshold
 //!   ([`ColourField`], [`ColourField::thesis_force`]).
-//! * The curvature form, wcsph: F = 2 sigma kappa n, kappa the mean
-//!   curvature of a paraboloid fitted through the outermost particles
-//!   ([`Cap`], [`SurfaceFit`], [`CurvatureMean`], [`csf_acceleration`]), n
-//!   the colour gradient the continuity pass gathers ([`unit_normal`]).
+//! * The curvature form, wcsph: F = sigma kappa a n on each outermost
+//!   particle, kappa the mean curvature of a paraboloid fitted through
+//!   the outermost particles and a the surface's area the particle stands
+//!   for, from their number per area in its tangent plane ([`Cap`],
+//!   [`SurfaceFit`], [`csf_acceleration`]); n the unit colour gradient the
+//!   continuity pass gathers ([`unit_normal`]).
 //!   It replaced kappa = -div(n / |n|), whose estimate was 1.3-1.45 times
 //!   too large and so noisy at the surface that a drop of low viscosity
 //!   broke up (docs/validation.md).
@@ -127,17 +129,24 @@ impl Cap {
 /// surface reads their surface bent away from it, a larger kappa, and is
 /// pulled back, which holds the surface smooth at the particle scale. The
 /// slope terms take up the normal's error.
+///
+/// The same neighbours give the area: 1 / sum_j W2(rho_ij), W2 the 2D
+/// Wendland C2 kernel of the support on the distances in the tangent
+/// plane, the particle itself included (dx^2 on a flat lattice face).
 #[derive(Clone, Copy)]
 pub struct SurfaceFit {
     frame: [[Real; 3]; 3],
     normal: [[Real; 3]; 3],
     rhs: [Real; 3],
     count: usize,
+    support: Real,
+    per_area: Real,
 }
 
 impl SurfaceFit {
-    /// The fit around a particle of unit normal `inward`.
-    pub fn new(inward: [Real; 3]) -> Self {
+    /// The fit around a particle of unit normal `inward`, its neighbours
+    /// within `support`.
+    pub fn new(inward: [Real; 3], support: Real) -> Self {
         let seed = if inward[0].abs() < 0.9 {
             [1.0, 0.0, 0.0]
         } else {
@@ -159,6 +168,8 @@ impl SurfaceFit {
             normal: [[0.0; 3]; 3],
             rhs: [0.0; 3],
             count: 0,
+            support,
+            per_area: wendland_2d(0.0, support),
         }
     }
 
@@ -168,6 +179,7 @@ impl SurfaceFit {
         let o = [-d[0], -d[1], -d[2]];
         let [u, v, z] = self.frame.map(|e| dot(o, e));
         let f = [u * u + v * v, u, v];
+        self.per_area += wendland_2d(f[0].sqrt(), self.support);
         for r in 0..3 {
             for c in 0..3 {
                 self.normal[r][c] += w * f[r] * f[c];
@@ -193,31 +205,39 @@ impl SurfaceFit {
         let scaled = 1.0 + kappa * spacing / 4.0;
         (scaled > 0.0).then(|| (kappa / scaled).clamp(-bound, bound))
     }
-}
 
-/// The kernel-weighted mean of the outermost neighbours' curvatures, for a
-/// surface particle a layer in (it has none of its own).
-#[derive(Clone, Copy, Default)]
-pub struct CurvatureMean {
-    weight: Real,
-    sum: Real,
-}
-
-impl CurvatureMean {
-    #[inline(always)]
-    pub fn add(&mut self, w: Real, kappa: Real) {
-        self.weight += w;
-        self.sum += w * kappa;
+    /// kappa a: the [`curvature`](Self::curvature) times the area of the
+    /// fluid's surface the particle stands for, the centres' area taken
+    /// out to the surface half a spacing further (a sphere's: (R / (R -
+    /// spacing / 2))^2 = 1 / (1 - kappa spacing / 4)^2).
+    pub fn curvature_area(&self, spacing: Real, bound: Real) -> Option<Real> {
+        let kappa = self.curvature(spacing, bound)?;
+        let out = 1.0 - kappa * spacing / 4.0;
+        Some(kappa * self.area() / (out * out))
     }
 
-    pub fn mean(&self) -> Option<Real> {
-        (self.weight > 0.0).then(|| self.sum / self.weight)
+    /// The area of the centres' surface the particle stands for.
+    pub fn area(&self) -> Real {
+        1.0 / self.per_area
+    }
+}
+
+/// The 2D Wendland C2 kernel of support `h` at distance `r`.
+fn wendland_2d(r: Real, h: Real) -> Real {
+    let q = r / h;
+    if q < 1.0 {
+        let t = (1.0 - q) * (1.0 - q);
+        7.0 / (std::f64::consts::PI * h * h) * t * t * (1.0 + 4.0 * q)
+    } else {
+        0.0
     }
 }
 
 /// Where the curvature CSF was measured to hold a drop released at rest
-/// for 20 capillary times (stop 38, docs/validation.md, "Where the
-/// curvature CSF holds"): the kernel's support over the spacing, the
+/// for 20 capillary times (stop 38, with the force on every surface
+/// particle; the outermost-only force of stop 39 holds every drop re-run,
+/// but the map is not redrawn: docs/validation.md, "Where the curvature
+/// CSF holds", "The CSF's work"): the kernel's support over the spacing, the
 /// particle-scale Ohnesorge number mu / sqrt(rho sigma dx), and the
 /// capillary stiffness rho c0^2 dx / sigma, each at least this. At h = 3
 /// dx a drop of Ohnesorge 0.010 at 10 spacings (Oh_dx 0.032) settles to
@@ -241,15 +261,20 @@ pub fn capillary_stiffness(rest_density: Real, sound_speed: Real, sigma: Real, d
     rest_density * sound_speed * sound_speed * dx / sigma
 }
 
-/// Brackbill's CSF as an acceleration, 2 sigma kappa n / rho_i, `n` the
-/// colour gradient (pointing into the fluid). The factor 2: at a free
-/// surface the colour jump is smoothed over a kernel's width on both sides,
-/// but only the liquid's side has particles, and the gradient's integral
-/// over that side is 1/2 (0.489 on a cubic lattice at h = 2.6 dx).
+/// The CSF as an acceleration of an outermost particle of mass `mass`:
+/// sigma kappa a n / m, `kappa_area` the fit's kappa a
+/// ([`SurfaceFit::curvature_area`]) and `inward` the unit normal, so that
+/// the outermost particles carry sigma kappa per unit area of the surface
+/// between them. Only they feel it. Until stop 39 every surface particle
+/// did, 2 sigma kappa n / rho (the colour gradient n, a layer in the
+/// outermost neighbours' mean kappa): the particles a layer in were pushed
+/// by the outermost ones' positions without pushing back, and that one-way
+/// coupling did steady work (5e-4 W on the oscillating validation drop)
+/// that grew its shape mode (docs/validation.md, "The CSF's work").
 #[inline(always)]
-pub fn csf_acceleration(sigma: Real, kappa: Real, n: [Real; 3], rho_i: Real) -> [Real; 3] {
-    let k = 2.0 * sigma * kappa / rho_i;
-    [k * n[0], k * n[1], k * n[2]]
+pub fn csf_acceleration(sigma: Real, kappa_area: Real, inward: [Real; 3], mass: Real) -> [Real; 3] {
+    let k = sigma * kappa_area / mass;
+    [k * inward[0], k * inward[1], k * inward[2]]
 }
 
 #[inline(always)]
@@ -337,7 +362,7 @@ mod tests {
         (0..points.len())
             .map(|i| {
                 outermost[i].then(|| {
-                    let mut fit = SurfaceFit::new(normals[i]);
+                    let mut fit = SurfaceFit::new(normals[i], h);
                     near(i)
                         .filter(|&(j, _, _)| outermost[j])
                         .for_each(|(_, d, r2)| fit.add(k.w_r(r2.sqrt()), d));
@@ -369,6 +394,25 @@ mod tests {
             let ratio = k * radius / 2.0;
             assert!((ratio - 1.0).abs() < 0.05, "kappa R / 2 = {ratio}");
         }
+    }
+
+    /// On a flat lattice face (spacing 1, h = 3) the top layer's particle
+    /// stands for one spacing squared of surface, within 2 %.
+    #[test]
+    fn a_flat_faces_particle_stands_for_a_spacing_squared() {
+        let h = 3.0;
+        let k = WendlandC2::new(h);
+        let mut fit = SurfaceFit::new([0.0, 0.0, -1.0], h);
+        for i in -4..=4 {
+            for j in -4..=4 {
+                let d = [-(i as Real), -(j as Real), 0.0];
+                let r2 = dot(d, d);
+                if (i, j) != (0, 0) && r2 < h * h {
+                    fit.add(k.w_r(r2.sqrt()), d);
+                }
+            }
+        }
+        assert!((fit.area() - 1.0).abs() < 0.02, "area {}", fit.area());
     }
 
     /// A flat lattice face: only its top layer is outermost, and it reads

@@ -226,7 +226,7 @@ mod v2 {
                     inv_density: p.inv_density,
                     pressure_term: p.pressure_term,
                     normal: p.normal,
-                    curvature: Vec::new(),
+                    curvature_area: Vec::new(),
                     surface: p.surface,
                     inertia: p.inertia,
                     tracer: None,
@@ -337,7 +337,7 @@ mod v1 {
                     inv_density: p.inv_density,
                     pressure_term: p.pressure_term,
                     normal: p.normal,
-                    curvature: Vec::new(),
+                    curvature_area: Vec::new(),
                     surface: p.surface,
                     tracer: None,
                 })

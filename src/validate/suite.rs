@@ -290,7 +290,7 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
         "drop-oscillation",
         "Oscillating drop (Rayleigh mode 2)",
         &format!(
-            "A drop of R = 50 mm (10 spacings per radius), rho = 1000, sigma = 1 N/m, mu = 0.1 Pa s (viscous decay 0.2 /s), c0 = 3 m/s, h = 3 dx, zero gravity, wcsph, released at rest as a prolate ellipsoid of equal volume with semi-axes R (1 + 0.1) and R / sqrt(1.1); {periods} Rayleigh periods. The period is measured from the zero crossings of <x^2> - (<y^2> + <z^2>) / 2 (successive crossings are half a period apart). Rayleigh: omega^2 = 8 sigma / (rho R^3)."
+            "A drop of R = 50 mm (10 spacings per radius), rho = 1000, sigma = 1 N/m, mu = 0.1 Pa s (viscous decay 5 nu / R^2 = 0.2 /s), c0 = 3 m/s, h = 3 dx, zero gravity, wcsph, released at rest as a prolate ellipsoid of equal volume with semi-axes R (1 + 0.1) and R / sqrt(1.1); {periods} Rayleigh periods. The period is measured from the zero crossings of <x^2> - (<y^2> + <z^2>) / 2 (successive crossings are half a period apart); the decay from the swing of sqrt(5 <x^2>) / R in the second period against the first. Rayleigh: omega^2 = 8 sigma / (rho R^3)."
         ),
     );
     let d = match cases::drop_oscillation(periods) {
@@ -318,6 +318,15 @@ pub(super) fn drop_oscillation(set: Set) -> CaseReport {
             false,
         )),
     }
+    let (first, second) = (d.swing(0.0, 1.0), d.swing(1.0, 2.0));
+    let decay = d.viscous_decay();
+    r.checks.push(check(
+        "mode-2 swing, 2nd period / 1st",
+        &format!("{decay:.3} (Lamb's viscous decay)"),
+        format!("{:.3} ({first:.3} -> {second:.3})", second / first),
+        &format!("within {}", tol::VISCOUS_DECAY),
+        (second / first - decay).abs() < tol::VISCOUS_DECAY,
+    ));
     r.notes.push(format!(
         "{} particles; equal-volume radius of the lattice {:.4} m.",
         d.particles, d.radius

@@ -6,6 +6,9 @@ pub const DROPLET_START: f64 = 1.15;
 /// The mode-2 period against Rayleigh's: issue 16's 5 % (10 % until the
 /// validation drop entered the curvature CSF's measured range, stop 38).
 pub const RAYLEIGH_PERIOD: f64 = 0.05;
+/// The oscillating drop's swing over its second Rayleigh period against
+/// its first, less Lamb's viscous decay (absolute).
+pub const VISCOUS_DECAY: f64 = 0.05;
 pub const MOMENTUM: f64 = 1e-12;
 /// |e_sphdem - e_model| for the restitution against the finely
 /// integrated contact law.

@@ -110,8 +110,9 @@ impl World {
 
     /// The curvature CSF's surface pass (`crate::passes::surface`): each
     /// phase with surface tension marks its outermost particles, then fits
-    /// the surface's curvature through them; the halo copies take their
-    /// owners' flags before the fit and their curvatures after it.
+    /// the surface's curvature through them and the area each stands for;
+    /// the halo copies take their owners' flags before the fit and their
+    /// kappa a after it.
     pub fn surface_curvature(&mut self, model: &impl PairTerms) {
         for a in 0..self.state.fluid.len() {
             if self.setup.props[a].surface_tension <= 0.0 {
@@ -126,11 +127,11 @@ impl World {
             let bound = nu.curvature_bound / self.case.kernel.h;
             outermost_pass(&self.sets(), a, depth, width, &mut outermost);
             self.refresh_copies(a, &mut outermost);
-            let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature);
+            let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature_area);
             kappa.resize(n, Real::NAN);
             curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa);
             self.refresh_copies(a, &mut kappa);
-            self.state.fluid[a].curvature = kappa;
+            self.state.fluid[a].curvature_area = kappa;
             self.work.outermost = outermost;
         }
     }

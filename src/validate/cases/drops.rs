@@ -92,6 +92,25 @@ pub struct DropOscillation {
     pub crossings: Vec<f64>,
 }
 
+impl DropOscillation {
+    /// The swing (largest less smallest) of a_x / R over Rayleigh periods
+    /// `from` to `to`.
+    pub fn swing(&self, from: f64, to: f64) -> f64 {
+        let a = (self.history.iter())
+            .filter(|s| s.0 >= from * self.rayleigh_period && s.0 < to * self.rayleigh_period)
+            .map(|s| s.1);
+        a.clone().fold(f64::MIN, f64::max) - a.fold(f64::MAX, f64::min)
+    }
+
+    /// Lamb's viscous decay of the mode-2 amplitude over one Rayleigh
+    /// period, exp(-5 nu T / R^2).
+    pub fn viscous_decay(&self) -> f64 {
+        let d = LatticeDrop::VALIDATION;
+        let nu = d.viscosity / d.rest_density;
+        (-5.0 * nu * self.rayleigh_period / (self.radius * self.radius)).exp()
+    }
+}
+
 /// A drop on a cubic lattice in zero gravity with no walls: the validation
 /// drops and the surface-tension property test's.
 #[derive(Clone, Copy, Debug)]
