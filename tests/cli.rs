@@ -387,7 +387,7 @@ fn init_lists_examples_and_check_reports_limits() {
 /// `check` warns of a surface tension outside the range where the
 /// curvature CSF was measured to hold a drop (docs/validation.md, "Where
 /// the curvature CSF holds"), naming the number and the way in; inside it
-/// (the example as shipped: h = 3 dx, mu = 0.4 Pa s, c0 = 3 m/s) it says
+/// (the example as shipped: h = 3 dx, mu = 0.1 Pa s, c0 = 3 m/s) it says
 /// nothing of it.
 #[test]
 fn check_warns_of_a_surface_tension_outside_its_measured_range() {

@@ -238,7 +238,7 @@ pub(super) fn droplet(_: Set) -> CaseReport {
     let mut r = CaseReport::new(
         "droplet",
         "Droplet: cube to sphere",
-        "The `droplet` example: a 0.1 m cube of 20^3 particles, rho = 1000, sigma = 1 N/m, mu = 0.4 Pa s (Ohnesorge 0.05; 4 Pa s until stop 38), c0 = 3 m/s, h = 3 dx, zero gravity, 1.5 s. Radius: the 99th percentile of the distances from the centroid, against the equal-volume R = L (3 / (4 pi))^(1/3) = 62.0 mm.",
+        "The `droplet` example: a 0.1 m cube of 20^3 particles, rho = 1000, sigma = 1 N/m, mu = 0.1 Pa s (Ohnesorge 0.013; 0.4 Pa s at stop 38, 4 until then), c0 = 3 m/s, h = 3 dx, zero gravity, 1.5 s. Radius: the 99th percentile of the distances from the centroid, against the equal-volume R = L (3 / (4 pi))^(1/3) = 62.0 mm.",
     );
     let d = match cases::droplet() {
         Ok(d) => d,

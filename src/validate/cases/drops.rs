@@ -44,7 +44,7 @@ pub fn radius_p99(sim: &Simulation) -> f64 {
 }
 
 /// The `droplet` example: a 0.1 m cube (20^3 particles, sigma = 1 N/m, mu
-/// = 0.4 Pa s) in zero gravity relaxes to a sphere of the same volume.
+/// = 0.1 Pa s) in zero gravity relaxes to a sphere of the same volume.
 pub fn droplet_case() -> Case {
     example("droplet", &[])
 }
