@@ -168,11 +168,11 @@ fn particle_force<M: PairTerms>(
         }
     };
     if fp.curvature_csf {
-        if unit_i.is_some() {
+        if let Some(inward) = unit_i {
             surf = 1;
             // Only an outermost particle has kappa a, and feels the CSF.
             if sigma > 0.0
-                && let (Some(inward), Some(&kappa_area)) = (unit_i, me.curvature_area.get(i))
+                && let Some(&kappa_area) = me.curvature_area.get(i)
                 && kappa_area.is_finite()
             {
                 add(csf_acceleration(sigma, kappa_area, inward, props.mass));

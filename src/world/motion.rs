@@ -127,11 +127,11 @@ impl World {
             let bound = nu.curvature_bound / self.case.kernel.h;
             outermost_pass(&self.sets(), a, depth, width, &mut outermost);
             self.refresh_copies(a, &mut outermost);
-            let mut kappa = std::mem::take(&mut self.state.fluid[a].curvature_area);
-            kappa.resize(n, Real::NAN);
-            curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa);
-            self.refresh_copies(a, &mut kappa);
-            self.state.fluid[a].curvature_area = kappa;
+            let mut kappa_area = std::mem::take(&mut self.state.fluid[a].curvature_area);
+            kappa_area.resize(n, Real::NAN);
+            curvature_pass(model, &self.sets(), a, &outermost, bound, &mut kappa_area);
+            self.refresh_copies(a, &mut kappa_area);
+            self.state.fluid[a].curvature_area = kappa_area;
             self.work.outermost = outermost;
         }
     }
