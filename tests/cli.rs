@@ -404,19 +404,19 @@ fn check_warns_of_a_surface_tension_outside_its_measured_range() {
     };
     let inside = check(&[]);
     assert!(!inside.contains("measured to hold a drop"), "{inside}");
-    // h = 2.5 dx, mu / sqrt(1000 * 1 * 0.005) = 0.013, 1000 * 1.5^2 *
+    // h = 2.5 dx, mu / sqrt(1000 * 1 * 0.005) = 0.0089, 1000 * 1.5^2 *
     // 0.005 / 1 = 11.
     let outside = check(&[
         "kernel.h=0.0125",
-        "phase.0.viscosity=0.03",
+        "phase.0.viscosity=0.02",
         "phase.0.sound_speed=1.5",
     ]);
     for want in [
         "kernel.h = 2.50 spacings is below the 3",
-        "mu / sqrt(rho sigma dx) = 0.013, below the 0.028",
-        "a spacing of 1.148e-3 m or less, or a viscosity of 6.261e-2 Pa s or more",
-        "rho c0^2 dx / sigma = 11, below the 45",
-        "3.000 m/s or more",
+        "mu / sqrt(rho sigma dx) = 0.009, below the 0.014",
+        "a spacing of 2.041e-3 m or less, or a viscosity of 3.130e-2 Pa s or more",
+        "rho c0^2 dx / sigma = 11, below the 30",
+        "2.449 m/s or more",
     ] {
         assert!(outside.contains(want), "check warns `{want}`: {outside}");
     }

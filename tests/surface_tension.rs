@@ -66,7 +66,7 @@ fn a_drop_at_rest_holds_its_laplace_pressure() {
 /// the documented support) for 6 capillary times. `cargo test --release
 /// -- --ignored` runs it (about 1 min).
 #[test]
-#[ignore = "outside the documented range, not in CI for time (1 min); passes since stop 39 (inside 1.010 of Laplace, settles). At stop 38: at h = 2.5 dx the drop rang: the pressure inside is 0.94 of 2 sigma / R over 2-6 t_c (+-15 % from sample to sample) and the kinetic energy rises (2.8e-4 J at 5 t_c against 1.4e-4 J in the first t_c); nothing leaves; at cfl 0.1 the same. At h = 3 dx it settles (the test above)"]
+#[ignore = "outside the documented range (h < 3 dx: at rest drops hold at 2.5 dx since stop 39, but a large swing sheds there, stop 40), not in CI for time (1 min); passes since stop 39 (inside 1.010 of Laplace, settles). At stop 38: at h = 2.5 dx the drop rang: the pressure inside is 0.94 of 2 sigma / R over 2-6 t_c (+-15 % from sample to sample) and the kinetic energy rises (2.8e-4 J at 5 t_c against 1.4e-4 J in the first t_c); nothing leaves; at cfl 0.1 the same. At h = 3 dx it settles (the test above)"]
 fn a_drop_at_rest_at_two_and_a_half_spacings_support_settles() {
     let drop = LatticeDrop {
         support: 2.5,
@@ -86,17 +86,17 @@ fn draw(seed: u64, k: u64) -> f64 {
 
 /// Drops at rest drawn at random inside the range where the curvature CSF
 /// is documented to hold (`sphdem::physics::surface::HOLDS_*`: h = 3 dx,
-/// mu / sqrt(rho sigma dx) >= 0.028, rho c0^2 dx / sigma >= 45), each
+/// mu / sqrt(rho sigma dx) >= 0.014, rho c0^2 dx / sigma >= 30), each
 /// run for 20 capillary times: 8-10 spacings per radius, sigma 0.05-2
 /// N/m, the particle Ohnesorge number 1-2 times its bound and the
 /// capillary stiffness 1-2 times its (so c0 and mu follow from sigma).
 /// Each stays one drop (nothing beyond 1.5 R, nothing deleted) and its
 /// kinetic energy over the last capillary time is below the first's.
 #[test]
-#[ignore = "slow (4.7 min on 2 threads); passes since stop 39: the three draws hold and settle, inside 1.014, 1.031 and 1.021 of Laplace (at stop 38 the third, R = 9 dx, rang up in mode 2: the CSF pumped it)"]
+#[ignore = "slow (3.1 min on 2 threads); passes: the three draws of the range redrawn at stop 40 (R 8, 9, 10 dx; Oh_dx 0.028, 0.020, 0.022; stiffness 50, 44, 49) hold and settle, inside 1.032, 1.029 and 1.014 of Laplace; the stop-39 range (Oh_dx >= 0.028, stiffness >= 45, seed 38) passed at 1.014, 1.031 and 1.021; at stop 38 its third, R = 9 dx, rang up in mode 2 (the CSF pumped it)"]
 fn any_drop_inside_the_documented_range_stays_one_drop_and_settles() {
     use sphdem::physics::surface::{HOLDS_PARTICLE_OHNESORGE, HOLDS_STIFFNESS, HOLDS_SUPPORT};
-    let seed = 38;
+    let seed = 40;
     for k in 0..3 {
         let u = |i: u64| draw(seed, 4 * k + i);
         let (rho, dx) = (1000.0, 0.005);
@@ -137,7 +137,7 @@ fn a_drop_at_an_ohnesorge_number_of_one_hundredth_holds_for_twenty_capillary_tim
 /// The same drop at R = 10 spacings (mu = 0.0707 Pa s, Oh_dx 0.032) with
 /// the kernel's support at 2.6 spacings, below the documented 3.
 #[test]
-#[ignore = "outside the documented range, slow (about 4 min); passes since stop 39. At stop 38: at h = 2.6 dx and c0 = 6 m/s it shed from 2 t_c, 78 particles beyond 1.5 R at 3 t_c; at h = 3 dx it settles to 3e-9 J by 20 t_c"]
+#[ignore = "outside the documented range (h < 3 dx: at rest drops hold at 2.5 dx since stop 39, but a large swing sheds there, stop 40), slow (about 4 min); passes since stop 39. At stop 38: at h = 2.6 dx and c0 = 6 m/s it shed from 2 t_c, 78 particles beyond 1.5 R at 3 t_c; at h = 3 dx it settles to 3e-9 J by 20 t_c"]
 fn a_drop_at_two_point_six_spacings_support_holds_at_an_ohnesorge_number_of_one_hundredth() {
     let drop = LatticeDrop {
         viscosity: 0.0707,
@@ -151,7 +151,7 @@ fn a_drop_at_two_point_six_spacings_support_holds_at_an_ohnesorge_number_of_one_
 /// The validation drop (mu = 0.1 Pa s) at h = 2.5 dx and c0 = 6 m/s for 20
 /// capillary times.
 #[test]
-#[ignore = "outside the documented range, slow (about 6 min); passes since stop 39. At stop 38: from 9 t_c the drop elongated along a lattice axis (sqrt(5 <x^2>) / R 1.00 -> 1.06 by 11.5 t_c), 8 particles beyond 1.5 R at 9.5 t_c, atomised by 14 t_c; at c0 = 10 m/s the same by 10-12 t_c; at h = 2.6 dx it holds 20 t_c"]
+#[ignore = "outside the documented range (h < 3 dx: at rest drops hold at 2.5 dx since stop 39, but a large swing sheds there, stop 40), slow (about 6 min); passes since stop 39. At stop 38: from 9 t_c the drop elongated along a lattice axis (sqrt(5 <x^2>) / R 1.00 -> 1.06 by 11.5 t_c), 8 particles beyond 1.5 R at 9.5 t_c, atomised by 14 t_c; at c0 = 10 m/s the same by 10-12 t_c; at h = 2.6 dx it holds 20 t_c"]
 fn the_validation_drop_at_two_and_a_half_spacings_support_holds_for_twenty_capillary_times() {
     let drop = LatticeDrop {
         sound_speed: 6.0,

@@ -233,21 +233,22 @@ fn wendland_2d(r: Real, h: Real) -> Real {
     }
 }
 
-/// Where the curvature CSF was measured to hold a drop released at rest
-/// for 20 capillary times (stop 38, with the force on every surface
-/// particle; the outermost-only force of stop 39 holds every drop re-run,
-/// but the map is not redrawn: docs/validation.md, "Where the curvature
-/// CSF holds", "The CSF's work"): the kernel's support over the spacing, the
-/// particle-scale Ohnesorge number mu / sqrt(rho sigma dx), and the
-/// capillary stiffness rho c0^2 dx / sigma, each at least this. At h = 3
-/// dx a drop of Ohnesorge 0.010 at 10 spacings (Oh_dx 0.032) settles to
-/// 3e-9 J at a stiffness of 180 or 45, and 0.028 is the issue's Ohnesorge
-/// 0.01 at 8 spacings; at 0.026 and a stiffness of 64 a drop's kinetic
-/// energy grew. At h = 2.6 dx the first drop sheds at 2.75 t_c, and at h =
-/// 2.5 dx even Oh_dx 0.045 sheds at 9.5 t_c.
+/// Where the curvature CSF was measured to hold a drop for 20 capillary
+/// times released at rest, and the `droplet` cube through its large
+/// swing (the map redrawn at stop 40 with the outermost-only force:
+/// docs/validation.md, "Where the curvature CSF holds"): the kernel's
+/// support over the spacing, the particle-scale Ohnesorge number mu /
+/// sqrt(rho sigma dx), and the capillary stiffness rho c0^2 dx / sigma,
+/// each at least this. At h = 3 dx the cube holds its swing at the corner
+/// (Oh_dx 0.014, stiffness 30) and sheds 3 of its 8,000 particles at
+/// (0.014, 20); drops at rest held down to Oh_dx 0.007 and a stiffness of
+/// 10. At h = 2.5 dx drops at rest hold down to Oh_dx 0.014 and a
+/// stiffness of 20 (and up to 500), but the cube's swing sheds (6 to 55
+/// particles), and at 2.2 dx a drop at rest atomises. The issue's
+/// Ohnesorge 0.01 at 8 spacings is Oh_dx 0.028.
 pub const HOLDS_SUPPORT: Real = 3.0;
-pub const HOLDS_PARTICLE_OHNESORGE: Real = 0.028;
-pub const HOLDS_STIFFNESS: Real = 45.0;
+pub const HOLDS_PARTICLE_OHNESORGE: Real = 0.014;
+pub const HOLDS_STIFFNESS: Real = 30.0;
 
 /// mu / sqrt(rho sigma dx): viscous against capillary time at the
 /// particle scale, where the CSF's noise lives.

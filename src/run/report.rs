@@ -108,7 +108,7 @@ pub fn surface_tension_warnings(sim: &Simulation) -> Vec<String> {
         // A bound is met at equality (a case set right at it).
         if h < HOLDS_SUPPORT * dx * (1.0 - 1e-9) {
             out.push(format!(
-                "phase {name}: kernel.h = {:.2} spacings is below the {HOLDS_SUPPORT} where surface tension was measured to hold a drop over the range (below it only single drops are measured: since stop 39 they hold at 2.5 and 2.6; {see})",
+                "phase {name}: kernel.h = {:.2} spacings is below the {HOLDS_SUPPORT} where surface tension was measured to hold a drop over the range (at 2.5 a drop at rest holds but a large swing sheds particles; {see})",
                 h / dx
             ));
         }
