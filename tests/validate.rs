@@ -143,7 +143,7 @@ fn the_7000_to_1_tank_holds_for_three_seconds() {
 /// 0.45-0.58 m/s (docs/validation.md). `cargo test --release -- --ignored`
 /// runs it.
 #[test]
-#[ignore = "known miss: SPH-DEM gas at the interface reaches 0.45-0.58 m/s, over sqrt(2 g dx) = 0.44 m/s"]
+#[ignore = "known miss: SPH-DEM gas at the interface reaches 0.45-0.58 m/s, over sqrt(2 g dx) = 0.44 m/s: the gas's two lowest layers, the bottom one without pressure, tip sideways under the column's load, growing from round-off at 70-76 per second, whatever the contact's friction, stiffness or step (docs/validation.md, Known gaps of the ladder)"]
 fn density_ratio_ladder_keeps_every_particle_still() {
     assert_case("density-ratio");
 }
