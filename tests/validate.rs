@@ -56,7 +56,10 @@ fn hydrostatic_tank_matches_rho_g_depth() {
 }
 
 /// Martin & Moyce (1952) surge front within 10 % (mean relative error over
-/// 1 <= T <= 3), no particle leaked.
+/// 1 <= T <= 3), no particle leaked, and the error with the gate delay
+/// falling from 10 to 20 across: wcsph, and the thesis scheme with
+/// Monaghan's alpha = 0.05 (3.43 and 3.89 %; as written it has none and
+/// misses, 23.5 % in the full set).
 #[test]
 fn dam_break_front_follows_martin_moyce() {
     assert_case("dam-break");

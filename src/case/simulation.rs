@@ -53,9 +53,10 @@ pub struct SimulationCfg {
     pub gravity: [f64; 3],
     #[serde(default = "default_seed")]
     pub seed: u64,
-    /// Monaghan artificial viscosity alpha (wcsph only).
-    #[serde(default = "default_alpha")]
-    pub artificial_viscosity: f64,
+    /// Monaghan artificial viscosity alpha; unset, 0.02 in wcsph and none
+    /// in the thesis scheme (as written). Read it through [`Self::alpha`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_viscosity: Option<f64>,
     /// delta of the delta-SPH density diffusion (wcsph only).
     #[serde(default = "default_delta")]
     pub density_diffusion: f64,
@@ -158,6 +159,14 @@ impl KernelCfg {
 }
 
 impl SimulationCfg {
+    /// Monaghan's alpha in force: as set, else the scheme's default.
+    pub fn alpha(&self) -> f64 {
+        self.artificial_viscosity.unwrap_or(match self.scheme {
+            Scheme::Wcsph => 0.02,
+            Scheme::Thesis => 0.0,
+        })
+    }
+
     pub(super) fn check(&self) -> Result<(), Invalid> {
         let key = |k: &'static str| ["simulation", k];
         if !(self.end_time > 0.0 && self.end_time.is_finite()) {
@@ -192,7 +201,9 @@ impl SimulationCfg {
         if !(self.density_diffusion >= 0.0 && self.density_diffusion <= 1.0) {
             return bad(&key("density_diffusion"), "must lie in [0, 1]".into());
         }
-        if !(self.artificial_viscosity >= 0.0) {
+        if let Some(alpha) = self.artificial_viscosity
+            && !(alpha >= 0.0)
+        {
             return bad(&key("artificial_viscosity"), "must be >= 0".into());
         }
         if let Some(v) = self.max_speed
@@ -239,9 +250,6 @@ fn default_gravity() -> [f64; 3] {
 }
 fn default_seed() -> u64 {
     1
-}
-fn default_alpha() -> f64 {
-    0.02
 }
 fn default_delta() -> f64 {
     0.1

@@ -36,7 +36,7 @@ impl Thesis {
     pub fn new(case: &Case, numerics: &Numerics) -> Self {
         let h = case.kernel.h;
         Self {
-            pairs: ThesisPairs::new(h),
+            pairs: ThesisPairs::new(h, case.simulation.alpha(), numerics.viscous_guard),
             force: ForceParams {
                 gravity: case.simulation.gravity,
                 colour: Poly6::new(h),

@@ -55,12 +55,7 @@ impl Wcsph {
         let h = case.kernel.h;
         let s = &case.simulation;
         Self {
-            pairs: WcsphPairs::new(
-                h,
-                numerics.viscous_guard,
-                s.artificial_viscosity,
-                s.density_diffusion,
-            ),
+            pairs: WcsphPairs::new(h, numerics.viscous_guard, s.alpha(), s.density_diffusion),
             force: ForceParams {
                 gravity: s.gravity,
                 colour: Poly6::new(h),

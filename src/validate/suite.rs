@@ -11,22 +11,34 @@ pub(super) fn hydrostatic_cases(_: Set) -> Result<NamedCases, RunFailure> {
     Ok(vec![("hydrostatic".into(), cases::hydrostatic_case())])
 }
 
-/// (particles across, scheme) of the dam breaks of `set`.
-fn dam_break_runs(set: Set) -> &'static [(usize, &'static str)] {
-    match set {
-        // Two resolutions, so the quick set (CI) judges the convergence too.
-        Set::Quick => &[(10, "wcsph"), (20, "wcsph")],
-        Set::Full => &[(10, "wcsph"), (20, "wcsph"), (40, "wcsph"), (20, "thesis")],
+/// The dam breaks of `set`.
+fn dam_break_runs(set: Set) -> Vec<cases::DamBreakRun> {
+    let run = |across, scheme, alpha| cases::DamBreakRun {
+        across,
+        scheme,
+        alpha,
+    };
+    // Two resolutions, so the quick set (CI) judges the convergence too;
+    // the thesis scheme with wcsph's dissipation, which it lacks as written.
+    let across: &[usize] = if set == Set::Full {
+        &[10, 20, 40]
+    } else {
+        &[10, 20]
+    };
+    let mut runs: Vec<_> = ["wcsph", "thesis"]
+        .iter()
+        .flat_map(|&scheme| across.iter().map(move |&n| run(n, scheme, 0.05)))
+        .collect();
+    if set == Set::Full {
+        runs.push(run(20, "thesis", 0.0));
     }
+    runs
 }
 
 pub(super) fn dam_break_cases(set: Set) -> Result<NamedCases, RunFailure> {
     Ok(dam_break_runs(set)
-        .iter()
-        .map(|&(across, scheme)| {
-            let name = format!("dam-break-{}-{across}", scheme);
-            (name, cases::dam_break_case(across, scheme))
-        })
+        .into_iter()
+        .map(|run| (run.name(), cases::dam_break_case(run)))
         .collect())
 }
 
@@ -134,16 +146,19 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
         0,
         cases::MARTIN_MOYCE.to_vec(),
     ));
-    // The wcsph fronts at the compared points and the error with the gate
-    // delay, coarse to fine.
-    let mut wcsph: Vec<(usize, Vec<f64>, f64)> = vec![];
-    for (k, &(across, scheme)) in runs.iter().enumerate() {
-        let what = format!("{scheme}, {across} across");
-        match cases::dam_break(across, scheme) {
+    // Each scheme's (particles across, fronts at the compared points, error
+    // with the gate delay), coarse to fine.
+    type Resolutions = Vec<(usize, Vec<f64>, f64)>;
+    let mut by_scheme: Vec<(String, Resolutions)> = vec![];
+    for (k, &run) in runs.iter().enumerate() {
+        let what = format!("{}, {} across", run.label(), run.across);
+        match cases::dam_break(run) {
             Ok(d) => {
-                if scheme == "wcsph" {
-                    let fronts = d.compared.iter().map(|c| c.2).collect();
-                    wcsph.push((across, fronts, d.error_delayed));
+                let fronts = d.compared.iter().map(|c| c.2).collect();
+                let label = run.label();
+                match by_scheme.iter_mut().find(|(l, _)| *l == label) {
+                    Some((_, runs)) => runs.push((run.across, fronts, d.error_delayed)),
+                    None => by_scheme.push((label, vec![(run.across, fronts, d.error_delayed)])),
                 }
                 r.checks.push(Check {
                     metric: format!(
@@ -185,21 +200,21 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
     // Without the delay the finer runs lead the gate-delayed experiment
     // more (the artificial viscosity alpha h c falls with h); with it the
     // error must fall as the spacing halves.
-    if wcsph.len() >= 2 {
-        let listed: Vec<String> = wcsph
+    for (label, runs) in by_scheme.iter().filter(|(_, runs)| runs.len() >= 2) {
+        let listed: Vec<String> = runs
             .iter()
             .map(|(across, _, e)| format!("{across} across: {}", pct(*e)))
             .collect();
         r.checks.push(check(
-            "wcsph front error with the gate delay, as the spacing halves",
+            &format!("{label} front error with the gate delay, as the spacing halves"),
             "falls (convergence towards the experiment)",
             listed.join(", "),
             "falling",
-            wcsph.windows(2).all(|w| w[1].2 < w[0].2),
+            runs.windows(2).all(|w| w[1].2 < w[0].2),
         ));
         // Self-convergence of the front itself: reported, since with alpha
         // fixed the model's viscosity changes with the spacing.
-        let changes: Vec<String> = wcsph
+        let changes: Vec<String> = runs
             .windows(2)
             .map(|w| {
                 let (coarse, fine) = (&w[0], &w[1]);
@@ -214,7 +229,7 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
             })
             .collect();
         r.checks.push(Check {
-            metric: "wcsph front: change from one resolution to the next (mean |Z_fine - Z_coarse| / Z_fine)".into(),
+            metric: format!("{label} front: change from one resolution to the next (mean |Z_fine - Z_coarse| / Z_fine)"),
             reference: "self-convergence (alpha fixed: the artificial viscosity alpha h c falls with h)".into(),
             result: changes.join(", "),
             tolerance: "-".into(),
@@ -223,11 +238,14 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
     }
     if set == Set::Quick {
         r.notes.push(
-            "The quick set runs 10 and 20 particles across; `sphdem validate` (full) adds 40 across and the thesis scheme.".into(),
+            "The quick set runs 10 and 20 particles across; `sphdem validate` (full) adds 40 across and the thesis scheme as written (no artificial viscosity).".into(),
         );
     }
     r.notes.push(
         "SPH fronts lead the experiment early on (its gate takes time to open; published comparisons shift T by about +0.175). With alpha fixed the artificial viscosity alpha h c falls with the spacing, so a finer run leads it more: without the shift the error grows with resolution (full set: 3.79, 5.52, 8.96 % at 10, 20, 40 across), with it the error falls (4.84, 3.68, 1.90 %).".into(),
+    );
+    r.notes.push(
+        "The thesis scheme as written has no dissipation but the water's own viscosity: its front runs 17-42 % ahead (23.5 % at 20 across). With the artificial viscosity wcsph uses (alpha = 0.05, `simulation.artificial_viscosity`, off by default in that scheme) its error is 3.43, 3.89, 6.32 % at 10, 20, 40 across, and with the gate delay 9.47, 4.85, 2.86 %.".into(),
     );
     fig.x_range = Some((0.0, 3.4));
     r.figure = Some(fig);

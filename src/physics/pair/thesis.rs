@@ -8,12 +8,20 @@ use wide::f64x4;
 
 /// The thesis as written: poly6 density, spiky pressure gradient with the
 /// (p_i + p_j) / 2 rho_j average (eq. 2.13), viscosity Laplacian (eq. 2.14),
-/// each force per unit volume divided by rho_i.
+/// each force per unit volume divided by rho_i. Optionally Monaghan's
+/// artificial viscosity, which the thesis does not have: its only
+/// dissipation is the liquid's own viscosity, and its dam-break front runs
+/// ahead as wcsph's does without alpha (docs/validation.md).
 #[derive(Clone, Copy)]
 pub struct ThesisPairs {
     pub poly6: Poly6,
     pub spiky: Spiky,
     pub visc: ViscosityKernel,
+    /// Monaghan's alpha; 0 is the thesis as written.
+    pub alpha: Real,
+    /// h / 2 and the r^2 guard of Monaghan's term, as in wcsph.
+    pub hs: Real,
+    pub eta2: Real,
 }
 
 impl PairTerms for ThesisPairs {
@@ -34,31 +42,50 @@ impl PairTerms for ThesisPairs {
         &self,
         i: &Side,
         j: &Neighbours,
-        _c: Real,
+        c: Real,
         d: [f64x4; 3],
-        _r2: f64x4,
+        r2: f64x4,
         r: f64x4,
     ) -> [f64x4; 3] {
         let splat = f64x4::splat;
+        let gf = self.spiky.grad_factor_inside4(r);
         // The thesis prints eq. 2.13 without the minus of -grad p; pressure must push apart.
-        let fp = splat(-j.mass)
-            * (splat(i.pressure) + j.pressure)
-            * splat(0.5)
-            * j.inv_density
-            * self.spiky.grad_factor_inside4(r);
+        let fp =
+            splat(-j.mass) * (splat(i.pressure) + j.pressure) * splat(0.5) * j.inv_density * gf;
         let fv = splat(j.mass * 0.5 * (i.viscosity + j.viscosity))
             * j.inv_density
             * self.visc.laplacian_inside4(r);
-        [0, 1, 2].map(|k| (fp * d[k] + fv * (j.vel[k] - splat(i.vel[k]))) * splat(i.inv_density))
+        let dv = [0, 1, 2].map(|k| j.vel[k] - splat(i.vel[k]));
+        let mut acc = [0, 1, 2].map(|k| (fp * d[k] + fv * dv[k]) * splat(i.inv_density));
+        if self.alpha > 0.0 {
+            // Monaghan's -m_j Pi_ij grad W on approach, as in wcsph.
+            let vr = -(dv[0] * d[0] + dv[1] * d[1] + dv[2] * d[2]);
+            let mu = splat(self.hs) * vr.fast_min(f64x4::ZERO) / (r2 + splat(self.eta2));
+            let fa = splat(j.mass * self.alpha * c)
+                * mu
+                * splat(0.5)
+                * (splat(i.inv_density) + j.inv_density)
+                * gf;
+            for k in 0..3 {
+                acc[k] += fa * d[k];
+            }
+        }
+        acc
     }
 }
 
 impl ThesisPairs {
-    pub fn new(h: Real) -> Self {
+    /// `alpha` is Monaghan's (0: as written), `viscous_guard` eta^2 / h_s^2
+    /// (`Numerics::viscous_guard`).
+    pub fn new(h: Real, alpha: Real, viscous_guard: Real) -> Self {
+        let hs = 0.5 * h;
         Self {
             poly6: Poly6::new(h),
             spiky: Spiky::new(h),
             visc: ViscosityKernel::new(h),
+            alpha,
+            hs,
+            eta2: viscous_guard * hs * hs,
         }
     }
 }
@@ -70,7 +97,8 @@ mod tests {
 
     #[test]
     fn pressure_repels_viscosity_drags_and_momentum_is_conserved() {
-        pushes_drags_and_conserves_momentum(&ThesisPairs::new(0.05), 0.05);
+        pushes_drags_and_conserves_momentum(&ThesisPairs::new(0.05, 0.0, 0.01), 0.05);
+        pushes_drags_and_conserves_momentum(&ThesisPairs::new(0.05, 0.05, 0.01), 0.05);
     }
 
     /// Eq. 2.13 with its sign restored and eq. 2.14 with the neighbour
@@ -79,7 +107,7 @@ mod tests {
     fn the_terms_are_the_thesis_equations() {
         let h: Real = 0.05;
         let r = 0.6 * h;
-        let terms = ThesisPairs::new(h);
+        let terms = ThesisPairs::new(h, 0.0, 0.01);
         let (i, j) = (side(100.0, [0.0; 3]), neighbours(60.0, [0.0, 2.0, 0.0]));
         let f = force(&terms, &i, &j, r);
         let spiky_grad = -45.0 / (std::f64::consts::PI * h.powi(6)) * (h - r).powi(2);
@@ -96,5 +124,29 @@ mod tests {
             "{} against {expect_y}",
             f[1]
         );
+    }
+
+    /// The optional artificial viscosity resists approach only, and off
+    /// it leaves the thesis' terms as they were.
+    #[test]
+    fn artificial_viscosity_resists_approach_only() {
+        let h = 0.05;
+        let (plain, damped) = (
+            ThesisPairs::new(h, 0.0, 0.01),
+            ThesisPairs::new(h, 0.5, 0.01),
+        );
+        let j = neighbours(0.0, [0.0; 3]);
+        for (vx, approaching) in [(-1.0, true), (1.0, false)] {
+            let i = side(0.0, [vx, 0.0, 0.0]);
+            let (a, b) = (
+                force(&plain, &i, &j, 0.6 * h),
+                force(&damped, &i, &j, 0.6 * h),
+            );
+            if approaching {
+                assert!(b[0] > a[0], "approach is resisted: {a:?} {b:?}");
+            } else {
+                assert_eq!(a, b, "separation is not damped");
+            }
+        }
     }
 }

@@ -49,10 +49,42 @@ pub struct DamBreak {
     pub deleted: u64,
 }
 
+/// One dam break: particles across the base, the scheme ("wcsph" or
+/// "thesis") and Monaghan's alpha (the example's 0.05; 0 is the thesis
+/// scheme as written).
+#[derive(Clone, Copy, Debug)]
+pub struct DamBreakRun {
+    pub across: usize,
+    pub scheme: &'static str,
+    pub alpha: f64,
+}
+
+impl DamBreakRun {
+    /// The scheme and, where it is not the scheme's own, alpha.
+    pub fn label(&self) -> String {
+        match (self.scheme, self.alpha) {
+            ("thesis", a) if a > 0.0 => format!("thesis with alpha {a}"),
+            (s, _) => s.to_string(),
+        }
+    }
+    /// The name of its case file.
+    pub fn name(&self) -> String {
+        match (self.scheme, self.alpha) {
+            ("thesis", a) if a > 0.0 => format!("dam-break-thesis-alpha{a}-{}", self.across),
+            (s, _) => format!("dam-break-{s}-{}", self.across),
+        }
+    }
+}
+
 /// The `dam-break` example (a = 57.15 mm, 20 particles across, periodic
-/// slab) at `across` particles across the base (spacing and h scaled
-/// together), with `scheme` ("wcsph" or "thesis").
-pub fn dam_break_case(across: usize, scheme: &str) -> Case {
+/// slab) at `run.across` particles across the base (spacing and h scaled
+/// together), in its scheme with its alpha.
+pub fn dam_break_case(run: DamBreakRun) -> Case {
+    let DamBreakRun {
+        across,
+        scheme,
+        alpha,
+    } = run;
     let base = example("dam-break", &[]);
     let f = 20.0 / across as f64;
     let dx = base.phases[0].spacing * f;
@@ -69,6 +101,7 @@ pub fn dam_break_case(across: usize, scheme: &str) -> Case {
     sets.extend([
         "simulation.end_time=0.17".to_string(),
         format!("simulation.scheme=\"{scheme}\""),
+        format!("simulation.artificial_viscosity={alpha}"),
         format!("phase.0.spacing={dx}"),
         format!("kernel.h={}", base.kernel.h * f),
     ]);
@@ -77,8 +110,8 @@ pub fn dam_break_case(across: usize, scheme: &str) -> Case {
 
 /// Runs [`dam_break_case`]. The front: the furthest particle with
 /// z < 0.2 a, plus half a spacing.
-pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, RunFailure> {
-    let case = dam_break_case(across, scheme);
+pub fn dam_break(run: DamBreakRun) -> Result<DamBreak, RunFailure> {
+    let case = dam_break_case(run);
     let dx = case.phases[0].spacing;
     let a = DAM_A;
     let scale = (2.0 * 9.81 / a).sqrt();
@@ -114,8 +147,8 @@ pub fn dam_break(across: usize, scheme: &str) -> Result<DamBreak, RunFailure> {
         compared.push((t, z, sim_z));
     }
     Ok(DamBreak {
-        particles_across: across,
-        scheme: scheme.to_string(),
+        particles_across: run.across,
+        scheme: run.label(),
         particles,
         track,
         error: err / compared.len() as f64,

@@ -12,7 +12,8 @@ mod poiseuille;
 use crate::case::{self, Case, Override};
 use crate::simulation::Simulation;
 pub use dam_break::{
-    DAM_A, DamBreak, GATE_DELAY, MARTIN_MOYCE, MARTIN_MOYCE_COMPARED, dam_break, dam_break_case,
+    DAM_A, DamBreak, DamBreakRun, GATE_DELAY, MARTIN_MOYCE, MARTIN_MOYCE_COMPARED, dam_break,
+    dam_break_case,
 };
 pub use drops::{
     DropAtRest, DropOscillation, Droplet, LatticeDrop, drop_at_rest, drop_case, drop_oscillation,
