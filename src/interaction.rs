@@ -15,6 +15,9 @@ pub struct Interactions {
     pub sph: Vec<Vec<usize>>,
     /// dem[a]: the phases phase a meets by DEM contact.
     pub dem: Vec<Vec<usize>>,
+    /// completion[a]: the heavier DEM partners whose particles count in
+    /// phase a's density sum (`dem.density_completion`).
+    pub completion: Vec<Vec<usize>>,
     /// buoyancy[a]: the liquid phases whose pressure lifts gas phase a.
     pub buoyancy: Vec<Vec<usize>>,
     /// drag[a]: the liquid phases gas phase a is dispersed in as bubbles
@@ -62,6 +65,17 @@ impl Interactions {
         let dem: Vec<Vec<usize>> = (0..n)
             .map(|a| (0..n).filter(|&b| table[a][b] == PairModel::Dem).collect())
             .collect();
+        // The lighter side of a DEM pair completes its sum with the heavier.
+        let density = |a: usize| case.phases[a].rest_density;
+        let completion = (0..n)
+            .map(|a| {
+                dem[a]
+                    .iter()
+                    .copied()
+                    .filter(|&b| case.dem.density_completion && density(b) > density(a))
+                    .collect()
+            })
+            .collect();
         let buoyancy = (0..n)
             .map(|a| {
                 if !case.dem.buoyancy || kinds[a] != PhaseKind::Gas {
@@ -84,6 +98,7 @@ impl Interactions {
             table,
             sph,
             dem,
+            completion,
             buoyancy,
             drag,
         }

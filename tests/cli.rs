@@ -1470,3 +1470,23 @@ fn a_run_under_mpirun_without_the_feature_says_how_to_build_it() {
     assert!(err.contains("--features mpi"), "{err}");
     assert!(!dir.join("runs").exists(), "nothing written");
 }
+
+/// `dem.density_completion` acts in the thesis scheme's density sum only:
+/// `check` says so where it would do nothing (wcsph), and not in the
+/// thesis scheme's converter.
+#[test]
+fn check_warns_of_a_density_completion_that_does_nothing() {
+    let dir = tempdir("completion");
+    for example in ["converter-water", "converter-thesis"] {
+        assert!(sphdem(&["init", example, "."], &dir).status.success());
+        let file = format!("{example}.toml");
+        let o = sphdem(
+            &["check", &file, "--set", "dem.density_completion=true"],
+            &dir,
+        );
+        assert!(o.status.success());
+        let out = String::from_utf8_lossy(&o.stdout);
+        let warned = out.contains("warning: dem.density_completion does nothing here");
+        assert_eq!(warned, example == "converter-water", "{example}: {out}");
+    }
+}

@@ -139,6 +139,32 @@ fn the_7000_to_1_tank_holds_for_three_seconds() {
     );
 }
 
+/// Issue 16 item 3, stop 41: with `dem.density_completion` (the steel
+/// counted in the gas's density sum as the walls are) the gas's bottom
+/// layers have pressure, and the still 7000:1 tank keeps every particle
+/// under sqrt(2 g dx) = 0.44 m/s for a second (0.359 m/s), where the thesis
+/// as written tips over from its cubic start at 0.49 s. The tip-over is
+/// delayed, not removed: over 3 s it comes at 2.08 s (docs/validation.md).
+#[test]
+fn density_completion_keeps_the_7000_to_1_tank_still_for_a_second() {
+    use sphdem::validate::ladder::{Mode, Tank, rung};
+    let as_written = Tank::new(7000.0, 7000.0, Mode::SphDem, 1.0);
+    let completed = Tank {
+        density_completion: true,
+        ..as_written.clone()
+    };
+    let (w, c) = (rung(&as_written).unwrap(), rung(&completed).unwrap());
+    println!(
+        "7000:1 for 1 s: largest gas speed {:.3} m/s as written (first fast {:?} s), {:.3} m/s completed (first fast {:?} s)",
+        w.max_speed.1, w.first_fast, c.max_speed.1, c.first_fast
+    );
+    assert!(c.still(), "completed: {c:?}");
+    assert!(
+        w.first_fast.is_some(),
+        "as written the tank tips over: {w:?}"
+    );
+}
+
 /// The whole density-ratio ladder, the largest particle speed included:
 /// every particle of both phases stays under sqrt(2 g dx) = 0.44 m/s (its
 /// kinetic energy lifts it less than a spacing). Known miss (the report

@@ -114,6 +114,11 @@ pub struct DemCfg {
     /// Gas particles among liquid feel the liquid's pressure gradient (thesis 5.2.5).
     #[serde(default = "default_true")]
     pub buoyancy: bool,
+    /// The thesis scheme's density sum of a phase also counts its heavier
+    /// DEM partners, as it counts the walls (`physics::interface`). Off:
+    /// the thesis as written.
+    #[serde(default)]
+    pub density_completion: bool,
 }
 
 impl DemCfg {
@@ -173,6 +178,7 @@ impl Default for DemCfg {
             friction: default_dem_friction(),
             steps_per_contact: default_steps_per_contact(),
             buoyancy: true,
+            density_completion: false,
         }
     }
 }

@@ -281,6 +281,14 @@ fn print_warnings(
     for w in hydrostatic_warnings(&sim.case, &sim.setup.props) {
         println!("  warning: {w}");
     }
+    let completes = sim.setup.props.iter().any(|p| !p.completion.is_empty());
+    if sim.case.dem.density_completion
+        && (sim.case.simulation.scheme != Scheme::Thesis || !completes)
+    {
+        println!(
+            "  warning: dem.density_completion does nothing here: it acts in the thesis scheme's density sum, on a phase with a heavier DEM partner (wcsph evolves density by continuity)"
+        );
+    }
     let warnings = run::dt_warnings(sim);
     for w in &warnings {
         println!("  warning: {w}");

@@ -1,6 +1,7 @@
 //! The thesis scheme's density summation, rho_i = sum_j m_j W_ij over the
-//! phase's SPH sets and the walls, with the pressure of its equation of
-//! state; it keeps each particle's hit lists for the force pass.
+//! phase's SPH sets and the walls (and, with `dem.density_completion`, its
+//! heavier DEM partners), with the pressure of its equation of state; it
+//! keeps each particle's hit lists for the force pass.
 
 use super::{LAYER_BLOCK, ParticleSets, lane_sum};
 use crate::Real;
@@ -89,6 +90,18 @@ pub fn density_layer<M: PairTerms>(
                         .map_or(props.wall.mass, |&b| src.phases[b].mass);
                     sum += mass * lane_sum(w);
                     pairs += lane_sum(n) as u64;
+                }
+                for &(b, mass) in &props.completion {
+                    let mut w = f64x4::ZERO;
+                    scan(
+                        &rows.runs(&src.cells[b].cell_start),
+                        q,
+                        src.h,
+                        &src.fluid[b].pos,
+                        |r2| w += model.density_w4(r2),
+                        |_, _, _| {},
+                    );
+                    sum += mass * lane_sum(w);
                 }
                 rho[l] = sum * props.density_norm;
                 (p[l], inv[l], pt[l]) = props.eos.state(rho[l], clamp);

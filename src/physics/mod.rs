@@ -10,6 +10,7 @@ pub mod drag;
 pub mod entrainment;
 pub mod eos;
 pub mod hydrostatic;
+pub mod interface;
 pub mod kernels;
 pub mod numerics;
 pub mod pair;

@@ -21,6 +21,10 @@ pub struct PhaseProps {
     /// rho0 |g| where the liquid's hydrostatic pressure is split off
     /// (`super::hydrostatic`); None where the pair terms carry all of it.
     pub hydrostatic: Option<Real>,
+    /// (partner phase, the mass each of its particles counts for) of the
+    /// heavier DEM partners that complete this phase's density sum
+    /// (`dem.density_completion`, `super::interface`); empty without.
+    pub completion: Vec<(usize, Real)>,
 }
 
 impl PhaseProps {

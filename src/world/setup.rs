@@ -14,6 +14,7 @@ use crate::particles::{BoundaryParticles, PhaseParticles, Vec3s};
 use crate::physics::contact::{Contact, ContactLaws};
 use crate::physics::drag::detached_bubble_diameter;
 use crate::physics::eos::Eos;
+use crate::physics::interface::completion_mass;
 use crate::physics::numerics::Numerics;
 use crate::physics::pair::PairTerms;
 use crate::physics::phase::PhaseProps;
@@ -52,7 +53,7 @@ impl World {
             .map(|p| p.spacing)
             .fold(Real::INFINITY, Real::min);
         let wall_spacing = case.boundary.spacing.unwrap_or(min_spacing);
-        let props: Vec<PhaseProps> = case
+        let mut props: Vec<PhaseProps> = case
             .phases
             .iter()
             .map(|p| phase_props(&case, p, disc, &numerics, wall_spacing))
@@ -63,6 +64,17 @@ impl World {
             walls(&case, &vessel, &grid, wall_spacing, periodic);
         let n = case.phases.len();
         let interactions = Interactions::of(&case);
+        for (a, partners) in interactions.completion.iter().enumerate() {
+            props[a].completion = partners
+                .iter()
+                .map(|&b| {
+                    let gap = 2.0 * case.dem.radius_factor * h;
+                    let (dx_a, dx_b) = (case.phases[a].spacing, case.phases[b].spacing);
+                    let w = |r2: Real| disc.pairs.density_w(r2);
+                    (b, completion_mass(props[a].mass, dx_a, dx_b, gap, h, w))
+                })
+                .collect();
+        }
         let contact = interactions
             .any_dem()
             .then(|| contact_laws(&case, &interactions, &props, h));
@@ -349,6 +361,7 @@ fn phase_props(
         hydrostatic: (disc.hydrostatic_split && p.kind == PhaseKind::Liquid)
             .then(|| hydrostatic_weight(p.rest_density, case.simulation.gravity))
             .flatten(),
+        completion: Vec::new(),
     }
 }
 

@@ -77,6 +77,9 @@ pub struct Tank {
     /// Contact radius / h (`dem.radius_factor`); the gas's bottom layer
     /// starts 2 r above the liquid's top layer.
     pub radius_factor: f64,
+    /// The gas's density sum counts the liquid as the walls are counted
+    /// (`dem.density_completion`); without it, the thesis as written.
+    pub density_completion: bool,
 }
 
 /// Particles across x and y: the least a periodic axis allows (3 h).
@@ -99,6 +102,7 @@ impl Tank {
             end_time,
             buoyancy: true,
             radius_factor: 0.25,
+            density_completion: false,
         }
     }
 
@@ -215,6 +219,7 @@ stiffness = {stiffness}
 damping = {damping}
 friction = 0.5
 buoyancy = {buoyancy}
+density_completion = {completion}
 [[initial]]
 phase = "liquid"
 file = "liquid.csv"
@@ -236,6 +241,7 @@ max = [{w}, {w}, {top}]
             mu_g = rho_g * self.nu,
             rf = self.radius_factor,
             buoyancy = self.buoyancy,
+            completion = self.density_completion,
         ))
     }
 

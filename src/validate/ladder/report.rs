@@ -78,6 +78,10 @@ pub fn report(set: Set) -> CaseReport {
     let mut long = None;
     if set == Set::Full {
         (r, long) = long_run(r);
+        completed_rows(&mut r.checks, set, v_tol);
+        r.notes.push(
+            "The rows \"with dem.density_completion\" run the SPH-DEM tanks again with the liquid counted in the gas's density sum as the walls are (each liquid particle for the mass that makes a flat interface at the contact distance sum the bulk's value; `physics::interface`), which the thesis does not do: as written the gas's two lowest layers sum 0.75-0.93 of the bulk, have no pressure and so no lateral stiffness, and the cubic start tips over under the column's load, growing from round-off at 70-76 per second (docs/validation.md, \"Known gaps of the ladder\"). Completed, the tip-over comes later (at 7000:1 at 2.08 s instead of 0.49 s); it is not removed.".into(),
+        );
     }
     pure_checks(&mut r.checks, &pure);
     for x in rungs.iter().chain(&long) {
@@ -144,6 +148,54 @@ fn sph_dem_checks(checks: &mut Vec<Check>, dem: &[&Rung], v_tol: f64) {
         &format!("< sqrt(2 g dx) = {v_tol:.2} m/s"),
         all(&|x| x.max_speed.0 < v_tol && x.max_speed.1 < v_tol),
     ));
+}
+
+/// The SPH-DEM rungs of `set` and the long run again with the heavier
+/// phase in the lighter one's density sum (`dem.density_completion`, not
+/// the thesis as written), for information: a row per rung.
+fn completed_rows(checks: &mut Vec<Check>, set: Set, v_tol: f64) {
+    let (ratio, liquid) = RUNGS[RUNGS.len() - 1];
+    let tanks = runs(set)
+        .into_iter()
+        .filter(|run| run.2 == Mode::SphDem)
+        .chain([(ratio, liquid, Mode::SphDem, LONG_RUN)]);
+    for (ratio, liquid, mode, end) in tanks {
+        let tank = Tank {
+            density_completion: true,
+            ..Tank::new(ratio, liquid, mode, end)
+        };
+        let result = match rung(&tank) {
+            Ok(x) => format!(
+                "{}; largest speed {:.3} / {:.3} m/s (first above {v_tol:.2} m/s: {}), RMS {:.3} / {:.3} m/s; drift {:.2}; lost {} / {}; across {} / {}",
+                if x.unstable.is_some() {
+                    format!("unstable at {:.3} s", x.reached)
+                } else {
+                    format!("{:.2} s", x.reached)
+                },
+                x.max_speed.0,
+                x.max_speed.1,
+                x.first_fast.map_or("never".into(), |t| format!("{t:.2} s")),
+                x.rms_speed.0,
+                x.rms_speed.1,
+                x.drift_max,
+                x.deleted.0,
+                x.deleted.1,
+                x.gas_below,
+                x.liquid_above,
+            ),
+            Err(e) => format!("failed: {e}"),
+        };
+        checks.push(Check {
+            metric: format!(
+                "SPH-DEM {} over {end} s with dem.density_completion (information)",
+                ratio_name(ratio)
+            ),
+            reference: "-".into(),
+            result,
+            tolerance: "-".into(),
+            status: Status::Info,
+        });
+    }
 }
 
 /// The full set's long run of the top rung and its check; the report,
