@@ -101,6 +101,27 @@ pub(super) mod tests {
         lanes.map(|l| l[0])
     }
 
+    /// `damped` (with an artificial viscosity) resists i's approach to j
+    /// more than `plain` (without) and their separation not at all.
+    pub fn resists_approach_only(plain: &impl PairTerms, damped: &impl PairTerms, h: Real) {
+        let j = neighbours(0.0, [0.0; 3]);
+        for (vx, approaching) in [(-1.0, true), (1.0, false)] {
+            let i = side(0.0, [vx, 0.0, 0.0]);
+            let (a, b) = (
+                force(plain, &i, &j, 0.6 * h),
+                force(damped, &i, &j, 0.6 * h),
+            );
+            if approaching {
+                assert!(
+                    b[0] > a[0],
+                    "approach (i at +x moving -x) is resisted: {a:?} {b:?}"
+                );
+            } else {
+                assert_eq!(a, b, "separation is not damped");
+            }
+        }
+    }
+
     /// Pressure pushes i away from j, viscosity pulls their velocities
     /// together, and the pair's two evaluations are exactly opposite (equal
     /// masses and densities): momentum is conserved pair by pair.

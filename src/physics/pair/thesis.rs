@@ -92,7 +92,9 @@ impl ThesisPairs {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{force, neighbours, pushes_drags_and_conserves_momentum, side};
+    use super::super::tests::{
+        force, neighbours, pushes_drags_and_conserves_momentum, resists_approach_only, side,
+    };
     use super::*;
 
     #[test]
@@ -126,27 +128,14 @@ mod tests {
         );
     }
 
-    /// The optional artificial viscosity resists approach only, and off
-    /// it leaves the thesis' terms as they were.
+    /// The optional artificial viscosity resists approach only.
     #[test]
     fn artificial_viscosity_resists_approach_only() {
         let h = 0.05;
-        let (plain, damped) = (
-            ThesisPairs::new(h, 0.0, 0.01),
-            ThesisPairs::new(h, 0.5, 0.01),
+        resists_approach_only(
+            &ThesisPairs::new(h, 0.0, 0.01),
+            &ThesisPairs::new(h, 0.5, 0.01),
+            h,
         );
-        let j = neighbours(0.0, [0.0; 3]);
-        for (vx, approaching) in [(-1.0, true), (1.0, false)] {
-            let i = side(0.0, [vx, 0.0, 0.0]);
-            let (a, b) = (
-                force(&plain, &i, &j, 0.6 * h),
-                force(&damped, &i, &j, 0.6 * h),
-            );
-            if approaching {
-                assert!(b[0] > a[0], "approach is resisted: {a:?} {b:?}");
-            } else {
-                assert_eq!(a, b, "separation is not damped");
-            }
-        }
     }
 }

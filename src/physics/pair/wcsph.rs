@@ -111,7 +111,7 @@ pub fn density_diffusion(
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{force, neighbours, pushes_drags_and_conserves_momentum, side};
+    use super::super::tests::{pushes_drags_and_conserves_momentum, resists_approach_only};
     use super::*;
 
     #[test]
@@ -137,25 +137,10 @@ mod tests {
     #[test]
     fn artificial_viscosity_resists_approach_only() {
         let h = 0.05;
-        let (plain, damped) = (
-            WcsphPairs::new(h, 0.01, 0.0, 0.1),
-            WcsphPairs::new(h, 0.01, 0.5, 0.1),
+        resists_approach_only(
+            &WcsphPairs::new(h, 0.01, 0.0, 0.1),
+            &WcsphPairs::new(h, 0.01, 0.5, 0.1),
+            h,
         );
-        let j = neighbours(0.0, [0.0; 3]);
-        for (vx, approaching) in [(-1.0, true), (1.0, false)] {
-            let i = side(0.0, [vx, 0.0, 0.0]);
-            let (a, b) = (
-                force(&plain, &i, &j, 0.6 * h),
-                force(&damped, &i, &j, 0.6 * h),
-            );
-            if approaching {
-                assert!(
-                    b[0] > a[0],
-                    "approach (i at +x moving -x) is resisted: {a:?} {b:?}"
-                );
-            } else {
-                assert_eq!(a, b, "separation is not damped");
-            }
-        }
     }
 }
