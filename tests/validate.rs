@@ -56,10 +56,11 @@ fn hydrostatic_tank_matches_rho_g_depth() {
 }
 
 /// Martin & Moyce (1952) surge front within 10 % (mean relative error over
-/// 1 <= T <= 3), no particle leaked, and the error with the gate delay
-/// falling from 10 to 20 across: wcsph, and the thesis scheme with
-/// Monaghan's alpha = 0.05 (3.43 and 3.89 %; as written it has none and
-/// misses, 23.5 % in the full set).
+/// 1 <= T <= 3), no particle leaked, and wcsph's error with the gate delay
+/// falling from 10 to 20 across; the thesis scheme with Monaghan's alpha
+/// = 0.05 at 10 across (3.43 %; as written it has none and misses, 10.7 %
+/// here and 23.5 % at 20 across in the full set, which also judges the
+/// thesis scheme's convergence: 9.47, 4.85, 2.86 % with the gate delay).
 #[test]
 fn dam_break_front_follows_martin_moyce() {
     assert_case("dam-break");

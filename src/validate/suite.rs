@@ -18,16 +18,17 @@ fn dam_break_runs(set: Set) -> Vec<cases::DamBreakRun> {
         scheme,
         alpha,
     };
-    // Two resolutions, so the quick set (CI) judges the convergence too;
-    // the thesis scheme with wcsph's dissipation, which it lacks as written.
-    let across: &[usize] = if set == Set::Full {
-        &[10, 20, 40]
+    // wcsph at two resolutions, so the quick set (CI) judges the
+    // convergence too; the thesis scheme with wcsph's dissipation, which it
+    // lacks as written, at 10 across (its 20 across takes a minute: the
+    // full set judges its convergence).
+    let (wcsph, thesis): (&[usize], &[usize]) = if set == Set::Full {
+        (&[10, 20, 40], &[10, 20, 40])
     } else {
-        &[10, 20]
+        (&[10, 20], &[10])
     };
-    let mut runs: Vec<_> = ["wcsph", "thesis"]
-        .iter()
-        .flat_map(|&scheme| across.iter().map(move |&n| run(n, scheme, 0.05)))
+    let mut runs: Vec<_> = (wcsph.iter().map(|&n| run(n, "wcsph", 0.05)))
+        .chain(thesis.iter().map(|&n| run(n, "thesis", 0.05)))
         .collect();
     if set == Set::Full {
         runs.push(run(20, "thesis", 0.0));
@@ -238,7 +239,7 @@ pub(super) fn dam_break(set: Set) -> CaseReport {
     }
     if set == Set::Quick {
         r.notes.push(
-            "The quick set runs 10 and 20 particles across; `sphdem validate` (full) adds 40 across and the thesis scheme as written (no artificial viscosity).".into(),
+            "The quick set runs wcsph at 10 and 20 particles across and the thesis scheme with alpha = 0.05 at 10; `sphdem validate` (full) adds 40 across, the thesis scheme's 20 and 40, and the thesis scheme as written (no artificial viscosity) at 20.".into(),
         );
     }
     r.notes.push(
