@@ -5,7 +5,7 @@
 //! over `sph`, the contact list over `dem`, the buoyancy fit over
 //! `buoyancy`. Every phase sums the walls.
 
-use crate::case::{Case, Coupling, PairModel, PhaseKind};
+use crate::case::{Case, Coupling, PairModel, PhaseKind, Scheme};
 
 #[derive(Debug, Clone)]
 pub struct Interactions {
@@ -16,7 +16,7 @@ pub struct Interactions {
     /// dem[a]: the phases phase a meets by DEM contact.
     pub dem: Vec<Vec<usize>>,
     /// completion[a]: the heavier DEM partners whose particles count in
-    /// phase a's density sum (`dem.density_completion`).
+    /// phase a's density sum (`dem.density_completion`, thesis scheme).
     pub completion: Vec<Vec<usize>>,
     /// buoyancy[a]: the liquid phases whose pressure lifts gas phase a.
     pub buoyancy: Vec<Vec<usize>>,
@@ -65,14 +65,16 @@ impl Interactions {
         let dem: Vec<Vec<usize>> = (0..n)
             .map(|a| (0..n).filter(|&b| table[a][b] == PairModel::Dem).collect())
             .collect();
-        // The lighter side of a DEM pair completes its sum with the heavier.
+        // The lighter side of a DEM pair completes its sum with the heavier,
+        // in the one scheme that sums density (wcsph integrates it).
+        let completes = case.dem.density_completion && case.simulation.scheme == Scheme::Thesis;
         let density = |a: usize| case.phases[a].rest_density;
         let completion = (0..n)
             .map(|a| {
                 dem[a]
                     .iter()
                     .copied()
-                    .filter(|&b| case.dem.density_completion && density(b) > density(a))
+                    .filter(|&b| completes && density(b) > density(a))
                     .collect()
             })
             .collect();

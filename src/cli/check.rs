@@ -282,9 +282,7 @@ fn print_warnings(
         println!("  warning: {w}");
     }
     let completes = sim.setup.props.iter().any(|p| !p.completion.is_empty());
-    if sim.case.dem.density_completion
-        && (sim.case.simulation.scheme != Scheme::Thesis || !completes)
-    {
+    if sim.case.dem.density_completion && !completes {
         println!(
             "  warning: dem.density_completion does nothing here: it acts in the thesis scheme's density sum, on a phase with a heavier DEM partner (wcsph evolves density by continuity)"
         );
