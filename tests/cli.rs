@@ -1471,22 +1471,35 @@ fn a_run_under_mpirun_without_the_feature_says_how_to_build_it() {
     assert!(!dir.join("runs").exists(), "nothing written");
 }
 
-/// `dem.density_completion` acts in the thesis scheme's density sum only:
-/// `check` says so where it would do nothing (wcsph), and not in the
-/// thesis scheme's converter.
+/// `dem.density_completion` and `simulation.clamp_density` act in the
+/// thesis scheme's density sum only: `check` says so where they would do
+/// nothing (wcsph), and not in the thesis scheme's converter.
 #[test]
-fn check_warns_of_a_density_completion_that_does_nothing() {
+fn check_warns_of_thesis_density_options_that_do_nothing() {
     let dir = tempdir("completion");
     for example in ["converter-water", "converter-thesis"] {
         assert!(sphdem(&["init", example, "."], &dir).status.success());
         let file = format!("{example}.toml");
         let o = sphdem(
-            &["check", &file, "--set", "dem.density_completion=true"],
+            &[
+                "check",
+                &file,
+                "--set",
+                "dem.density_completion=true",
+                "--set",
+                "simulation.clamp_density=true",
+            ],
             &dir,
         );
         assert!(o.status.success());
         let out = String::from_utf8_lossy(&o.stdout);
-        let warned = out.contains("warning: dem.density_completion does nothing here");
-        assert_eq!(warned, example == "converter-water", "{example}: {out}");
+        for key in ["dem.density_completion", "simulation.clamp_density"] {
+            let warned = out.contains(&format!("warning: {key} does nothing here"));
+            assert_eq!(
+                warned,
+                example == "converter-water",
+                "{example}, {key}: {out}"
+            );
+        }
     }
 }

@@ -63,6 +63,13 @@ pub struct SimulationCfg {
     /// Negative pressures are set to zero (free-surface flows with density summation).
     #[serde(default = "default_true")]
     pub clamp_negative_pressure: bool,
+    /// The thesis scheme's summed density counts as at least the rest
+    /// density in the pressure and the particle volume m / rho, as
+    /// SPlisHSPlasH's WCSPH clamps it: at a free surface or a DEM interface
+    /// the sum falls short by the kernel's missing half, not by a
+    /// rarefaction. Off by default (the thesis as written).
+    #[serde(default)]
+    pub clamp_density: bool,
     /// Each liquid's hydrostatic pressure under its local surface is
     /// applied exactly, not through the SPH pressure gradient (wcsph, with
     /// gravity along -z; `physics::hydrostatic`). Off by default: right for

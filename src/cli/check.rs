@@ -287,6 +287,11 @@ fn print_warnings(
             "  warning: dem.density_completion does nothing here: it acts in the thesis scheme's density sum, on a phase with a heavier DEM partner (wcsph evolves density by continuity)"
         );
     }
+    if sim.case.simulation.clamp_density && sim.case.simulation.scheme != Scheme::Thesis {
+        println!(
+            "  warning: simulation.clamp_density does nothing here: it acts in the thesis scheme's density sum (wcsph evolves density by continuity)"
+        );
+    }
     let warnings = run::dt_warnings(sim);
     for w in &warnings {
         println!("  warning: {w}");

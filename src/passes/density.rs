@@ -11,6 +11,16 @@ use rayon::prelude::*;
 use std::ops::Range;
 use wide::f64x4;
 
+/// How a summed density becomes pressure and volume.
+#[derive(Clone, Copy, Debug)]
+pub struct Clamps {
+    /// Negative pressures are set to zero (`simulation.clamp_negative_pressure`).
+    pub pressure: bool,
+    /// A sum short of the rest density counts as the rest density
+    /// (`simulation.clamp_density`); the stored density stays the sum.
+    pub density: bool,
+}
+
 /// What the density summation sets, for a range of particles.
 pub struct DensityOut<'a> {
     pub density: &'a mut [Real],
@@ -29,7 +39,7 @@ pub fn density_layer<M: PairTerms>(
     src: &ParticleSets,
     a: usize,
     range: Range<usize>,
-    clamp: bool,
+    clamps: Clamps,
     out: DensityOut,
     kept: &mut Vec<HitStore>,
 ) -> u64 {
@@ -104,7 +114,12 @@ pub fn density_layer<M: PairTerms>(
                     sum += mass * lane_sum(w);
                 }
                 rho[l] = sum * props.density_norm;
-                (p[l], inv[l], pt[l]) = props.eos.state(rho[l], clamp);
+                let counted = if clamps.density {
+                    rho[l].max(props.eos.rest_density())
+                } else {
+                    rho[l]
+                };
+                (p[l], inv[l], pt[l]) = props.eos.state(counted, clamps.pressure);
             }
             pairs
         })

@@ -58,6 +58,11 @@ impl Eos {
         let v = self.pressure(rho);
         if clamp { v.max(0.0) } else { v }
     }
+    pub fn rest_density(&self) -> Real {
+        match *self {
+            Eos::Tait { rho0, .. } | Eos::Linear { rho0, .. } => rho0,
+        }
+    }
     /// Pressure at density `rho`, 1 / rho and p / rho^2 (the pair loops'
     /// per-particle terms).
     #[inline]

@@ -8,7 +8,7 @@ use super::TimeScheme;
 use crate::Real;
 use crate::case::{Case, Slip};
 use crate::neighbors::{CellList, HitStore};
-use crate::passes::density::{DensityOut, density_layer};
+use crate::passes::density::{Clamps, DensityOut, density_layer};
 use crate::passes::forces::{ForceParams, force_layer};
 use crate::physics::kernels::Poly6;
 use crate::physics::numerics::Numerics;
@@ -20,7 +20,7 @@ pub struct Thesis {
     pairs: ThesisPairs,
     force: ForceParams,
     surface_threshold: Real,
-    clamp: bool,
+    clamps: Clamps,
 }
 
 /// Thesis eqs. 5.1-5.2 over a step `dt` under acceleration `a`.
@@ -46,7 +46,10 @@ impl Thesis {
                 no_slip_cap: numerics.no_slip_ratio_cap,
             },
             surface_threshold: numerics.surface_threshold_thesis,
-            clamp: case.simulation.clamp_negative_pressure,
+            clamps: Clamps {
+                pressure: case.simulation.clamp_negative_pressure,
+                density: case.simulation.clamp_density,
+            },
         }
     }
 }
@@ -128,7 +131,7 @@ impl TimeScheme for Thesis {
                     inv_density: &mut inv[r.clone()],
                     pressure_term: &mut pt[r.clone()],
                 };
-                pairs += density_layer(&self.pairs, &w.sets(), a, r, self.clamp, out, kept);
+                pairs += density_layer(&self.pairs, &w.sets(), a, r, self.clamps, out, kept);
                 let f = &mut w.state.fluid[a];
                 [f.density, f.pressure, f.inv_density, f.pressure_term] = v;
             }
