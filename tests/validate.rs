@@ -140,26 +140,40 @@ fn the_7000_to_1_tank_holds_for_three_seconds() {
     );
 }
 
-/// Issue 16 item 3, stop 41: with `dem.density_completion` (the steel
+/// Issue 16 item 3, stops 41-42: with `dem.density_completion` (the steel
 /// counted in the gas's density sum as the walls are) the gas's bottom
-/// layers have pressure, and the still 7000:1 tank keeps every particle
-/// under sqrt(2 g dx) = 0.44 m/s for a second (0.359 m/s), where the thesis
-/// as written tips over from its cubic start at 0.49 s. The tip-over is
-/// delayed, not removed: over 3 s it comes at 2.08 s (docs/validation.md).
+/// layers have pressure, and the still 7000:1 tank stays under
+/// sqrt(2 g dx) = 0.44 m/s for the ladder's second, where the thesis as
+/// written tips over from its cubic start at 0.49 s. The steel's own free
+/// surface then tips it at 2.08 s: a vertical checkerboard in the layer
+/// under its pressure-less top one, growing at 32 per second.
+/// `simulation.clamp_density` (a summed density short of the rest density
+/// counts as the rest density) slows that growth to 14 per second: with
+/// both options the tank is still over 2.5 s (0.35 m/s), and its first
+/// fast particle comes at 3.08 s (docs/validation.md, "Known gaps of the
+/// ladder").
 #[test]
-fn density_completion_keeps_the_7000_to_1_tank_still_for_a_second() {
+fn density_completion_and_clamp_keep_the_7000_to_1_tank_still() {
     use sphdem::validate::ladder::{Mode, Tank, rung};
     let as_written = Tank::new(7000.0, 7000.0, Mode::SphDem, 1.0);
     let completed = Tank {
         density_completion: true,
-        ..as_written.clone()
+        ..Tank::new(7000.0, 7000.0, Mode::SphDem, 2.5)
     };
-    let (w, c) = (rung(&as_written).unwrap(), rung(&completed).unwrap());
+    let both = Tank {
+        clamp_density: true,
+        ..completed.clone()
+    };
+    let [w, c, b] = [as_written, completed, both].map(|t| rung(&t).unwrap());
     println!(
-        "7000:1 for 1 s: largest gas speed {:.3} m/s as written (first fast {:?} s), {:.3} m/s completed (first fast {:?} s)",
-        w.max_speed.1, w.first_fast, c.max_speed.1, c.first_fast
+        "7000:1: largest gas speed {:.3} m/s as written over 1 s (first fast {:?} s); over 2.5 s {:.3} m/s completed (first fast {:?} s), {:.3} m/s with both options (first fast {:?} s)",
+        w.max_speed.1, w.first_fast, c.max_speed.1, c.first_fast, b.max_speed.1, b.first_fast
     );
-    assert!(c.still(), "completed: {c:?}");
+    assert!(b.still(), "with both options: {b:?}");
+    assert!(
+        c.first_fast.is_some(),
+        "completed only, the free surface tips it: {c:?}"
+    );
     assert!(
         w.first_fast.is_some(),
         "as written the tank tips over: {w:?}"

@@ -80,6 +80,9 @@ pub struct Tank {
     /// The gas's density sum counts the liquid as the walls are counted
     /// (`dem.density_completion`); without it, the thesis as written.
     pub density_completion: bool,
+    /// A summed density short of the rest density counts as the rest
+    /// density (`simulation.clamp_density`); without it, as written.
+    pub clamp_density: bool,
 }
 
 /// Particles across x and y: the least a periodic axis allows (3 h).
@@ -103,6 +106,7 @@ impl Tank {
             buoyancy: true,
             radius_factor: 0.25,
             density_completion: false,
+            clamp_density: false,
         }
     }
 
@@ -189,6 +193,7 @@ impl Tank {
 scheme = "thesis"
 coupling = "{coupling}"
 end_time = {end}
+clamp_density = {clamp_density}
 output_interval = {end}
 dt = {dt}
 [kernel]
@@ -242,6 +247,7 @@ max = [{w}, {w}, {top}]
             rf = self.radius_factor,
             buoyancy = self.buoyancy,
             completion = self.density_completion,
+            clamp_density = self.clamp_density,
         ))
     }
 

@@ -54,7 +54,7 @@ pub fn report(set: Set) -> CaseReport {
     let mut r = CaseReport::new(
         "density-ratio",
         "Density-ratio ladder: still gas over liquid, SPH-DEM against pure SPH",
-        "A still tank, 8 x 8 particles across (periodic in x and y, the least a periodic axis allows: 3 h), 8 layers of liquid under 8 of gas between a floor and a lid (two wall layers each), dx = 0.01 m for both phases, h = 2.5 dx. Thesis scheme (the thesis' Mueller kernels, p = k (rho - rho0), its integrator), c = sqrt(k) = 10 m/s for both phases (gH/c^2 under 2 %), nu = 5e-3 m^2/s for both (the thesis' integrator damps every mode only for nu > c^2 dt / 8 = 3.1e-3), dt = 2.5e-4 s fixed (CFL 0.2). Liquid 1000 kg/m^3 with gas at 1000, 100, 10 and 1 (ratios 1 to 1000); steel 7000 with gas at 1 (7000:1). SPH-DEM: each phase sums SPH over itself and the walls, liquid and gas meet by the DEM contact (radius h/4, the thesis' K / m* and eta / sqrt(m* K), friction 0.5, buoyancy on as in the converter examples); pure SPH: one SPH sum over both phases. Start at rest in hydrostatic balance: each layer as thick as makes its summed density that of its pressure, the liquid loaded by the gas, the gas's bottom layer 2 r above the liquid's top one. Interface: midway between the mean heights of the liquid's top layer and the gas's bottom layer; drift in spacings. Spurious speed tolerance sqrt(2 g dx) = 0.44 m/s: the speed whose kinetic energy would lift a particle one spacing. The full set runs every ratio in both modes for 1 s (and the 7000:1 SPH-DEM tank for 3 s), and the SPH-DEM tanks again with `dem.density_completion`, about 100 s on this 2-core machine; the quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s), 18 s.",
+        "A still tank, 8 x 8 particles across (periodic in x and y, the least a periodic axis allows: 3 h), 8 layers of liquid under 8 of gas between a floor and a lid (two wall layers each), dx = 0.01 m for both phases, h = 2.5 dx. Thesis scheme (the thesis' Mueller kernels, p = k (rho - rho0), its integrator), c = sqrt(k) = 10 m/s for both phases (gH/c^2 under 2 %), nu = 5e-3 m^2/s for both (the thesis' integrator damps every mode only for nu > c^2 dt / 8 = 3.1e-3), dt = 2.5e-4 s fixed (CFL 0.2). Liquid 1000 kg/m^3 with gas at 1000, 100, 10 and 1 (ratios 1 to 1000); steel 7000 with gas at 1 (7000:1). SPH-DEM: each phase sums SPH over itself and the walls, liquid and gas meet by the DEM contact (radius h/4, the thesis' K / m* and eta / sqrt(m* K), friction 0.5, buoyancy on as in the converter examples); pure SPH: one SPH sum over both phases. Start at rest in hydrostatic balance: each layer as thick as makes its summed density that of its pressure, the liquid loaded by the gas, the gas's bottom layer 2 r above the liquid's top one. Interface: midway between the mean heights of the liquid's top layer and the gas's bottom layer; drift in spacings. Spurious speed tolerance sqrt(2 g dx) = 0.44 m/s: the speed whose kinetic energy would lift a particle one spacing. The full set runs every ratio in both modes for 1 s (and the 7000:1 SPH-DEM tank for 3 s), and the SPH-DEM tanks again with `dem.density_completion`, alone and with `simulation.clamp_density`, about 170 s on this 2-core machine; the quick set runs SPH-DEM at 1000:1 (0.5 s) and 7000:1 (1 s) and pure SPH at 7000:1 (0.25 s), 18 s.",
     );
     let mut rungs: Vec<Rung> = vec![];
     for (ratio, liquid, mode, end) in runs(set) {
@@ -80,7 +80,7 @@ pub fn report(set: Set) -> CaseReport {
         (r, long) = long_run(r);
         completed_rows(&mut r.checks, set, v_tol);
         r.notes.push(
-            "The rows \"with dem.density_completion\" run the SPH-DEM tanks again with the liquid counted in the gas's density sum as the walls are (each liquid particle for the mass that makes a flat interface at the contact distance sum the bulk's value; `physics::interface`), which the thesis does not do: as written the gas's two lowest layers sum 0.75-0.93 of the bulk, have no pressure and so no lateral stiffness, and the cubic start tips over under the column's load, growing from round-off at 70-76 per second (docs/validation.md, \"Known gaps of the ladder\"). Completed, the tip-over comes later (at 7000:1 at 2.08 s instead of 0.49 s); it is not removed.".into(),
+            "The rows \"with dem.density_completion\" run the SPH-DEM tanks again with the liquid counted in the gas's density sum as the walls are (each liquid particle for the mass that makes a flat interface at the contact distance sum the bulk's value; `physics::interface`), which the thesis does not do: as written the gas's two lowest layers sum 0.75-0.93 of the bulk, have no pressure and so no lateral stiffness, and the cubic start tips over under the column's load, growing from round-off at 70-76 per second (docs/validation.md, \"Known gaps of the ladder\"). Completed, the tip-over comes later (at 7000:1 at 2.08 s instead of 0.49 s): then the liquid's own free surface leads, a zig-zag in the layer under its pressure-less top one, growing at 32 per second. The rows that add `simulation.clamp_density` count every summed density short of the rest density as the rest density in the pressure and the volume m / rho (as SPlisHSPlasH's WCSPH does), which slows it to 14 per second without removing it: the 10:1 to 7000:1 tanks stay still, the 7000:1 one for 3 s (its first fast particle comes at 3.08 s). The 1:1 tank, whose liquid carries a gas as heavy as itself on a DEM contact and of which neither phase is the lighter, completes nothing and stays a miss.".into(),
         );
     }
     pure_checks(&mut r.checks, &pure);
@@ -152,16 +152,24 @@ fn sph_dem_checks(checks: &mut Vec<Check>, dem: &[&Rung], v_tol: f64) {
 
 /// The SPH-DEM rungs of `set` and the long run again with the heavier
 /// phase in the lighter one's density sum (`dem.density_completion`, not
-/// the thesis as written), for information: a row per rung.
+/// the thesis as written), alone and with `simulation.clamp_density`, for
+/// information: a row per rung and variant.
 fn completed_rows(checks: &mut Vec<Check>, set: Set, v_tol: f64) {
     let (ratio, liquid) = RUNGS[RUNGS.len() - 1];
     let tanks = runs(set)
         .into_iter()
         .filter(|run| run.2 == Mode::SphDem)
         .chain([(ratio, liquid, Mode::SphDem, LONG_RUN)]);
-    for (ratio, liquid, mode, end) in tanks {
+    let variants = [
+        (false, "dem.density_completion"),
+        (true, "dem.density_completion and simulation.clamp_density"),
+    ];
+    for ((ratio, liquid, mode, end), (clamp_density, options)) in
+        tanks.flat_map(|tank| variants.map(|variant| (tank, variant)))
+    {
         let tank = Tank {
             density_completion: true,
+            clamp_density,
             ..Tank::new(ratio, liquid, mode, end)
         };
         let result = match rung(&tank) {
@@ -187,7 +195,7 @@ fn completed_rows(checks: &mut Vec<Check>, set: Set, v_tol: f64) {
         };
         checks.push(Check {
             metric: format!(
-                "SPH-DEM {} over {end} s with dem.density_completion (information)",
+                "SPH-DEM {} over {end} s with {options} (information)",
                 ratio_name(ratio)
             ),
             reference: "-".into(),
